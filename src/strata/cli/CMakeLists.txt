@@ -1,0 +1,7 @@
+add_executable(strata
+  main.cc)
+target_link_libraries(strata PRIVATE
+  strata_core strata_world
+  CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
+  strata_warnings strata_sanitizers)
+install(TARGETS strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,13 @@
+#pragma once
+/// @file
+/// The `strata` subcommands, one file each. Every installer adds its
+/// subcommand to the app; the callback reports its exit status through
+/// `exit_code` (0 ok, 2 bad input, 1 internal error) or throws InputError.
+
+#include <CLI/CLI.hpp>
+
+namespace strata::cli {
+
+// One line per subcommand file (cli/<name>_command.cc).
+
+}  // namespace strata::cli

@@ -1,0 +1,58 @@
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <exception>
+#include <iostream>
+
+#include "strata/cli/commands.h"
+#include "strata/core/error.h"
+#include "strata/core/version.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitBadInput = 2;
+
+void set_log_level(const std::string& name) {
+  spdlog::set_level(spdlog::level::from_str(name));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  spdlog::set_pattern("[%l] %v");
+  spdlog::set_level(spdlog::level::info);
+  if (const char* env = std::getenv("STRATA_LOG_LEVEL"); env && *env) set_log_level(env);
+
+  CLI::App app{"strata: hierarchical behaviour planning of autonomous robots among moving people"};
+  app.set_version_flag("--version", std::string("strata ") + strata::version());
+  app.add_option_function<std::string>("--log-level", set_log_level,
+                                       "trace, debug, info, warn, error, critical or off")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
+  app.require_subcommand(1);
+
+  int exit_code = kExitOk;
+  // One line per subcommand, in the order `--help` lists them.
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitBadInput;
+  } catch (const strata::InputError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "internal error: " << e.what() << "\n";
+    return kExitInternal;
+  }
+  return exit_code;
+}

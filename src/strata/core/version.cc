@@ -1,0 +1,7 @@
+#include "strata/core/version.h"
+
+namespace strata {
+
+const char* version() { return STRATA_VERSION_STRING; }
+
+}  // namespace strata

@@ -1,0 +1,1 @@
+# Whole-program tests: the CLI and the installed package.
