@@ -1,7 +1,7 @@
 strata_add_library(hybrid
-  SOURCES robot.cc
+  SOURCES robot.cc automaton.cc robot_automaton.cc person.cc
   PUBLIC_DEPS strata_core)
 
 strata_add_test(strata_hybrid_test
-  SOURCES test/robot_test.cc
+  SOURCES test/robot_test.cc test/automaton_test.cc test/robot_automaton_test.cc test/person_test.cc
   DEPS strata_hybrid)

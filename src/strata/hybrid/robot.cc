@@ -4,7 +4,9 @@
 
 namespace strata {
 
-const char* to_string(RobotLocation z) { return z == RobotLocation::kZ2 ? "z2" : "z1"; }
+const char* to_string(RobotLocation z) {
+  return z == RobotLocation::kZ2 ? "z2" : "z1";
+}
 
 RobotState robot_flow(RobotLocation z, const RobotState& x, const RobotInput& u, double dt_s) {
   const double k = location_speed_factor(z) * dt_s;

@@ -37,7 +37,9 @@ struct RobotParams {
 };
 
 /// Speed factor of a location: 1 in z1, 0.5 in z2.
-inline double location_speed_factor(RobotLocation z) { return z == RobotLocation::kZ2 ? 0.5 : 1.0; }
+inline double location_speed_factor(RobotLocation z) {
+  return z == RobotLocation::kZ2 ? 0.5 : 1.0;
+}
 
 /// One step of the discrete-time flow f(z, x, u), exactly the paper's equation.
 RobotState robot_flow(RobotLocation z, const RobotState& x, const RobotInput& u, double dt_s);

@@ -28,7 +28,8 @@ TEST(RobotFlow, Z2MovesAtHalfSpeed) {
 }
 
 TEST(RobotFlow, HeadingZeroDrivesAlongX2) {
-  const RobotState next = robot_flow(RobotLocation::kZ1, RobotState(0, 0, 0), RobotInput(1, 0), 1.0);
+  const RobotState next =
+      robot_flow(RobotLocation::kZ1, RobotState(0, 0, 0), RobotInput(1, 0), 1.0);
   EXPECT_NEAR(next[0], 0.0, 1e-15);
   EXPECT_NEAR(next[1], 1.0, 1e-15);
 }

@@ -1,0 +1,221 @@
+#include "strata/hybrid/person.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace strata {
+namespace {
+
+// Indices into the person's continuous state.
+constexpr int kPx = 0, kPy = 1, kVx = 2, kVy = 3, kTimer = 4, kTarget = 5, kDim = 6;
+constexpr LocationId kWalk = static_cast<LocationId>(PersonLocation::kWalk);
+constexpr LocationId kStand = static_cast<LocationId>(PersonLocation::kStand);
+
+bool valid_range(double lo, double hi) {
+  return std::isfinite(lo) && std::isfinite(hi) && lo >= 0.0 && lo <= hi;
+}
+
+void check(const PersonParams& p) {
+  const std::string who = "person '" + p.name + "': ";
+  if (p.route.empty()) throw std::invalid_argument(who + "empty route");
+  for (const Vec2& w : p.route) {
+    if (!w.allFinite()) throw std::invalid_argument(who + "non-finite waypoint");
+  }
+  if (!valid_range(p.speed_min_m_s, p.speed_max_m_s) || !(p.speed_min_m_s > 0.0)) {
+    throw std::invalid_argument(who + "bad speed range");
+  }
+  if (!valid_range(p.dwell_min_s, p.dwell_max_s))
+    throw std::invalid_argument(who + "bad dwell range");
+  const auto prob = [](double q) { return std::isfinite(q) && q >= 0.0 && q <= 1.0; };
+  if (!prob(p.skip_probability) || !prob(p.turn_back_probability) ||
+      p.skip_probability + p.turn_back_probability > 1.0) {
+    throw std::invalid_argument(who + "bad waypoint probabilities");
+  }
+  if (!std::isfinite(p.pace_change_mean_s) || p.pace_change_mean_s < 0.0) {
+    throw std::invalid_argument(who + "bad pace change time");
+  }
+}
+
+}  // namespace
+
+const char* to_string(PersonLocation z) {
+  return z == PersonLocation::kStand ? "stand" : "walk";
+}
+
+struct PersonAutomaton::Impl {
+  PersonParams params;
+  Rng rng;
+  HybridAutomaton ha{"person", kDim, 0};
+  HybridState state;
+  SharedVariables no_shared;  // a person reads no shared variables
+
+  Impl(PersonParams p, Rng r) : params(std::move(p)), rng(r) { build(); }
+
+  Vec2 waypoint(double index) const { return params.route[static_cast<std::size_t>(index)]; }
+  int last() const { return static_cast<int>(params.route.size()) - 1; }
+
+  bool finished(const Eigen::VectorXd& x) const {
+    return params.route.size() < 2 || (!params.loop && static_cast<int>(x[kTarget]) == last());
+  }
+
+  int next_waypoint(int i) {
+    const int n = static_cast<int>(params.route.size());
+    const double draw = rng.uniform01();
+    int step = 1;
+    if (draw < params.skip_probability) {
+      step = 2;
+    } else if (draw < params.skip_probability + params.turn_back_probability) {
+      step = -1;
+    }
+    int next = i + step;
+    if (params.loop) {
+      next = ((next % n) + n) % n;
+      // A two-waypoint loop would "skip" onto the waypoint it stands at.
+      if (next == i) next = (i + 1) % n;
+    } else {
+      next = std::clamp(next, 0, last());
+      if (next == i) next = std::min(i + 1, last());
+    }
+    return next;
+  }
+
+  double draw_pace_timer() {
+    if (params.pace_change_mean_s <= 0.0) return std::numeric_limits<double>::infinity();
+    return -params.pace_change_mean_s * std::log(1.0 - rng.uniform01());
+  }
+
+  // Sets a fresh walking speed towards the current target.
+  void set_velocity(Eigen::VectorXd& x) {
+    const double speed = rng.uniform(params.speed_min_m_s, params.speed_max_m_s);
+    const Vec2 d = waypoint(x[kTarget]) - Vec2(x[kPx], x[kPy]);
+    const double len = d.norm();
+    const Vec2 v = len > 0.0 ? Vec2(d / len * speed) : Vec2::Zero();
+    x[kVx] = v.x();
+    x[kVy] = v.y();
+    x[kTimer] = draw_pace_timer();
+  }
+
+  void build() {
+    ha.add_location({.name = "walk",
+                     .flow = [this](const Eigen::VectorXd& x, const Eigen::VectorXd&,
+                                    const SharedVariables&, double dt) -> Eigen::VectorXd {
+                       Eigen::VectorXd n = x;
+                       const Vec2 p(x[kPx], x[kPy]);
+                       const Vec2 to = waypoint(x[kTarget]) - p;
+                       const double reach = Vec2(x[kVx], x[kVy]).norm() * dt;
+                       const Vec2 q = to.norm() <= reach ? Vec2(waypoint(x[kTarget]))
+                                                         : Vec2(p + Vec2(x[kVx], x[kVy]) * dt);
+                       n[kPx] = q.x();
+                       n[kPy] = q.y();
+                       n[kTimer] -= dt;
+                       return n;
+                     }});
+    ha.add_location(
+        {.name = "stand",
+         .flow = [](const Eigen::VectorXd& x, const Eigen::VectorXd&, const SharedVariables&,
+                    double dt) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           n[kTimer] -= dt;
+           return n;
+         },
+         .invariant = [](const Eigen::VectorXd& x,
+                         const SharedVariables&) { return x[kVx] == 0.0 && x[kVy] == 0.0; }});
+    ha.add_transition(
+        {.name = "arrive",
+         .from = kWalk,
+         .to = kStand,
+         .guard =
+             [this](const Eigen::VectorXd& x, const SharedVariables&) {
+               return Vec2(x[kPx], x[kPy]) == waypoint(x[kTarget]);
+             },
+         .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           n[kVx] = n[kVy] = 0.0;
+           n[kTimer] = rng.uniform(params.dwell_min_s, params.dwell_max_s);
+           return n;
+         },
+         .priority = 1});
+    ha.add_transition(
+        {.name = "change_pace",
+         .from = kWalk,
+         .to = kWalk,
+         .guard = [](const Eigen::VectorXd& x, const SharedVariables&) { return x[kTimer] <= 0.0; },
+         .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           set_velocity(n);
+           return n;
+         },
+         .priority = 0});
+    ha.add_transition(
+        {.name = "depart",
+         .from = kStand,
+         .to = kWalk,
+         .guard = [this](const Eigen::VectorXd& x,
+                         const SharedVariables&) { return x[kTimer] <= 0.0 && !finished(x); },
+         .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           n[kTarget] = next_waypoint(static_cast<int>(x[kTarget]));
+           set_velocity(n);
+           return n;
+         }});
+  }
+
+  void start() {
+    state.location = kStand;
+    state.x = Eigen::VectorXd::Zero(kDim);
+    state.x[kPx] = params.route.front().x();
+    state.x[kPy] = params.route.front().y();
+    state.x[kTimer] = rng.uniform(params.dwell_min_s, params.dwell_max_s);
+  }
+};
+
+PersonAutomaton::PersonAutomaton(PersonParams params, Rng rng) {
+  check(params);
+  impl_ = std::make_unique<Impl>(std::move(params), rng);
+  impl_->start();
+}
+
+// The flows and resets capture their Impl, so a copy builds its own automaton
+// and takes over the state and the generator's position.
+PersonAutomaton::PersonAutomaton(const PersonAutomaton& other)
+    : impl_(std::make_unique<Impl>(other.impl_->params, other.impl_->rng)) {
+  impl_->state = other.impl_->state;
+}
+
+PersonAutomaton& PersonAutomaton::operator=(const PersonAutomaton& other) {
+  if (this != &other) *this = PersonAutomaton(other);
+  return *this;
+}
+
+PersonAutomaton::PersonAutomaton(PersonAutomaton&&) noexcept = default;
+PersonAutomaton& PersonAutomaton::operator=(PersonAutomaton&&) noexcept = default;
+PersonAutomaton::~PersonAutomaton() = default;
+
+void PersonAutomaton::step(double dt_s) {
+  impl_->ha.step(impl_->state, Eigen::VectorXd(), impl_->no_shared, dt_s);
+}
+
+Vec2 PersonAutomaton::position() const {
+  return {impl_->state.x[kPx], impl_->state.x[kPy]};
+}
+Vec2 PersonAutomaton::velocity() const {
+  return {impl_->state.x[kVx], impl_->state.x[kVy]};
+}
+PersonLocation PersonAutomaton::location() const {
+  return static_cast<PersonLocation>(impl_->state.location);
+}
+int PersonAutomaton::target_waypoint() const {
+  return static_cast<int>(impl_->state.x[kTarget]);
+}
+const PersonParams& PersonAutomaton::params() const {
+  return impl_->params;
+}
+const HybridAutomaton& PersonAutomaton::automaton() const {
+  return impl_->ha;
+}
+const HybridState& PersonAutomaton::state() const {
+  return impl_->state;
+}
+
+}  // namespace strata
