@@ -1,0 +1,388 @@
+#include "strata/planning/abstraction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "strata/core/error.h"
+
+namespace strata {
+
+namespace {
+
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+// The interpolated distance field has a gradient of norm at most √2 (each
+// axis difference of neighbouring samples is at most one cell), so a disc
+// with clearance c cannot touch an obstacle within c/√2 of travel.
+constexpr double kLipschitz = 1.4143;
+
+}  // namespace
+
+AbstractionParams AbstractionParams::from(const PlanningConfig& c) {
+  AbstractionParams p;
+  p.cell_size_m = c.cell_size_m;
+  p.heading_bins = c.heading_bins;
+  p.primitive_time_s = c.primitive_time_s;
+  p.speed_factor_m_s = c.speed_factor_m_s;
+  p.turn_rate_factor_rad_s = c.turn_rate_factor_rad_s;
+  p.integration_dt_s = c.integration_dt_s;
+  p.position_samples = c.position_samples;
+  p.heading_samples = c.heading_samples;
+  p.step_reward = c.step_reward;
+  p.obstacle_reward = c.obstacle_reward;
+  return p;
+}
+
+void AbstractionParams::check() const {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string("abstraction: ") + what);
+  };
+  need(cell_size_m > 0 && std::isfinite(cell_size_m), "cell_size_m must be positive");
+  need(heading_bins >= 1 && heading_bins <= 64, "heading_bins must lie in [1, 64]");
+  need(primitive_time_s > 0 && std::isfinite(primitive_time_s),
+       "primitive_time_s must be positive");
+  need(integration_dt_s > 0 && std::isfinite(integration_dt_s),
+       "integration_dt_s must be positive");
+  need(primitive_time_s / integration_dt_s <= 10000, "too many integration steps per primitive");
+  need(std::isfinite(speed_factor_m_s) && std::isfinite(turn_rate_factor_rad_s),
+       "speed and turn-rate factors must be finite");
+  need(position_samples >= 1 && position_samples <= 16, "position_samples must lie in [1, 16]");
+  need(heading_samples >= 1 && heading_samples <= 16, "heading_samples must lie in [1, 16]");
+  need(std::isfinite(step_reward) && std::isfinite(obstacle_reward), "rewards must be finite");
+}
+
+Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
+                         const AbstractionParams& params)
+    : field_(&field), robot_(robot), params_(params) {
+  params_.check();
+  const OccupancyGrid& g = field.grid();
+  if (g.size() == 0) throw InputError({}, "planning", "the map is empty");
+  const double c = params_.cell_size_m;
+  const double cols = std::floor(g.width_m() / c + 1e-9),
+               rows = std::floor(g.height_m() / c + 1e-9);
+  if (cols < 1 || rows < 1 || cols * rows > 64.0 * 1024 * 1024) {
+    throw InputError({}, "planning.cell_size_m",
+                     "cell size does not fit the map (" + std::to_string(cols) + " x " +
+                         std::to_string(rows) + " cells)");
+  }
+  columns_ = static_cast<int>(cols);
+  rows_ = static_cast<int>(rows);
+  origin_x_ = g.origin().x;
+  origin_y_ = g.origin().y;
+  cos_yaw_ = std::cos(g.origin().yaw);
+  sin_yaw_ = std::sin(g.origin().yaw);
+  substeps_ = std::max(
+      1, static_cast<int>(std::lround(params_.primitive_time_s / params_.integration_dt_s)));
+  cell_rank_.assign(static_cast<std::size_t>(columns_) * rows_, -1);
+  for (int iy = 0; iy < rows_; ++iy) {
+    for (int ix = 0; ix < columns_; ++ix) {
+      const int lin = iy * columns_ + ix;
+      if (field.disc_is_free(cell_center(lin), robot_.radius_m)) {
+        cell_rank_[lin] = static_cast<int>(cell_index_.size());
+        cell_index_.push_back(lin);
+      }
+    }
+  }
+  if (cell_index_.empty()) {
+    throw InputError({}, "planning",
+                     "no abstraction cell is drivable for a robot of radius " +
+                         std::to_string(robot_.radius_m) + " m");
+  }
+  if (static_cast<double>(cell_index_.size()) * params_.heading_bins * kPrimitives.size() *
+          params_.position_samples * params_.position_samples * params_.heading_samples >
+      2.0e9) {
+    throw InputError({}, "planning", "the abstraction would be too large for this map");
+  }
+  build();
+}
+
+Vec2 Abstraction::cell_center(int lin) const {
+  const double lx = (lin % columns_ + 0.5) * params_.cell_size_m;
+  const double ly = (lin / columns_ + 0.5) * params_.cell_size_m;
+  return {origin_x_ + cos_yaw_ * lx - sin_yaw_ * ly, origin_y_ + sin_yaw_ * lx + cos_yaw_ * ly};
+}
+
+double Abstraction::heading_center(int bin) const {
+  return wrap_angle(kTwoPi * bin / params_.heading_bins);
+}
+
+int Abstraction::cell_linear_of(const Vec2& p) const {
+  const double dx = p.x() - origin_x_, dy = p.y() - origin_y_;
+  const double lx = (cos_yaw_ * dx + sin_yaw_ * dy) / params_.cell_size_m;
+  const double ly = (-sin_yaw_ * dx + cos_yaw_ * dy) / params_.cell_size_m;
+  if (!(lx >= 0 && ly >= 0 && lx < columns_ && ly < rows_)) return -1;
+  return static_cast<int>(ly) * columns_ + static_cast<int>(lx);
+}
+
+StateId Abstraction::state_of(const Pose2& pose) const {
+  const int lin = cell_linear_of(pose.position());
+  if (lin < 0 || cell_rank_[lin] < 0 || !std::isfinite(pose.phi)) return kNoState;
+  const double w = kTwoPi / params_.heading_bins;
+  double phi = std::fmod(pose.phi, kTwoPi);
+  if (phi < 0) phi += kTwoPi;
+  const int bin = static_cast<int>(std::floor(phi / w + 0.5)) % params_.heading_bins;
+  return cell_rank_[lin] * params_.heading_bins + bin;
+}
+
+std::vector<StateId> Abstraction::states_of_cell(int lin) const {
+  std::vector<StateId> out;
+  if (lin < 0 || lin >= static_cast<int>(cell_rank_.size()) || cell_rank_[lin] < 0) return out;
+  for (int h = 0; h < params_.heading_bins; ++h)
+    out.push_back(cell_rank_[lin] * params_.heading_bins + h);
+  return out;
+}
+
+std::vector<StateId> Abstraction::states_near(const Vec2& p, double radius_m) const {
+  std::vector<StateId> out;
+  const int own = cell_linear_of(p);
+  for (std::size_t r = 0; r < cell_index_.size(); ++r) {
+    const int lin = cell_index_[r];
+    if (lin == own || (cell_center(lin) - p).norm() <= radius_m) {
+      for (int h = 0; h < params_.heading_bins; ++h) {
+        out.push_back(static_cast<StateId>(r) * params_.heading_bins + h);
+      }
+    }
+  }
+  return out;
+}
+
+RobotInput Abstraction::input(ActionId a) const {
+  return {kPrimitives[a].u1 * params_.speed_factor_m_s,
+          kPrimitives[a].u2 * params_.turn_rate_factor_rad_s};
+}
+
+std::vector<Pose2> Abstraction::sample_poses(StateId s) const {
+  const Vec2 centre = state_center(s);
+  const double w = kTwoPi / params_.heading_bins;
+  const double phi0 = heading_center(heading_of_state(s));
+  const int n = params_.position_samples, m = params_.heading_samples;
+  const double c = params_.cell_size_m;
+  std::vector<Pose2> out;
+  for (int j = 0; j < m; ++j) {
+    const double phi = wrap_angle(phi0 + ((j + 0.5) / m - 0.5) * w);
+    for (int iy = 0; iy < n; ++iy) {
+      for (int ix = 0; ix < n; ++ix) {
+        const double lx = ((ix + 0.5) / n - 0.5) * c, ly = ((iy + 0.5) / n - 0.5) * c;
+        const Vec2 p = centre + Vec2(cos_yaw_ * lx - sin_yaw_ * ly, sin_yaw_ * lx + cos_yaw_ * ly);
+        // A sample whose own disc is not free is no pose the robot can be in.
+        if (field_->disc_is_free(p, robot_.radius_m)) out.push_back({p.x(), p.y(), phi});
+      }
+    }
+  }
+  if (out.empty()) out.push_back({centre.x(), centre.y(), phi0});
+  return out;
+}
+
+PrimitiveOutcome Abstraction::simulate(const Pose2& from, ActionId a,
+                                       std::vector<Pose2>* trajectory) const {
+  const RobotInput u = input(a);
+  const double h = substep_s();
+  RobotState x(from.x, from.y, from.phi);
+  PrimitiveOutcome out;
+  for (int i = 0; i < substeps_; ++i) {
+    x = robot_flow(RobotLocation::kZ1, x, u, h);
+    if (trajectory) trajectory->push_back({x[0], x[1], x[2]});
+    if (!field_->disc_is_free(Vec2(x[0], x[1]), robot_.radius_m)) out.hit = true;
+  }
+  out.end = {x[0], x[1], x[2]};
+  out.state = state_of(out.end);
+  if (out.state == kNoState) out.hit = true;
+  return out;
+}
+
+void Abstraction::build() {
+  const int nb = params_.heading_bins, m = params_.heading_samples, n = params_.position_samples;
+  const int na = static_cast<int>(kPrimitives.size());
+  const int ns = substeps_;
+  const double h = substep_s();
+  const double radius = robot_.radius_m;
+  // The flow is invariant under translation, so each (heading bin, heading
+  // sample, action) has one relative path; only its offsets are integrated.
+  struct Vertex {
+    double dx, dy, phi, travelled;
+  };
+  std::vector<Vertex> rel(static_cast<std::size_t>(nb) * m * na * ns);
+  const double w = kTwoPi / nb;
+  for (int b = 0; b < nb; ++b) {
+    for (int j = 0; j < m; ++j) {
+      const double phi0 = wrap_angle(heading_center(b) + ((j + 0.5) / m - 0.5) * w);
+      for (int a = 0; a < na; ++a) {
+        const RobotInput u = input(a);
+        RobotState x(0.0, 0.0, phi0);
+        double travelled = 0.0;
+        Vertex* out = &rel[((static_cast<std::size_t>(b) * m + j) * na + a) * ns];
+        for (int i = 0; i < ns; ++i) {
+          const RobotState nx = robot_flow(RobotLocation::kZ1, x, u, h);
+          travelled += std::hypot(nx[0] - x[0], nx[1] - x[1]);
+          x = nx;
+          out[i] = {x[0], x[1], x[2], travelled};
+        }
+      }
+    }
+  }
+  // Offsets of the position samples inside a cell, in the world frame.
+  std::vector<Vec2> offsets;
+  const double c = params_.cell_size_m;
+  for (int iy = 0; iy < n; ++iy) {
+    for (int ix = 0; ix < n; ++ix) {
+      const double lx = ((ix + 0.5) / n - 0.5) * c, ly = ((iy + 0.5) / n - 0.5) * c;
+      offsets.emplace_back(cos_yaw_ * lx - sin_yaw_ * ly, sin_yaw_ * lx + cos_yaw_ * ly);
+    }
+  }
+
+  const int num_states = num_drivable_cells() * nb;
+  TransitionSystemBuilder builder(num_states, na);
+  for (ActionId a = 0; a < na; ++a) builder.set_action_name(a, kPrimitives[a].name);
+  builder.reserve(static_cast<std::size_t>(num_states) * na * 3);
+  // Outcome counts of one (state, action): successor (kNoState = hit) → samples.
+  std::vector<std::pair<StateId, int>> counts;
+  std::vector<Vec2> starts;
+  std::vector<double> start_clearance;
+  const double wrap_w = kTwoPi / nb;
+  for (int rank = 0; rank < num_drivable_cells(); ++rank) {
+    const Vec2 centre = cell_center(cell_index_[rank]);
+    starts.clear();
+    start_clearance.clear();
+    for (const Vec2& o : offsets) {
+      const Vec2 p = centre + o;
+      const double cl = field_->clearance(p, radius);
+      if (cl >= 0) {
+        starts.push_back(p);
+        start_clearance.push_back(cl);
+      }
+    }
+    if (starts.empty()) {
+      starts.push_back(centre);
+      start_clearance.push_back(field_->clearance(centre, radius));
+    }
+    for (int b = 0; b < nb; ++b) {
+      const StateId s = rank * nb + b;
+      for (int a = 0; a < na; ++a) {
+        counts.clear();
+        int total = 0;
+        for (int j = 0; j < m; ++j) {
+          const Vertex* path = &rel[((static_cast<std::size_t>(b) * m + j) * na + a) * ns];
+          for (std::size_t k = 0; k < starts.size(); ++k) {
+            const Vec2& p0 = starts[k];
+            // Sphere tracing along the integration vertices: a vertex needs a
+            // distance lookup only once the travel since the last lookup
+            // could have used up that lookup's clearance.
+            bool hit = false;
+            double safe_until = start_clearance[k] / kLipschitz;
+            for (int i = 0; i < ns; ++i) {
+              if (path[i].travelled < safe_until) continue;
+              const double cl = field_->clearance(p0 + Vec2(path[i].dx, path[i].dy), radius);
+              if (cl < 0) {
+                hit = true;
+                break;
+              }
+              safe_until = path[i].travelled + cl / kLipschitz;
+            }
+            StateId next = kNoState;
+            if (!hit) {
+              const Vertex& e = path[ns - 1];
+              const int lin = cell_linear_of(p0 + Vec2(e.dx, e.dy));
+              if (lin >= 0 && cell_rank_[lin] >= 0) {
+                double phi = std::fmod(e.phi, kTwoPi);
+                if (phi < 0) phi += kTwoPi;
+                const int bin = static_cast<int>(std::floor(phi / wrap_w + 0.5)) % nb;
+                next = cell_rank_[lin] * nb + bin;
+              }
+            }
+            ++total;
+            auto it = std::find_if(counts.begin(), counts.end(),
+                                   [next](const auto& cnt) { return cnt.first == next; });
+            if (it == counts.end()) {
+              counts.emplace_back(next, 1);
+            } else {
+              ++it->second;
+            }
+          }
+        }
+        std::sort(counts.begin(), counts.end());
+        for (const auto& [next, count] : counts) {
+          const double p = static_cast<double>(count) / total;
+          if (next == kNoState) {
+            builder.add(s, a, s, p, params_.obstacle_reward);
+          } else {
+            builder.add(s, a, next, p, params_.step_reward);
+          }
+        }
+      }
+    }
+  }
+  system_ = std::move(builder).build(1e-9);
+}
+
+std::vector<RobotState> reference_trajectory(const Abstraction& abstraction, const Pose2& start,
+                                             std::span<const ActionId> plan) {
+  std::vector<RobotState> out;
+  RobotState x(start.x, start.y, start.phi);
+  out.push_back(x);
+  const double h = abstraction.substep_s();
+  for (ActionId a : plan) {
+    const RobotInput u = abstraction.input(a);
+    for (int i = 0; i < abstraction.substeps(); ++i) {
+      x = robot_flow(RobotLocation::kZ1, x, u, h);
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
+GroundedPlan ground_greedy_plan(const Abstraction& abstraction, const PlanningProblem& problem,
+                                std::span<const double> q, const Pose2& start) {
+  GroundedPlan plan;
+  const TransitionSystem& ts = *problem.system;
+  std::vector<std::uint8_t> refused(ts.forbidden_mask().begin(), ts.forbidden_mask().end());
+  for (StateId b : problem.blocked) refused[b] = 1;
+  Pose2 pose = start;
+  StateId s = abstraction.state_of(pose);
+  if (s == kNoState) {
+    plan.message = "the start pose is not in a drivable cell";
+    return plan;
+  }
+  plan.states.push_back(s);
+  plan.poses.push_back(pose);
+  const int na = ts.num_actions();
+  std::vector<ActionId> order;
+  for (int k = 0; k < problem.max_steps; ++k) {
+    if (ts.is_goal(s)) {
+      plan.reached_goal = true;
+      return plan;
+    }
+    order.assign(ts.available_actions(s).begin(), ts.available_actions(s).end());
+    const double* qs = q.data() + static_cast<std::size_t>(s) * na;
+    std::stable_sort(order.begin(), order.end(),
+                     [qs](ActionId x, ActionId y) { return qs[x] > qs[y]; });
+    bool moved = false;
+    for (ActionId a : order) {
+      const PrimitiveOutcome o = abstraction.simulate(pose, a);
+      if (o.hit || refused[o.state]) continue;
+      pose = o.end;
+      s = o.state;
+      plan.actions.push_back(a);
+      plan.states.push_back(s);
+      plan.poses.push_back(pose);
+      plan.total_reward += abstraction.params().step_reward -
+                           (problem.penalties ? problem.penalties->at(k + 1, s) : 0.0);
+      moved = true;
+      break;
+    }
+    if (!moved) {
+      plan.message = "every primitive from the current pose hits an obstacle or a blocked cell";
+      return plan;
+    }
+  }
+  if (ts.is_goal(s)) {
+    plan.reached_goal = true;
+  } else {
+    plan.message = "the greedy policy does not reach the goal within " +
+                   std::to_string(problem.max_steps) + " actions";
+  }
+  return plan;
+}
+
+}  // namespace strata

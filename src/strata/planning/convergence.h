@@ -1,0 +1,31 @@
+#pragma once
+/// @file
+/// When has a learner converged, and its learning curve as CSV (SPEC §1.2,
+/// the paper's Fig. 4).
+///
+/// Definition: let g_e be the expected return of the greedy policy after
+/// episode e (g_0 before the first episode) and g_N the final one. The
+/// convergence episode is the smallest e in [0, N] such that
+/// |g_j − g_N| ≤ tolerance·max(|g_N|, 1) for every j ≥ e, and it counts only
+/// if the greedy return has stayed there for at least `window` episodes
+/// (N − e ≥ window, or e = 0: the initial policy is already the final one);
+/// otherwise the learner has not converged within its budget (−1). It is
+/// reported, never assumed.
+
+#include <iosfwd>
+#include <span>
+
+#include "strata/planning/planner.h"
+
+namespace strata {
+
+/// `initial_greedy_return` is g_0; episodes hold g_1..g_N (NaN entries make
+/// the answer −1).
+int convergence_episode(double initial_greedy_return, std::span<const EpisodeStats> episodes,
+                        int window, double tolerance);
+
+/// CSV with header `episode,return,steps,reached_goal,epsilon,greedy_return`,
+/// one row per episode (1-based).
+void write_learning_curve_csv(std::ostream& out, std::span<const EpisodeStats> episodes);
+
+}  // namespace strata

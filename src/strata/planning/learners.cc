@@ -1,0 +1,230 @@
+#include "strata/planning/learners.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "strata/core/rng.h"
+#include "strata/planning/value_iteration.h"
+
+namespace strata {
+namespace {
+
+enum class TdRule { kSarsa, kQLearning, kExpectedSarsa };
+
+// Read-only view of what one episode step needs, set up once per solve.
+struct StepModel {
+  const std::int32_t* begin = nullptr;  // CSR offsets, |S|·|A| + 1
+  const StateId* to = nullptr;
+  const double* cumulative = nullptr;
+  const double* reward = nullptr;
+  const std::int32_t* avail_begin = nullptr;
+  const ActionId* avail = nullptr;
+  const std::uint8_t* goal = nullptr;
+  const std::uint8_t* refused = nullptr;
+  const StepPenalties* penalties = nullptr;
+  int penalty_steps = 0;
+  int num_actions = 0;
+  double blocked_reward = -10.0;
+};
+
+// ε-greedy choice among the available actions, ties broken at random.
+inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon, Rng& rng) {
+  const ActionId* first = m.avail + m.avail_begin[s];
+  const int count = m.avail_begin[s + 1] - m.avail_begin[s];
+  if (count == 0) return -1;
+  if (epsilon > 0.0 && rng.uniform01() < epsilon) {
+    return first[rng.uniform_index(static_cast<std::uint64_t>(count))];
+  }
+  const double* qs = q + static_cast<std::size_t>(s) * m.num_actions;
+  ActionId best = first[0];
+  double best_q = qs[best];
+  int ties = 1;
+  for (int i = 1; i < count; ++i) {
+    const double v = qs[first[i]];
+    if (v > best_q) {
+      best_q = v;
+      best = first[i];
+      ties = 1;
+    } else if (v == best_q) {
+      ++ties;
+    }
+  }
+  if (ties > 1) {
+    std::uint64_t pick = rng.uniform_index(static_cast<std::uint64_t>(ties));
+    for (int i = 0; i < count; ++i) {
+      if (qs[first[i]] == best_q && pick-- == 0) return first[i];
+    }
+  }
+  return best;
+}
+
+inline double max_q(const StepModel& m, const double* q, StateId s) {
+  const ActionId* first = m.avail + m.avail_begin[s];
+  const int count = m.avail_begin[s + 1] - m.avail_begin[s];
+  const double* qs = q + static_cast<std::size_t>(s) * m.num_actions;
+  double best = qs[first[0]];
+  for (int i = 1; i < count; ++i) best = std::max(best, qs[first[i]]);
+  return best;
+}
+
+inline double expected_q(const StepModel& m, const double* q, StateId s, double epsilon) {
+  const ActionId* first = m.avail + m.avail_begin[s];
+  const int count = m.avail_begin[s + 1] - m.avail_begin[s];
+  const double* qs = q + static_cast<std::size_t>(s) * m.num_actions;
+  double best = qs[first[0]], sum = 0.0;
+  for (int i = 0; i < count; ++i) {
+    best = std::max(best, qs[first[i]]);
+    sum += qs[first[i]];
+  }
+  return (1.0 - epsilon) * best + epsilon * sum / count;
+}
+
+template <TdRule kRule>
+EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_steps,
+                         const LearnerOptions& o, double epsilon, Rng& rng, std::int64_t& updates) {
+  EpisodeStats st;
+  st.epsilon = epsilon;
+  if (m.goal[start]) {
+    st.reached_goal = true;
+    return st;
+  }
+  StateId s = start;
+  ActionId a = choose(m, q, s, epsilon, rng);
+  const int num_actions = m.num_actions;
+  for (int k = 0; k < max_steps && a >= 0; ++k) {
+    const std::size_t pair = static_cast<std::size_t>(s) * num_actions + a;
+    std::int32_t i = m.begin[pair];
+    const std::int32_t last = m.begin[pair + 1] - 1;
+    if (i < last) {
+      const double u = rng.uniform01();
+      while (i < last && m.cumulative[i] <= u) ++i;
+    }
+    StateId next = m.to[i];
+    double r = m.reward[i];
+    if (m.refused[next]) {
+      next = s;
+      r = m.blocked_reward;
+    }
+    if (k + 1 < m.penalty_steps) r -= m.penalties->row(k + 1)[next];
+    st.total_reward += r;
+    ++st.steps;
+    ++updates;
+    double& qsa = q[pair];
+    if (m.goal[next]) {
+      qsa += o.alpha * (r - qsa);
+      st.reached_goal = true;
+      break;
+    }
+    const ActionId next_a = choose(m, q, next, epsilon, rng);
+    if (next_a < 0) {  // no action available: the episode ends in next
+      qsa += o.alpha * (r - qsa);
+      break;
+    }
+    double target;
+    if constexpr (kRule == TdRule::kSarsa) {
+      target = q[static_cast<std::size_t>(next) * num_actions + next_a];
+    } else if constexpr (kRule == TdRule::kQLearning) {
+      target = max_q(m, q, next);
+    } else {
+      target = expected_q(m, q, next, epsilon);
+    }
+    qsa += o.alpha * (r + o.gamma * target - qsa);
+    s = next;
+    a = next_a;
+  }
+  return st;
+}
+
+template <TdRule kRule>
+class TdPlanner final : public Planner {
+ public:
+  explicit TdPlanner(const LearnerOptions& options) : options_(options) {}
+
+ protected:
+  void do_solve(const PlanningProblem& problem, const PlanningBudget& budget, Rng& rng,
+                PlanResult& result) const override {
+    const TransitionSystem& ts = *problem.system;
+    const std::vector<std::uint8_t> refused = refused_mask(problem);
+    StepModel m;
+    m.begin = ts.offsets().data();
+    m.to = ts.successor_states().data();
+    m.cumulative = ts.successor_cumulative().data();
+    m.reward = ts.successor_rewards().data();
+    m.goal = ts.goal_mask().data();
+    m.refused = refused.data();
+    m.penalties = problem.penalties;
+    m.penalty_steps = problem.penalties ? problem.penalties->steps() : 0;
+    m.num_actions = ts.num_actions();
+    m.blocked_reward = problem.blocked_reward;
+    m.avail_begin = ts.available_offsets().data();
+    m.avail = ts.available_flat().data();
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const StateId start = problem.start_state();
+    double epsilon = options_.epsilon;
+    result.episodes.reserve(static_cast<std::size_t>(std::min(budget.max_episodes, 1 << 20)));
+    for (int e = 0; e < budget.max_episodes; ++e) {
+      if (e > 0 && std::isfinite(budget.max_wall_time_s)) {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (elapsed >= budget.max_wall_time_s) break;
+      }
+      EpisodeStats st = run_episode<kRule>(m, result.q.data(), start, problem.max_steps, options_,
+                                           epsilon, rng, result.updates);
+      if (budget.track_greedy_return) st.greedy_return = greedy_expected_return(problem, result.q);
+      result.episodes.push_back(st);
+      epsilon = std::max(epsilon * options_.epsilon_decay, options_.epsilon_min);
+    }
+  }
+
+ private:
+  std::string_view do_name() const override {
+    if constexpr (kRule == TdRule::kSarsa) return "sarsa";
+    if constexpr (kRule == TdRule::kQLearning) return "q-learning";
+    return "expected-sarsa";
+  }
+  PlannerCapabilities do_capabilities() const override {
+    return {.learns_from_episodes = true, .uses_time_penalties = true, .exact = false};
+  }
+
+  LearnerOptions options_;
+};
+
+class ValueIterationPlanner final : public Planner {
+ public:
+  explicit ValueIterationPlanner(const LearnerOptions& options) : options_(options) {}
+
+ protected:
+  void do_solve(const PlanningProblem& problem, const PlanningBudget&, Rng&,
+                PlanResult& result) const override {
+    ValueIterationResult vi =
+        value_iteration(problem, options_.gamma, options_.vi_tolerance, options_.vi_max_iterations);
+    result.q = std::move(vi.q);
+    result.value_iterations = vi.iterations;
+  }
+
+ private:
+  std::string_view do_name() const override { return "value-iteration"; }
+  PlannerCapabilities do_capabilities() const override {
+    return {.learns_from_episodes = false, .uses_time_penalties = false, .exact = true};
+  }
+  LearnerOptions options_;
+};
+
+}  // namespace
+
+std::unique_ptr<Planner> make_sarsa(const LearnerOptions& options) {
+  return std::make_unique<TdPlanner<TdRule::kSarsa>>(options);
+}
+std::unique_ptr<Planner> make_q_learning(const LearnerOptions& options) {
+  return std::make_unique<TdPlanner<TdRule::kQLearning>>(options);
+}
+std::unique_ptr<Planner> make_expected_sarsa(const LearnerOptions& options) {
+  return std::make_unique<TdPlanner<TdRule::kExpectedSarsa>>(options);
+}
+std::unique_ptr<Planner> make_value_iteration_planner(const LearnerOptions& options) {
+  return std::make_unique<ValueIterationPlanner>(options);
+}
+
+}  // namespace strata

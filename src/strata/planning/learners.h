@@ -1,0 +1,25 @@
+#pragma once
+/// @file
+/// The planners of the registry (planner.h).
+///
+/// Temporal-difference learners (Sutton & Barto ch. 6), ε-greedy behaviour
+/// with random tie-breaking, after each step from s with a to s' with reward r:
+///   sarsa           Q(s,a) += α [r + γ Q(s',a') − Q(s,a)]   (a' the next ε-greedy action; the
+///   paper) q-learning      Q(s,a) += α [r + γ max_b Q(s',b) − Q(s,a)] expected-sarsa  Q(s,a) += α
+///   [r + γ E_ε-greedy Q(s',·) − Q(s,a)]
+/// and Q(s,a) += α [r − Q(s,a)] when s' is a goal. value-iteration returns Q*
+/// of the static problem (persons' penalties are not part of its model).
+/// The episode loops do not allocate.
+
+#include <memory>
+
+#include "strata/planning/planner.h"
+
+namespace strata {
+
+std::unique_ptr<Planner> make_sarsa(const LearnerOptions& options);
+std::unique_ptr<Planner> make_q_learning(const LearnerOptions& options);
+std::unique_ptr<Planner> make_expected_sarsa(const LearnerOptions& options);
+std::unique_ptr<Planner> make_value_iteration_planner(const LearnerOptions& options);
+
+}  // namespace strata

@@ -1,0 +1,214 @@
+#include "strata/planning/mdp_file.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <tuple>
+#include <unordered_map>
+
+#include "strata/core/error.h"
+
+namespace strata {
+namespace {
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
+                         const std::string& message) const {
+    SourceLocation loc{source_, 0, 0};
+    if (node.IsDefined()) {
+      const YAML::Mark m = node.Mark();
+      if (m.line >= 0) {
+        loc.line = m.line + 1;
+        loc.column = m.column + 1;
+      }
+    }
+    throw InputError(loc, field, message);
+  }
+
+  std::string scalar(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a name");
+    std::string v = node.Scalar();
+    if (v.empty()) fail(node, field, "a name must not be empty");
+    return v;
+  }
+
+  double number(const YAML::Node& node, const std::string& field) const {
+    if (!node.IsScalar()) fail(node, field, "expected a number");
+    double v;
+    try {
+      v = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, field, "expected a number, got '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail(node, field, "must be finite");
+    return v;
+  }
+
+  std::vector<std::string> names(const YAML::Node& node, const std::string& field,
+                                 bool allow_empty) const {
+    if (!node.IsSequence()) fail(node, field, "expected a list of names");
+    if (!allow_empty && node.size() == 0) fail(node, field, "must not be empty");
+    std::vector<std::string> out;
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string f = field + "[" + std::to_string(i) + "]";
+      std::string name = scalar(node[i], f);
+      if (!seen.insert(name).second) fail(node[i], f, "duplicate name '" + name + "'");
+      out.push_back(std::move(name));
+    }
+    return out;
+  }
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+YAML::Node require(const Reader& rd, const YAML::Node& map, const char* key,
+                   const std::string& where) {
+  YAML::Node v = map[key];
+  if (!v.IsDefined() || v.IsNull()) {
+    rd.fail(map, where.empty() ? std::string(key) : where + "." + key, "missing key");
+  }
+  return v;
+}
+
+void reject_unknown_keys(const Reader& rd, const YAML::Node& map,
+                         std::initializer_list<const char*> known, const std::string& where) {
+  for (auto it = map.begin(); it != map.end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
+    bool ok = false;
+    for (const char* k : known) ok = ok || key == k;
+    if (!ok) {
+      std::string list;
+      for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+      rd.fail(it->first, where.empty() ? key : where + "." + key,
+              "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
+  if (!root.IsMap())
+    rd.fail(root, "", "an MDP file is a map with states, actions, start, goals, transitions");
+  reject_unknown_keys(rd, root, {"states", "actions", "start", "goals", "forbidden", "transitions"},
+                      "");
+  const std::vector<std::string> states =
+      rd.names(require(rd, root, "states", ""), "states", false);
+  const std::vector<std::string> actions =
+      rd.names(require(rd, root, "actions", ""), "actions", false);
+  std::unordered_map<std::string, StateId> state_id;
+  for (std::size_t i = 0; i < states.size(); ++i) state_id[states[i]] = static_cast<StateId>(i);
+  std::unordered_map<std::string, ActionId> action_id;
+  for (std::size_t i = 0; i < actions.size(); ++i) action_id[actions[i]] = static_cast<ActionId>(i);
+  auto lookup_state = [&](const YAML::Node& n, const std::string& field) {
+    const std::string name = rd.scalar(n, field);
+    auto it = state_id.find(name);
+    if (it == state_id.end()) rd.fail(n, field, "unknown state '" + name + "'");
+    return it->second;
+  };
+
+  TransitionSystemBuilder b(static_cast<int>(states.size()), static_cast<int>(actions.size()));
+  for (std::size_t i = 0; i < states.size(); ++i)
+    b.set_state_name(static_cast<StateId>(i), states[i]);
+  for (std::size_t i = 0; i < actions.size(); ++i)
+    b.set_action_name(static_cast<ActionId>(i), actions[i]);
+  b.set_start(lookup_state(require(rd, root, "start", ""), "start"));
+  const YAML::Node goals = require(rd, root, "goals", "");
+  rd.names(goals, "goals", true);
+  for (std::size_t i = 0; i < goals.size(); ++i) {
+    b.add_goal(lookup_state(goals[i], "goals[" + std::to_string(i) + "]"));
+  }
+  if (const YAML::Node forbidden = root["forbidden"];
+      forbidden.IsDefined() && !forbidden.IsNull()) {
+    rd.names(forbidden, "forbidden", true);
+    for (std::size_t i = 0; i < forbidden.size(); ++i) {
+      b.add_forbidden(lookup_state(forbidden[i], "forbidden[" + std::to_string(i) + "]"));
+    }
+  }
+
+  const YAML::Node tr = require(rd, root, "transitions", "");
+  if (!tr.IsSequence()) rd.fail(tr, "transitions", "expected a list of transitions");
+  struct PairSum {
+    double sum = 0.0;
+    YAML::Node first;
+    std::string field;
+  };
+  std::map<std::pair<StateId, ActionId>, PairSum> sums;
+  std::set<std::tuple<StateId, ActionId, StateId>> seen;
+  b.reserve(tr.size());
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const YAML::Node e = tr[i];
+    const std::string f = "transitions[" + std::to_string(i) + "]";
+    if (!e.IsMap()) rd.fail(e, f, "expected a map {from, action, to, p, reward}");
+    reject_unknown_keys(rd, e, {"from", "action", "to", "p", "reward"}, f);
+    const StateId from = lookup_state(require(rd, e, "from", f), f + ".from");
+    const YAML::Node an = require(rd, e, "action", f);
+    const std::string aname = rd.scalar(an, f + ".action");
+    auto ait = action_id.find(aname);
+    if (ait == action_id.end()) rd.fail(an, f + ".action", "unknown action '" + aname + "'");
+    const StateId to = lookup_state(require(rd, e, "to", f), f + ".to");
+    const YAML::Node pn = require(rd, e, "p", f);
+    const double p = rd.number(pn, f + ".p");
+    if (!(p > 0.0 && p <= 1.0)) rd.fail(pn, f + ".p", "probability must lie in (0, 1]");
+    const double reward = rd.number(require(rd, e, "reward", f), f + ".reward");
+    if (!seen.insert({from, ait->second, to}).second) {
+      rd.fail(e, f,
+              "duplicate entry for (" + states[from] + ", " + aname + ", " + states[to] + ")");
+    }
+    PairSum& ps = sums[{from, ait->second}];
+    if (!ps.first.IsDefined()) {
+      ps.first = e;
+      ps.field = f;
+    }
+    ps.sum += p;
+    b.add(from, ait->second, to, p, reward);
+  }
+  for (const auto& [key, ps] : sums) {
+    if (std::abs(ps.sum - 1.0) > kMdpProbabilityTolerance) {
+      std::ostringstream msg;
+      msg.precision(12);
+      msg << "probabilities of (" << states[key.first] << ", " << actions[key.second] << ") sum to "
+          << ps.sum << ", not 1";
+      rd.fail(ps.first, ps.field + ".p", msg.str());
+    }
+  }
+  // Checked above with locations; the builder's own check cannot fail now.
+  return std::move(b).build(kMdpProbabilityTolerance);
+}
+
+}  // namespace
+
+TransitionSystem load_mdp_text(const std::string& text, const std::string& source_name) {
+  Reader rd(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "",
+                     "syntax error: " + e.msg);
+  }
+  try {
+    return parse(root, rd);
+  } catch (const YAML::Exception& e) {
+    throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "", e.msg);
+  }
+}
+
+TransitionSystem load_mdp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, "", "cannot open the MDP file");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return load_mdp_text(ss.str(), path);
+}
+
+}  // namespace strata

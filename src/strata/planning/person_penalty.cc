@@ -1,0 +1,98 @@
+#include "strata/planning/person_penalty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace strata {
+
+PersonForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
+                              double dwell_s, double radius_m, double step_s, int steps) {
+  if (route.empty() || !(speed_m_s > 0) || !(step_s > 0) || steps < 0) {
+    throw std::invalid_argument("forecast_route: empty route or non-positive speed or step");
+  }
+  PersonForecast f;
+  f.step_s = step_s;
+  f.radius_m = radius_m;
+  // Walk the timeline of stand/walk phases while sampling every step_s.
+  std::size_t at = 0;  // current waypoint
+  double phase_left = std::max(dwell_s, 0.0);
+  bool standing = true;
+  bool finished = route.size() == 1;
+  Vec2 pos = route[0];
+  const double dt = step_s;
+  f.positions.push_back(pos);
+  for (int k = 1; k <= steps; ++k) {
+    double left = dt;
+    while (left > 0 && !finished) {
+      if (standing) {
+        const double used = std::min(left, phase_left);
+        left -= used;
+        phase_left -= used;
+        if (phase_left <= 0) {
+          if (at + 1 >= route.size() && !loop) {
+            finished = true;
+            break;
+          }
+          standing = false;
+        }
+      } else {
+        const Vec2& target = route[(at + 1) % route.size()];
+        const double dist = (target - pos).norm();
+        const double can = speed_m_s * left;
+        if (can >= dist) {
+          left -= dist / speed_m_s;
+          pos = target;
+          at = (at + 1) % route.size();
+          standing = true;
+          phase_left = std::max(dwell_s, 0.0);
+        } else {
+          pos += (target - pos) * (can / dist);
+          left = 0;
+        }
+      }
+    }
+    f.positions.push_back(pos);
+  }
+  return f;
+}
+
+StepPenalties person_penalties(const Abstraction& abstraction,
+                               std::span<const PersonForecast> forecasts, double cost,
+                               double margin_m) {
+  const TransitionSystem& ts = abstraction.system();
+  if (forecasts.empty() || cost == 0.0) return {};
+  int steps = static_cast<int>(forecasts[0].positions.size());
+  for (const PersonForecast& f : forecasts)
+    steps = std::min(steps, static_cast<int>(f.positions.size()));
+  const double step_ratio = abstraction.params().primitive_time_s;
+  StepPenalties pen(steps, ts.num_states());
+  const int bins = abstraction.params().heading_bins;
+  constexpr int kInstants = 4;
+  for (int k = 1; k < steps; ++k) {
+    for (int rank = 0; rank < abstraction.num_drivable_cells(); ++rank) {
+      const Vec2 c = abstraction.state_center(rank * bins);
+      bool occupied = false;
+      for (const PersonForecast& f : forecasts) {
+        const double reach = f.radius_m + abstraction.robot().radius_m + margin_m;
+        for (int j = 1; j <= kInstants && !occupied; ++j) {
+          // Time of instant j in forecast steps (forecasts may use another step than T).
+          const double t = ((k - 1) + static_cast<double>(j) / kInstants) * step_ratio / f.step_s;
+          const int i0 =
+              std::min(static_cast<int>(std::floor(t)), static_cast<int>(f.positions.size()) - 1);
+          const int i1 = std::min(i0 + 1, static_cast<int>(f.positions.size()) - 1);
+          const double w = std::clamp(t - i0, 0.0, 1.0);
+          const Vec2 p = (1 - w) * f.positions[i0] + w * f.positions[i1];
+          occupied = (p - c).norm() < reach;
+        }
+        if (occupied) break;
+      }
+      if (occupied) {
+        for (int h = 0; h < bins; ++h) pen.add(k, rank * bins + h, cost);
+      }
+    }
+  }
+  return pen;
+}
+
+}  // namespace strata

@@ -1,0 +1,141 @@
+#include "strata/planning/planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "strata/core/error.h"
+#include "strata/planning/convergence.h"
+#include "strata/planning/learners.h"
+#include "strata/planning/value_iteration.h"
+
+namespace strata {
+
+StepPenalties::StepPenalties(int steps, int num_states)
+    : steps_(std::max(steps, 0)),
+      num_states_(num_states),
+      values_(static_cast<std::size_t>(std::max(steps, 0)) * std::max(num_states, 0), 0.0f) {}
+
+const char* to_string(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kNoPlan:
+      return "no_plan";
+    case PlanStatus::kInvalidProblem:
+      return "invalid_problem";
+  }
+  return "invalid_problem";
+}
+
+namespace {
+
+// The reason a problem cannot be solved, or empty.
+std::string check_problem(const PlanningProblem& p, std::size_t q_size) {
+  if (!p.system) return "no transition system";
+  const TransitionSystem& ts = *p.system;
+  const StateId start = p.start_state();
+  if (start < 0 || start >= ts.num_states()) return "start state out of range";
+  for (StateId b : p.blocked) {
+    if (b < 0 || b >= ts.num_states()) return "blocked state out of range";
+  }
+  if (p.max_steps <= 0) return "max_steps must be positive";
+  if (!std::isfinite(p.blocked_reward)) return "blocked reward must be finite";
+  if (p.penalties && p.penalties->num_states() != ts.num_states() && !p.penalties->empty()) {
+    return "penalty table does not match the number of states";
+  }
+  const std::size_t want = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
+  if (q_size != 0 && q_size != want) return "initial Q-table has the wrong size";
+  return {};
+}
+
+}  // namespace
+
+PlanResult Planner::solve(const PlanningProblem& problem, const PlanningBudget& budget,
+                          Rng& rng) const {
+  return solve_from(problem, problem.initial_q, budget, rng);
+}
+
+PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<double> q,
+                               const PlanningBudget& budget, Rng& rng) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult result;
+  if (std::string why = check_problem(problem, q.size()); !why.empty()) {
+    result.status = PlanStatus::kInvalidProblem;
+    result.message = std::move(why);
+    return result;
+  }
+  const TransitionSystem& ts = *problem.system;
+  if (q.empty()) q.assign(static_cast<std::size_t>(ts.num_states()) * ts.num_actions(), 0.0);
+  // Unavailable actions never win an argmax, whatever the initial table says.
+  for (StateId s = 0; s < ts.num_states(); ++s) {
+    for (ActionId a = 0; a < ts.num_actions(); ++a) {
+      double& v = q[static_cast<std::size_t>(s) * ts.num_actions() + a];
+      if (!ts.available(s, a))
+        v = kUnavailableQ;
+      else if (std::isnan(v))
+        v = 0.0;
+    }
+  }
+  result.q = std::move(q);
+  if (budget.track_greedy_return) {
+    result.initial_greedy_return = greedy_expected_return(problem, result.q);
+  }
+  do_solve(problem, budget, rng, result);
+  result.greedy_return = greedy_expected_return(problem, result.q);
+  if (capabilities().learns_from_episodes) {
+    if (budget.track_greedy_return) {
+      result.convergence_episode =
+          convergence_episode(result.initial_greedy_return, result.episodes,
+                              budget.convergence_window, budget.convergence_tolerance);
+    }
+  } else {
+    result.convergence_episode = 0;
+  }
+  const bool reached = greedy_path(problem, result.q, &result.plan, &result.path);
+  if (reached) {
+    result.status = PlanStatus::kOk;
+  } else {
+    result.status = PlanStatus::kNoPlan;
+    result.message = "the greedy policy does not reach a goal within " +
+                     std::to_string(problem.max_steps) + " steps";
+  }
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+const std::vector<PlannerInfo>& planner_registry() {
+  static const std::vector<PlannerInfo> registry = [] {
+    std::vector<PlannerInfo> r = {
+        {"expected-sarsa", "expected SARSA: TD target is the ε-greedy expectation of Q(s',·)",
+         make_expected_sarsa},
+        {"q-learning", "Q-learning: off-policy TD with target max Q(s',·)", make_q_learning},
+        {"sarsa", "SARSA (the paper): on-policy ε-greedy TD, target Q(s',a')", make_sarsa},
+        {"value-iteration", "exact value iteration of the static problem (optimal reference)",
+         make_value_iteration_planner},
+    };
+    std::sort(r.begin(), r.end(),
+              [](const PlannerInfo& a, const PlannerInfo& b) { return a.name < b.name; });
+    return r;
+  }();
+  return registry;
+}
+
+std::vector<std::string> planner_names() {
+  std::vector<std::string> names;
+  for (const PlannerInfo& info : planner_registry()) names.push_back(info.name);
+  return names;
+}
+
+std::unique_ptr<Planner> make_planner(std::string_view name, const LearnerOptions& options) {
+  for (const PlannerInfo& info : planner_registry()) {
+    if (info.name == name) return info.factory(options);
+  }
+  std::string known;
+  for (const PlannerInfo& info : planner_registry())
+    known += (known.empty() ? "" : ", ") + info.name;
+  throw InputError({}, "learner",
+                   "unknown learner '" + std::string(name) + "' (known: " + known + ")");
+}
+
+}  // namespace strata

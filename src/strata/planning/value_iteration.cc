@@ -1,0 +1,236 @@
+#include "strata/planning/value_iteration.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace strata {
+
+std::vector<std::uint8_t> refused_mask(const PlanningProblem& problem) {
+  const TransitionSystem& ts = *problem.system;
+  std::vector<std::uint8_t> mask(ts.forbidden_mask().begin(), ts.forbidden_mask().end());
+  for (StateId s : problem.blocked) mask[s] = 1;
+  return mask;
+}
+
+ActionId greedy_action(const TransitionSystem& ts, std::span<const double> q, StateId s) {
+  const std::size_t base = static_cast<std::size_t>(s) * ts.num_actions();
+  ActionId best = -1;
+  double best_q = -std::numeric_limits<double>::infinity();
+  for (ActionId a : ts.available_actions(s)) {
+    if (best < 0 || q[base + a] > best_q) {
+      best = a;
+      best_q = q[base + a];
+    }
+  }
+  return best;
+}
+
+ValueIterationResult value_iteration(const PlanningProblem& problem, double gamma, double tolerance,
+                                     int max_iterations) {
+  const TransitionSystem& ts = *problem.system;
+  const int n = ts.num_states(), m = ts.num_actions();
+  const std::vector<std::uint8_t> mask = refused_mask(problem);
+  const auto to = ts.successor_states();
+  const auto prob = ts.successor_probabilities();
+  const auto rew = ts.successor_rewards();
+  ValueIterationResult out;
+  out.values.assign(n, 0.0);
+  std::vector<double>& v = out.values;
+  // Sweep order: backward breadth-first from the goals, so one Gauss–Seidel
+  // sweep carries values along shortest paths; states that cannot reach a goal
+  // come last.
+  std::vector<std::vector<StateId>> predecessors(n);
+  for (StateId s = 0; s < n; ++s) {
+    for (ActionId a : ts.available_actions(s)) {
+      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+        if (!mask[to[i]] && to[i] != s) predecessors[to[i]].push_back(s);
+      }
+    }
+  }
+  std::vector<StateId> order;
+  std::vector<std::uint8_t> seen(n, 0);
+  for (StateId s = 0; s < n; ++s) {
+    if (ts.is_goal(s)) {
+      seen[s] = 1;
+      order.push_back(s);
+    }
+  }
+  for (std::size_t head = 0; head < order.size(); ++head) {
+    for (StateId p : predecessors[order[head]]) {
+      if (!seen[p]) {
+        seen[p] = 1;
+        order.push_back(p);
+      }
+    }
+  }
+  for (StateId s = 0; s < n; ++s) {
+    if (!seen[s]) order.push_back(s);
+  }
+  std::vector<StateId> active;
+  for (StateId s : order) {
+    if (!ts.is_goal(s) && !ts.available_actions(s).empty()) active.push_back(s);
+  }
+  for (out.iterations = 0; out.iterations < max_iterations;) {
+    ++out.iterations;
+    double change = 0.0;
+    for (StateId s : active) {
+      double best = -std::numeric_limits<double>::infinity();
+      for (ActionId a : ts.available_actions(s)) {
+        // The self-loop part of the action is solved in closed form,
+        // q = (c + p_self·r_self) / (1 − γ·p_self): the exact fixed point of
+        // repeating the action while it stays, which removes the slow
+        // geometric convergence that stochastic self-loops cause.
+        double c = 0.0, p_self = 0.0;
+        for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+          const bool refused = mask[to[i]] != 0;
+          const StateId next = refused ? s : to[i];
+          const double r = refused ? problem.blocked_reward : rew[i];
+          if (next == s) {
+            c += prob[i] * r;
+            p_self += prob[i];
+          } else {
+            c += prob[i] * (r + gamma * v[next]);
+          }
+        }
+        const double denom = 1.0 - gamma * p_self;
+        const double qa = denom > 1e-12 ? c / denom : c + gamma * p_self * v[s];
+        best = std::max(best, qa);
+      }
+      change = std::max(change, std::abs(best - v[s]));
+      v[s] = best;
+    }
+    if (change < tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  out.q.assign(static_cast<std::size_t>(n) * m, kUnavailableQ);
+  for (StateId s = 0; s < n; ++s) {
+    for (ActionId a : ts.available_actions(s)) {
+      double qa = 0.0;
+      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+        const bool refused = mask[to[i]] != 0;
+        const StateId next = refused ? s : to[i];
+        const double r = refused ? problem.blocked_reward : rew[i];
+        qa += prob[i] * (r + gamma * (ts.is_goal(next) ? 0.0 : v[next]));
+      }
+      out.q[static_cast<std::size_t>(s) * m + a] = qa;
+    }
+  }
+  return out;
+}
+
+namespace {
+
+double penalty(const StepPenalties* pen, int k, StateId s) {
+  return pen ? pen->at(k, s) : 0.0;
+}
+
+}  // namespace
+
+double optimal_expected_return(const PlanningProblem& problem) {
+  const TransitionSystem& ts = *problem.system;
+  const int n = ts.num_states();
+  const std::vector<std::uint8_t> mask = refused_mask(problem);
+  const auto to = ts.successor_states();
+  const auto prob = ts.successor_probabilities();
+  const auto rew = ts.successor_rewards();
+  std::vector<double> next_v(n, 0.0), v(n, 0.0);
+  const StepPenalties* pen = problem.penalties;
+  for (int k = problem.max_steps - 1; k >= 0; --k) {
+    for (StateId s = 0; s < n; ++s) {
+      if (ts.is_goal(s) || ts.available_actions(s).empty()) {
+        v[s] = 0.0;
+        continue;
+      }
+      double best = -std::numeric_limits<double>::infinity();
+      for (ActionId a : ts.available_actions(s)) {
+        double qa = 0.0;
+        for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+          const bool refused = mask[to[i]] != 0;
+          const StateId nx = refused ? s : to[i];
+          const double r = (refused ? problem.blocked_reward : rew[i]) - penalty(pen, k + 1, nx);
+          qa += prob[i] * (r + next_v[nx]);
+        }
+        best = std::max(best, qa);
+      }
+      v[s] = best;
+    }
+    std::swap(v, next_v);
+  }
+  const StateId start = problem.start_state();
+  return ts.is_goal(start) ? 0.0 : next_v[start];
+}
+
+double greedy_expected_return(const PlanningProblem& problem, std::span<const double> q) {
+  const TransitionSystem& ts = *problem.system;
+  const int n = ts.num_states();
+  const std::vector<std::uint8_t> mask = refused_mask(problem);
+  const auto to = ts.successor_states();
+  const auto prob = ts.successor_probabilities();
+  const auto rew = ts.successor_rewards();
+  std::vector<ActionId> policy(n);
+  for (StateId s = 0; s < n; ++s) policy[s] = greedy_action(ts, q, s);
+  // Forward propagation of the state distribution; only states carrying mass are visited.
+  std::vector<double> mass(n, 0.0), next_mass(n, 0.0);
+  std::vector<StateId> live, next_live;
+  std::vector<std::uint8_t> listed(n, 0);
+  const StateId start = problem.start_state();
+  if (ts.is_goal(start)) return 0.0;
+  mass[start] = 1.0;
+  live.push_back(start);
+  double expected = 0.0;
+  for (int k = 0; k < problem.max_steps && !live.empty(); ++k) {
+    next_live.clear();
+    for (StateId s : live) {
+      const double ms = mass[s];
+      mass[s] = 0.0;
+      const ActionId a = policy[s];
+      if (a < 0 || ms == 0.0) continue;
+      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+        const bool refused = mask[to[i]] != 0;
+        const StateId nx = refused ? s : to[i];
+        const double w = ms * prob[i];
+        expected += w * ((refused ? problem.blocked_reward : rew[i]) -
+                         penalty(problem.penalties, k + 1, nx));
+        if (ts.is_goal(nx)) continue;
+        next_mass[nx] += w;
+        if (!listed[nx]) {
+          listed[nx] = 1;
+          next_live.push_back(nx);
+        }
+      }
+    }
+    for (StateId s : next_live) listed[s] = 0;
+    std::swap(mass, next_mass);
+    std::swap(live, next_live);
+  }
+  return expected;
+}
+
+bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
+                 std::vector<ActionId>* plan, std::vector<StateId>* path) {
+  const TransitionSystem& ts = *problem.system;
+  const std::vector<std::uint8_t> mask = refused_mask(problem);
+  const auto to = ts.successor_states();
+  const auto prob = ts.successor_probabilities();
+  plan->clear();
+  path->clear();
+  StateId s = problem.start_state();
+  path->push_back(s);
+  for (int k = 0; k < problem.max_steps; ++k) {
+    if (ts.is_goal(s)) return true;
+    const ActionId a = greedy_action(ts, q, s);
+    if (a < 0) return false;
+    std::int32_t best = ts.begin(s, a);
+    for (std::int32_t i = best + 1; i < ts.end(s, a); ++i) {
+      if (prob[i] > prob[best]) best = i;
+    }
+    s = mask[to[best]] ? s : to[best];
+    plan->push_back(a);
+    path->push_back(s);
+  }
+  return ts.is_goal(s);
+}
+
+}  // namespace strata

@@ -1,0 +1,51 @@
+#pragma once
+/// @file
+/// Exact solutions and evaluations on Σ with the episode semantics of
+/// planner.h: value iteration (the optimal reference and the paper's static
+/// initialisation of Q), the finite-horizon optimum over the time-expanded Σ
+/// (states (s, k) with the person penalties of step k), and the expected
+/// return of a greedy policy.
+
+#include <span>
+#include <vector>
+
+#include "strata/planning/planner.h"
+
+namespace strata {
+
+struct ValueIterationResult {
+  std::vector<double> values;  ///< V*(s); 0 in goal states
+  std::vector<double> q;       ///< Q*(s, a), s-major; kUnavailableQ where a is not available
+  int iterations = 0;
+  bool converged = false;  ///< max change fell below the tolerance
+};
+
+/// Gauss–Seidel value iteration of the stationary problem (person penalties
+/// ignored): V(s) = max_a Σ p·(r + γ·V(s')), V = 0 in goals; blocked and
+/// forbidden successors are replaced by (s, blocked_reward); a state without
+/// actions has V = 0 (the episode ends there). Precondition: valid problem.
+ValueIterationResult value_iteration(const PlanningProblem& problem, double gamma,
+                                     double tolerance = 1e-10, int max_iterations = 100000);
+
+/// The optimum of the problem as an episode sees it: the largest expected
+/// undiscounted return within max_steps steps over all (time-dependent)
+/// policies, penalties included, by backward induction over (s, k).
+double optimal_expected_return(const PlanningProblem& problem);
+
+/// Expected undiscounted return within max_steps of the greedy policy of `q`
+/// (argmax over available actions, lowest action on ties), penalties included.
+double greedy_expected_return(const PlanningProblem& problem, std::span<const double> q);
+
+/// The greedy policy of `q` from the start, following each action's most
+/// likely successor, until a goal or max_steps. `path` gets plan.size() + 1 states.
+/// Returns true if it ends in a goal.
+bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
+                 std::vector<ActionId>* plan, std::vector<StateId>* path);
+
+/// The greedy action of s under q, or -1 if none is available.
+ActionId greedy_action(const TransitionSystem& system, std::span<const double> q, StateId s);
+
+/// Merged mask of forbidden and blocked states (1 = refused), |S| entries.
+std::vector<std::uint8_t> refused_mask(const PlanningProblem& problem);
+
+}  // namespace strata
