@@ -156,12 +156,16 @@ TransitionSystem TransitionSystemBuilder::build(double probability_tolerance) &&
     }
   }
   ts.available_offsets_[num_states_] = static_cast<std::int32_t>(ts.available_.size());
-  for (StateId s = 0; s < num_states_; ++s) {
-    ts.state_names_.push_back(state_names_[s].empty() ? "s" + std::to_string(s) : state_names_[s]);
-  }
+  auto fallback = [](char prefix, int i, const std::string& name) {
+    if (!name.empty()) return name;
+    std::string out(1, prefix);
+    out += std::to_string(i);
+    return out;
+  };
+  for (StateId s = 0; s < num_states_; ++s)
+    ts.state_names_.push_back(fallback('s', s, state_names_[s]));
   for (ActionId a = 0; a < num_actions_; ++a) {
-    ts.action_names_.push_back(action_names_[a].empty() ? "a" + std::to_string(a)
-                                                        : action_names_[a]);
+    ts.action_names_.push_back(fallback('a', a, action_names_[a]));
   }
   ts.goal_ = std::move(goal_);
   ts.forbidden_ = std::move(forbidden_);
