@@ -30,6 +30,7 @@ add_subdirectory(src/strata/scenario)
 add_subdirectory(src/strata/planning)
 add_subdirectory(src/strata/knowledge)
 add_subdirectory(src/strata/control)
+add_subdirectory(src/strata/adaptation)
 add_subdirectory(src/strata/report)
 add_subdirectory(src/strata/cli)
 
