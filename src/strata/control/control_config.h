@@ -1,22 +1,118 @@
 #pragma once
 /// @file
 /// The scenario's `control:` block. The control layer owns these fields.
+/// Every MPC parameter is runtime configuration: the paper's Δt = 0.1 s and
+/// H = 10 are the defaults; "paper mode" is the default too (no input-rate term).
 
+#include <cstdint>
 #include <string>
 
 #include "strata/core/params.h"
 
 namespace strata {
 
+/// The native SQP solver (control/native_solver.h).
+struct NativeSolverConfig {
+  int max_iterations = 40;              ///< SQP iterations
+  double step_tolerance = 1e-7;         ///< stop when the QP step is this small (∞-norm of Δu)
+  double feasibility_tolerance = 1e-7;  ///< internal target; feasible results are checked at 1e-6
+  double relevance_distance_m = 1.5;    ///< constraints with more slack are left out of the QP
+
+  void visit_params(ParamVisitor& v) {
+    v.field("max_iterations", max_iterations, "SQP iterations", {.min = 1, .max = 10000});
+    v.field("step_tolerance", step_tolerance, "stop when |Δu|∞ is below this",
+            {.min = 1e-14, .max = 1.0});
+    v.field("feasibility_tolerance", feasibility_tolerance, "internal constraint tolerance",
+            {.min = 1e-12, .max = 1e-6});
+    v.field("relevance_distance_m", relevance_distance_m,
+            "constraints with more slack are not linearised into the QP", {.min = 0.0, .max = 1e3});
+  }
+};
+
+/// The MPPI sampling solver (control/mppi_solver.h).
+struct MppiSolverConfig {
+  int samples = 1000;                  ///< rollouts per iteration
+  int iterations = 2;                  ///< MPPI update rounds per solve
+  double temperature = 0.05;           ///< λ of the softmin weights, relative to the best cost
+  double noise_speed_m_s = 0.25;       ///< std-dev of the speed perturbation
+  double noise_turn_rate_rad_s = 0.4;  ///< std-dev of the turn-rate perturbation
+  double constraint_penalty = 1e4;     ///< cost per metre of violation (sampling cannot enforce)
+  int seed = 1;                        ///< seed of the solver's own strata::Rng stream
+
+  void visit_params(ParamVisitor& v) {
+    v.field("samples", samples, "rollouts per iteration", {.min = 1, .max = 1000000});
+    v.field("iterations", iterations, "update rounds per solve", {.min = 1, .max = 1000});
+    v.field("temperature", temperature, "softmin temperature (relative)",
+            {.min = 1e-9, .max = 1e9});
+    v.field("noise_speed_m_s", noise_speed_m_s, "speed noise std-dev, m/s",
+            {.min = 0.0, .max = 100.0});
+    v.field("noise_turn_rate_rad_s", noise_turn_rate_rad_s, "turn-rate noise std-dev, rad/s",
+            {.min = 0.0, .max = 100.0});
+    v.field("constraint_penalty", constraint_penalty, "penalty per metre of violation",
+            {.min = 0.0, .max = 1e12});
+    v.field("seed", seed, "seed of the sampling stream", {.min = 0, .max = 2147483647});
+  }
+};
+
+/// The IPOPT reference solver (control/ipopt_solver.h).
+struct IpoptSolverConfig {
+  int max_iterations = 300;
+  double tolerance = 1e-9;
+  double constraint_tolerance = 1e-9;
+
+  void visit_params(ParamVisitor& v) {
+    v.field("max_iterations", max_iterations, "IPOPT max_iter", {.min = 1, .max = 100000});
+    v.field("tolerance", tolerance, "IPOPT tol", {.min = 1e-14, .max = 1.0});
+    v.field("constraint_tolerance", constraint_tolerance, "IPOPT constr_viol_tol",
+            {.min = 1e-14, .max = 1e-6});
+  }
+};
+
+/// Person prediction and identification (control/person_prediction.h).
+struct PredictionConfig {
+  double acceleration_noise_m_s2 = 0.8;  ///< white-acceleration intensity of the CV model
+  double innovation_gate = 13.8;         ///< χ²(2) threshold (p = 0.999) of the innovation test
+  int reset_after_outliers = 2;          ///< consecutive gate failures that re-fit the model
+
+  void visit_params(ParamVisitor& v) {
+    v.field("acceleration_noise_m_s2", acceleration_noise_m_s2,
+            "acceleration noise of the constant-velocity model, m/s²", {.min = 1e-6, .max = 100.0});
+    v.field("innovation_gate", innovation_gate, "χ² gate of the innovation test",
+            {.min = 0.1, .max = 1e6});
+    v.field("reset_after_outliers", reset_after_outliers,
+            "consecutive outliers before the model is re-fitted", {.min = 1, .max = 1000});
+  }
+};
+
 struct ControlConfig {
   double dt_s = 0.1;  ///< Δt, the paper's control step
   int horizon = 10;   ///< H, the paper's prediction horizon
   std::string solver = "native";
+  double person_margin_m = 0.1;   ///< extra separation beyond r_robot + r_person
+  double static_margin_m = 0.02;  ///< extra clearance from static obstacles
+  double heading_weight = 1.0;  ///< weight of the heading error in ‖x − y‖² (1: the paper's)
+  double input_rate_weight = 0.0;  ///< ρ of Σ‖u_j − u_{j−1}‖²; 0 in paper mode
+  NativeSolverConfig native;
+  MppiSolverConfig mppi;
+  IpoptSolverConfig ipopt;
+  PredictionConfig prediction;
 
   void visit_params(ParamVisitor& v) {
     v.field("dt_s", dt_s, "control time step Δt, s", {.min = 1e-4, .max = 10.0});
     v.field("horizon", horizon, "prediction horizon H, steps", {.min = 1, .max = 500});
     v.field("solver", solver, "MPC solver name");
+    v.field("person_margin_m", person_margin_m, "separation margin around persons, m",
+            {.min = 0.0, .max = 10.0});
+    v.field("static_margin_m", static_margin_m, "clearance margin from static obstacles, m",
+            {.min = 0.0, .max = 10.0});
+    v.field("heading_weight", heading_weight, "weight of the heading error",
+            {.min = 0.0, .max = 1e6});
+    v.field("input_rate_weight", input_rate_weight, "input-rate weight ρ (0: paper mode)",
+            {.min = 0.0, .max = 1e6});
+    v.block("native", native, "native SQP solver");
+    v.block("mppi", mppi, "MPPI sampling solver");
+    v.block("ipopt", ipopt, "IPOPT reference solver");
+    v.block("prediction", prediction, "person prediction");
   }
 };
 

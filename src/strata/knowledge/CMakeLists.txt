@@ -1,8 +1,9 @@
 strata_add_library(knowledge
-  SOURCES experience_store.cc
-  PUBLIC_DEPS strata_core
-  PRIVATE_DEPS SQLite::SQLite3)
+  SOURCES experience_store.cc situation.cc nearest_neighbors.cc knowledge_base.cc
+          knowledge_store.cc
+  PUBLIC_DEPS strata_core Eigen3::Eigen
+  PRIVATE_DEPS SQLite::SQLite3 nanoflann::nanoflann)
 
 strata_add_test(strata_knowledge_test
-  SOURCES test/experience_store_test.cc
+  SOURCES test/experience_store_test.cc test/knowledge_base_test.cc
   DEPS strata_knowledge)

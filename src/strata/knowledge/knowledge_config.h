@@ -8,13 +8,50 @@
 
 namespace strata {
 
+/// Weights of the situation distance (knowledge/situation.h): each block of
+/// the key is multiplied by its weight, so the key's Euclidean distance is
+/// the documented weighted distance. Units: 1/m for positions, s/m for
+/// velocities, 1/rad (approximately, via the chord) for the heading.
+struct SimilarityWeights {
+  double robot_position = 1.0;
+  double robot_heading = 0.5;
+  double person_position = 1.0;
+  double person_velocity = 0.5;
+  double reference = 1.0;
+  double goal = 0.2;
+
+  void visit_params(ParamVisitor& v) {
+    v.field("robot_position", robot_position, "weight of the robot position, 1/m", {.min = 0.0});
+    v.field("robot_heading", robot_heading, "weight of the robot heading (cos, sin)", {.min = 0.0});
+    v.field("person_position", person_position, "weight of person positions, 1/m", {.min = 0.0});
+    v.field("person_velocity", person_velocity, "weight of person velocities, s/m", {.min = 0.0});
+    v.field("reference", reference, "weight of the reference relative to the robot, 1/m",
+            {.min = 0.0});
+    v.field("goal", goal, "weight of the goal relative to the robot, 1/m", {.min = 0.0});
+  }
+};
+
 struct KnowledgeConfig {
   bool enabled = true;
-  int capacity = 100000;  ///< situations kept before the oldest are evicted
+  int capacity = 100000;                 ///< situations kept before the oldest are evicted
+  std::string index = "kdtree";          ///< nearest-neighbour backend: kdtree or linear
+  double max_distance = 0.5;             ///< beyond this key distance nothing is similar
+  double hit_relative_tolerance = 0.05;  ///< re-simulated cost may exceed the promise by this share
+  double hit_absolute_tolerance = 1e-3;  ///< ... plus this much
+  SimilarityWeights weights;
 
   void visit_params(ParamVisitor& v) {
     v.field("enabled", enabled, "use the knowledge base");
     v.field("capacity", capacity, "stored situations before eviction", {.min = 1, .max = 10000000});
+    v.choice("index", index, "nearest-neighbour index", {"kdtree", "linear"});
+    v.field("max_distance", max_distance, "largest key distance still similar",
+            {.min = 0.0, .max = 1e6});
+    v.field("hit_relative_tolerance", hit_relative_tolerance,
+            "a stored strategy is reused if its re-simulated cost is within this share",
+            {.min = 0.0, .max = 100.0});
+    v.field("hit_absolute_tolerance", hit_absolute_tolerance, "... plus this absolute cost",
+            {.min = 0.0, .max = 1e6});
+    v.block("weights", weights, "weights of the situation distance");
   }
 };
 

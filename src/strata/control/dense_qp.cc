@@ -1,0 +1,200 @@
+#include "strata/control/dense_qp.h"
+
+#include <cmath>
+#include <limits>
+
+namespace strata {
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+DenseQp::DenseQp(int n, int max_constraints)
+    : G(n, n),
+      a(n),
+      normals(n, max_constraints),
+      b(max_constraints),
+      n_(n),
+      max_m_(max_constraints),
+      l_(n, n),
+      j_(n, n),
+      r_(n, n),
+      j0_(n, n),
+      x_(n),
+      d_(n),
+      z_(n),
+      r_dir_(n),
+      u_(n + 1),
+      tmp_(n),
+      s_(max_constraints),
+      active_(static_cast<std::size_t>(n), -1),
+      lambda_(static_cast<std::size_t>(max_constraints), 0.0),
+      excluded_(static_cast<std::size_t>(max_constraints), 0) {}
+
+bool DenseQp::factor() {
+  // In-place Cholesky G = L Lᵀ, then J0 = L⁻ᵀ (upper triangular).
+  l_.setZero();
+  for (int j = 0; j < n_; ++j) {
+    double diag = G(j, j);
+    for (int k = 0; k < j; ++k) diag -= l_(j, k) * l_(j, k);
+    if (!(diag > 0.0) || !std::isfinite(diag)) return false;
+    const double ljj = std::sqrt(diag);
+    l_(j, j) = ljj;
+    for (int i = j + 1; i < n_; ++i) {
+      double v = G(i, j);
+      for (int k = 0; k < j; ++k) v -= l_(i, k) * l_(j, k);
+      l_(i, j) = v / ljj;
+    }
+  }
+  // Linv lower triangular by forward substitution, J0 = Linvᵀ.
+  j0_.setZero();
+  for (int c = 0; c < n_; ++c) {
+    for (int i = c; i < n_; ++i) {
+      double v = (i == c) ? 1.0 : 0.0;
+      for (int k = c; k < i; ++k) v -= l_(i, k) * j0_(c, k);
+      j0_(c, i) = v / l_(i, i);  // j0_(c, i) = Linv(i, c)
+    }
+  }
+  return true;
+}
+
+void DenseQp::start() {
+  j_ = j0_;
+  tmp_.noalias() = j_.transpose() * a;
+  x_.noalias() = -(j_ * tmp_);
+  q_ = 0;
+  for (int i = 0; i < num_constraints; ++i) lambda_[static_cast<std::size_t>(i)] = 0.0;
+}
+
+void DenseQp::add_constraint(int p) {
+  // d = Jᵀ n_p is current in d_. Zero d[q+1..n−1] by rotations from the bottom.
+  for (int j = n_ - 1; j > q_; --j) {
+    const double h = std::hypot(d_[j - 1], d_[j]);
+    if (h == 0.0) continue;
+    const double c = d_[j - 1] / h, s = d_[j] / h;
+    d_[j - 1] = h;
+    d_[j] = 0.0;
+    tmp_ = j_.col(j - 1);
+    j_.col(j - 1) = c * tmp_ + s * j_.col(j);
+    j_.col(j) = -s * tmp_ + c * j_.col(j);
+  }
+  for (int i = 0; i <= q_; ++i) r_(i, q_) = d_[i];
+  active_[static_cast<std::size_t>(q_)] = p;
+  ++q_;
+}
+
+void DenseQp::drop_constraint(int l) {
+  for (int k = l; k < q_ - 1; ++k) {
+    active_[static_cast<std::size_t>(k)] = active_[static_cast<std::size_t>(k + 1)];
+    u_[k] = u_[k + 1];
+    for (int i = 0; i <= k + 1; ++i) r_(i, k) = r_(i, k + 1);
+  }
+  --q_;
+  // R is now upper Hessenberg in columns l..q−1: rotate rows (k, k+1).
+  for (int k = l; k < q_; ++k) {
+    const double h = std::hypot(r_(k, k), r_(k + 1, k));
+    if (h == 0.0) continue;
+    const double c = r_(k, k) / h, s = r_(k + 1, k) / h;
+    for (int col = k; col < q_; ++col) {
+      const double a0 = r_(k, col), a1 = r_(k + 1, col);
+      r_(k, col) = c * a0 + s * a1;
+      r_(k + 1, col) = -s * a0 + c * a1;
+    }
+    r_(k + 1, k) = 0.0;
+    tmp_ = j_.col(k);
+    j_.col(k) = c * tmp_ + s * j_.col(k + 1);
+    j_.col(k + 1) = -s * tmp_ + c * j_.col(k + 1);
+  }
+}
+
+DenseQp::Status DenseQp::solve() {
+  iterations_ = 0;
+  num_skipped_ = 0;
+  for (int i = 0; i < num_constraints; ++i) excluded_[static_cast<std::size_t>(i)] = 0;
+  if (!factor()) return Status::kNotConvex;
+  const int max_iter = 10 * (n_ + num_constraints) + 20;
+  bool restart = true;
+  while (restart) {
+    restart = false;
+    start();
+    for (;;) {
+      if (++iterations_ > max_iter) return Status::kIterationLimit;
+      // Step 1: most violated constraint (slack scaled by the normal's length).
+      int p = -1;
+      double worst = 0.0;
+      double s_p = 0.0;
+      for (int i = 0; i < num_constraints; ++i) {
+        if (excluded_[static_cast<std::size_t>(i)]) continue;
+        const double s = normals.col(i).dot(x_) - b[i];
+        const double nn = normals.col(i).norm();
+        const double scaled = nn > 0.0 ? s / nn : s;
+        s_[i] = s;
+        if (scaled < worst - 1e-12) {
+          bool active = false;
+          for (int k = 0; k < q_ && !active; ++k)
+            active = active_[static_cast<std::size_t>(k)] == i;
+          if (!active) {
+            worst = scaled;
+            p = i;
+            s_p = s;
+          }
+        }
+      }
+      if (p < 0) {
+        for (int i = 0; i < num_constraints; ++i) lambda_[static_cast<std::size_t>(i)] = 0.0;
+        for (int k = 0; k < q_; ++k)
+          lambda_[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])] = u_[k];
+        return num_skipped_ > 0 ? Status::kPartial : Status::kOptimal;
+      }
+      double u_p = 0.0;
+      // Step 2: move until p is active or an active constraint must go.
+      for (;;) {
+        if (++iterations_ > max_iter) return Status::kIterationLimit;
+        d_.noalias() = j_.transpose() * normals.col(p);
+        z_.noalias() = j_.rightCols(n_ - q_) * d_.tail(n_ - q_);
+        for (int i = q_ - 1; i >= 0; --i) {
+          double v = d_[i];
+          for (int k = i + 1; k < q_; ++k) v -= r_(i, k) * r_dir_[k];
+          r_dir_[i] = v / r_(i, i);
+        }
+        double t1 = kInf;
+        int l = -1;
+        for (int k = 0; k < q_; ++k) {
+          if (r_dir_[k] > 1e-14) {
+            const double t = u_[k] / r_dir_[k];
+            if (t < t1) {
+              t1 = t;
+              l = k;
+            }
+          }
+        }
+        const double zn = z_.dot(normals.col(p));
+        const double t2 = std::abs(zn) > 1e-14 * (1.0 + d_.squaredNorm()) ? -s_p / zn : kInf;
+        const double t = std::min(t1, t2);
+        if (t == kInf) {
+          excluded_[static_cast<std::size_t>(p)] = 1;
+          ++num_skipped_;
+          restart = true;
+          break;
+        }
+        for (int k = 0; k < q_; ++k) u_[k] -= t * r_dir_[k];
+        u_p += t;
+        if (t2 == kInf) {
+          drop_constraint(l);
+          continue;
+        }
+        x_.noalias() += t * z_;
+        s_p = normals.col(p).dot(x_) - b[p];
+        if (t == t2) {
+          u_[q_] = u_p;
+          add_constraint(p);
+          break;
+        }
+        drop_constraint(l);
+      }
+      if (restart) break;
+    }
+  }
+  return Status::kIterationLimit;
+}
+
+}  // namespace strata

@@ -1,0 +1,121 @@
+#pragma once
+/// @file
+/// The MPC problem of the control layer (SPEC §1.3) and its exact evaluation.
+///
+/// At time t_k, with current hybrid state (z0, x0), find inputs u_0..u_{H−1}
+/// minimising
+///
+///   J = Σ_{p=1..H} ‖x_p − y_p‖²_W  (+ ρ Σ_{j=0..H−1} ‖u_j − u_{j−1}‖², off in paper mode)
+///
+/// subject to
+///   x_{j+1} = f(z_j, x_j, u_j)                  the robot automaton (hybrid/robot.h)
+///   ‖pos(x_j) − q_i(t_{k+j})‖ ≥ r + r_i + m     every person i, every step j = 1..H
+///   D(pos(x_j)) ≥ r + m_s                       static clearance (world/distance_field.h)
+///   ‖pos(x_H) − g‖ ≤ r_g                        the goal region, when it is set
+///   u_min ≤ u_j ≤ u_max
+///
+/// W weights the heading error (1 in the paper) and the heading error is
+/// wrapped to (−π, π]. Locations: z_0 is the given current location; for
+/// j ≥ 1, z_j = z2 exactly when pos(x_j) lies inside the slow circle of a
+/// person at t_{k+j} (the guard of hybrid/robot.h), so the z1 → z2 switch is
+/// part of the prediction. evaluate() is the exact simulation every solver's
+/// answer is verified by.
+
+#include <span>
+#include <vector>
+
+#include "strata/control/control_config.h"
+#include "strata/hybrid/robot.h"
+#include "strata/world/distance_field.h"
+
+namespace strata {
+
+/// A person's predicted positions at t_k .. t_{k+H} (H + 1 entries).
+struct PersonForecast {
+  double radius_m = 0.25;
+  std::vector<Vec2> positions;
+};
+
+/// A circular goal region for the terminal state.
+struct GoalRegion {
+  Vec2 center = Vec2::Zero();
+  double radius_m = 0.3;
+};
+
+struct MpcProblem {
+  RobotParams robot;
+  ControlConfig config;  ///< Δt, H, margins, weights, solver options
+  RobotState x0 = RobotState::Zero();
+  RobotLocation z0 = RobotLocation::kZ1;
+  std::vector<RobotState> reference;  ///< y(t_{k+1}) .. y(t_{k+H}), H entries
+  std::vector<PersonForecast> persons;
+  const DistanceField* map = nullptr;  ///< borrowed; nullptr: no static constraint
+  bool has_goal = false;               ///< enforce the goal region on x_H
+  GoalRegion goal;
+  RobotInput previous_input = RobotInput::Zero();  ///< u_{−1}, for the input-rate term
+
+  int horizon() const { return config.horizon; }
+  int num_persons() const { return static_cast<int>(persons.size()); }
+  /// Nonlinear inequality constraints c_l(u) ≥ 0, in the order
+  /// for j = 1..H: persons 0..P−1, then static (if map); then goal (if has_goal).
+  int num_constraints() const {
+    return horizon() * (num_persons() + (map ? 1 : 0)) + (has_goal ? 1 : 0);
+  }
+};
+
+enum class ConstraintKind : int { kNone = 0, kPerson, kStatic, kGoal, kInputBound, kInvalid };
+const char* to_string(ConstraintKind k);
+
+/// The worst violated constraint: what, which person (−1 if none), which step.
+struct ConstraintViolation {
+  ConstraintKind kind = ConstraintKind::kNone;
+  int person = -1;
+  int step = -1;        ///< j in 0..H (0: already violated at the current state)
+  double amount = 0.0;  ///< by how much, m (rad/s or m/s for input bounds)
+};
+
+/// Outcome of simulating an input sequence exactly.
+struct MpcEvaluation {
+  double cost = 0.0;
+  double max_violation = 0.0;  ///< over all constraints incl. step 0 and input bounds
+  ConstraintViolation worst;
+  bool finite = true;
+};
+
+/// Throws nothing; returns an empty string when `p` is well formed, else why
+/// not (dimensions, non-finite state, reference, prediction or parameters).
+std::string validate_problem(const MpcProblem& p);
+
+/// Exact simulation of the automaton: fills states (H + 1) and locations
+/// (H + 1) — either span may be empty — and returns cost and violations.
+/// Allocation-free. Precondition: inputs.size() == H.
+MpcEvaluation evaluate(const MpcProblem& p, std::span<const RobotInput> inputs,
+                       std::span<RobotState> states, std::span<RobotLocation> locations);
+
+/// The guard: location of position `pos` at step j given the forecasts.
+RobotLocation location_at_step(const MpcProblem& p, const Vec2& pos, int step);
+
+/// Slack of nonlinear constraint l (order of num_constraints()) at states x
+/// (H + 1); positive = satisfied. If grad_pos is non-null it receives
+/// ∂c/∂pos(x_j) and *step the j it depends on.
+double constraint_value(const MpcProblem& p, std::span<const RobotState> states, int l,
+                        Vec2* grad_pos, int* step, ConstraintKind* kind, int* person);
+
+/// Braking fallback: stand still (zero speed and turn rate, or the bound
+/// nearest zero when zero is outside the bounds) for all H steps. Always
+/// within the input bounds.
+void braking_fallback(const MpcProblem& p, std::span<RobotInput> out);
+std::vector<RobotInput> braking_fallback(const MpcProblem& p);
+
+/// A feed-forward initial guess from the reference (speed from consecutive
+/// reference positions, turn rate from headings), clamped to the bounds.
+void reference_guess(const MpcProblem& p, std::span<RobotInput> out);
+
+/// The previous solution shifted one step (last input repeated), clamped.
+void shift_inputs(const MpcProblem& p, std::span<const RobotInput> previous,
+                  std::span<RobotInput> out);
+
+/// True when every input is finite and within the bounds.
+bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> inputs);
+
+}  // namespace strata

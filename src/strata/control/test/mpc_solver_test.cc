@@ -1,0 +1,147 @@
+#include "strata/control/mpc_solver.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "alloc_counter.h"
+#include "test_problems.h"
+
+namespace strata {
+namespace {
+
+double min_person_distance(const MpcProblem& p, const std::vector<RobotState>& x) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& f : p.persons) {
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      d = std::min(d, (x[j].head<2>() - f.positions[j]).norm());
+    }
+  }
+  return d;
+}
+
+class EverySolver : public ::testing::TestWithParam<std::string> {};
+
+// The registry's conformance suite: every solver satisfies the constraints
+// and lands near IPOPT on the same problems.
+TEST_P(EverySolver, SatisfiesConstraintsAndLandsNearIpopt) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  auto ipopt = make_mpc_solver("ipopt", cfg);
+  std::unique_ptr<MpcWorkspace> ws, ws_ref;
+  const double tolerance = GetParam() == "mppi" ? 0.5 : 0.01;
+  int both = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const MpcProblem p = test::random_problem(seed);
+    const MpcResult r = solver->solve(p, {}, ws);
+    const MpcResult ref = ipopt->solve(p, {}, ws_ref);
+    EXPECT_FALSE(r.claim_rejected) << "seed " << seed;
+    ASSERT_EQ(r.inputs.size(), 10u);
+    EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+    if (!r.ok()) continue;
+    const MpcEvaluation ev = evaluate(p, r.inputs, {}, {});
+    EXPECT_LE(ev.max_violation, 1e-6) << "seed " << seed;
+    EXPECT_NEAR(ev.cost, r.cost, 1e-9);
+    if (ref.ok()) {
+      ++both;
+      EXPECT_LE(r.cost, ref.cost + tolerance * std::max(ref.cost, 1e-3) + 1e-6) << "seed " << seed;
+    }
+  }
+  EXPECT_GE(both, 6);
+}
+
+// A person standing on the reference: go around or stop, never through.
+TEST_P(EverySolver, PersonOnTheReferenceIsNeverRunThrough) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  std::unique_ptr<MpcWorkspace> ws;
+  MpcProblem p = test::straight_problem(1.0);
+  p.persons.push_back(test::standing_person(Vec2(0.0, 1.0), p.horizon()));
+  const double need = p.robot.radius_m + 0.25 + p.config.person_margin_m;
+  std::vector<RobotInput> previous;
+  // Closed loop over 3 s: apply the first input, shift the reference.
+  for (int tick = 0; tick < 30; ++tick) {
+    const MpcResult r = solver->solve(p, previous, ws);
+    ASSERT_TRUE(inputs_within_bounds(p, r.inputs));
+    EXPECT_GE(min_person_distance(p, r.states), need - 1e-6) << "tick " << tick;
+    p.x0 = r.states[1];
+    p.z0 = location_at_step(p, p.x0.head<2>(), 1);
+    for (auto& y : p.reference) y[1] += 0.1;
+    previous = r.inputs;
+  }
+  // It did not pass the person along the reference line without clearance.
+  EXPECT_TRUE(p.x0[1] < 1.0 - need + 1e-6 || std::abs(p.x0[0]) >= need - 1e-6 ||
+              (p.x0.head<2>() - Vec2(0.0, 1.0)).norm() >= need - 1e-6);
+}
+
+TEST_P(EverySolver, UnavoidablePersonIsInfeasibleWithItsCause) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  std::unique_ptr<MpcWorkspace> ws;
+  MpcProblem p = test::straight_problem();
+  p.persons.push_back(test::standing_person(Vec2(9.0, 9.0), p.horizon()));
+  PersonForecast runner = test::standing_person(Vec2(20.0, 20.0), p.horizon());
+  runner.positions[0] = Vec2(0.0, -0.8);  // clear now, on the robot at step 1
+  runner.positions[1] = Vec2(0.0, 0.0);
+  p.persons.push_back(runner);
+  const MpcResult r = solver->solve(p, {}, ws);
+  EXPECT_EQ(r.status, MpcStatus::kInfeasible);
+  EXPECT_EQ(r.cause.kind, ConstraintKind::kPerson);
+  EXPECT_EQ(r.cause.person, 1);
+  EXPECT_EQ(r.cause.step, 1);
+  EXPECT_TRUE(r.used_fallback);
+  EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+}
+
+TEST_P(EverySolver, NaNIsRejectedWithTheFallback) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  std::unique_ptr<MpcWorkspace> ws;
+  MpcProblem p = test::straight_problem();
+  p.x0[0] = std::numeric_limits<double>::quiet_NaN();
+  MpcResult r = solver->solve(p, {}, ws);
+  EXPECT_EQ(r.status, MpcStatus::kInvalidProblem);
+  EXPECT_TRUE(r.used_fallback);
+  EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+  p = test::straight_problem();
+  p.persons.push_back(test::standing_person(Vec2(1.0, 1.0), p.horizon()));
+  p.persons[0].positions[4][1] = std::numeric_limits<double>::quiet_NaN();
+  r = solver->solve(p, {}, ws);
+  EXPECT_EQ(r.status, MpcStatus::kInvalidProblem);
+  EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+  // A NaN warm start is not used as it is.
+  p = test::straight_problem();
+  std::vector<RobotInput> warm(10, RobotInput(std::nan(""), 0.0));
+  r = solver->solve(p, warm, ws);
+  EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EverySolver, ::testing::ValuesIn(mpc_solver_names()),
+                         [](const auto& info) { return info.param; });
+
+TEST(MpcSolverRegistry, UnknownNameThrowsNamingTheKnownOnes) {
+  try {
+    make_mpc_solver("nope", ControlConfig{});
+    FAIL();
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("ipopt, mppi, native"), std::string::npos);
+  }
+}
+
+TEST(NativeSolver, SolveDoesNotAllocate) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver("native", cfg);
+  MpcProblem p = test::random_problem(3);
+  std::unique_ptr<MpcWorkspace> ws = solver->make_workspace(dims_of(p));
+  MpcResult r;
+  solver->solve_into(p, {}, ws, r);  // sizes the result
+  ASSERT_TRUE(r.ok());
+  std::vector<RobotInput> warm = r.inputs;
+  test::start_counting_allocations();
+  for (int k = 0; k < 5; ++k) solver->solve_into(p, warm, ws, r);
+  EXPECT_EQ(test::stop_counting_allocations(), 0);
+  EXPECT_TRUE(r.ok());
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,59 @@
+#pragma once
+/// @file
+/// A small nearest-neighbour interface over situation keys (situation.h),
+/// with interchangeable backends (after OMPL Lightning's experience database):
+/// `kdtree` — nanoflann's dynamic k-d tree (logarithmic forest of static trees,
+/// lazy deletion, compacted when half the points are deleted); `linear` — a
+/// scan, the test oracle. Both return the same answer: the k nearest keys
+/// within `max_distance`, ascending by distance, ties by id.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "strata/knowledge/situation.h"
+
+namespace strata {
+
+struct Neighbor {
+  std::uint64_t id = 0;
+  double distance = 0.0;
+};
+
+class NearestNeighbors {
+ public:
+  virtual ~NearestNeighbors() = default;
+  const std::string& name() const { return name_; }
+
+  /// Adds a key under a new id (an id already present is replaced).
+  void add(std::uint64_t id, const SituationKey& key);
+  /// Removes an id; false if absent.
+  bool remove(std::uint64_t id) { return do_remove(id); }
+  /// Up to `out.size()` nearest keys within max_distance into `out`,
+  /// ascending; returns how many. Does not allocate.
+  std::size_t nearest(const SituationKey& query, double max_distance,
+                      std::span<Neighbor> out) const;
+  std::size_t size() const { return do_size(); }
+  void clear() { do_clear(); }
+
+ protected:
+  explicit NearestNeighbors(std::string name) : name_(std::move(name)) {}
+
+ private:
+  virtual void do_add(std::uint64_t id, const SituationKey& key) = 0;
+  virtual bool do_remove(std::uint64_t id) = 0;
+  virtual std::size_t do_nearest(const SituationKey& query, double max_distance_sq,
+                                 std::span<Neighbor> out) const = 0;
+  virtual std::size_t do_size() const = 0;
+  virtual void do_clear() = 0;
+
+  std::string name_;
+};
+
+/// "kdtree" or "linear"; throws InputError for another name.
+std::unique_ptr<NearestNeighbors> make_nearest_neighbors(const std::string& name);
+std::vector<std::string> nearest_neighbors_names();
+
+}  // namespace strata

@@ -1,0 +1,167 @@
+#include "strata/knowledge/knowledge_base.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <numbers>
+
+#include "strata/core/error.h"
+#include "strata/core/rng.h"
+#include "strata/knowledge/knowledge_store.h"
+
+namespace strata {
+namespace {
+
+Situation random_situation(Rng& rng, int persons = 2) {
+  Situation s;
+  s.robot = {rng.uniform(0, 8), rng.uniform(0, 6), rng.uniform(-3.14, 3.14)};
+  for (int i = 0; i < persons; ++i) {
+    PersonSnapshot p;
+    p.position = {rng.uniform(0, 8), rng.uniform(0, 6)};
+    p.velocity = {rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    s.persons.push_back(p);
+  }
+  for (int j = 0; j < 10; ++j) {
+    s.reference.emplace_back(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-0.5, 0.5));
+    s.inputs.emplace_back(rng.uniform(0, 1), rng.uniform(-1, 1));
+  }
+  s.has_goal = rng.bernoulli(0.5);
+  s.goal = {rng.uniform(0, 8), rng.uniform(0, 6)};
+  s.cost = rng.uniform(0, 3);
+  return s;
+}
+
+TEST(SituationKey, HeadingWrapsAround) {
+  Situation a, b, c;
+  a.robot = {1.0, 1.0, std::numbers::pi - 0.01};
+  b.robot = {1.0, 1.0, -std::numbers::pi + 0.01};
+  c.robot = {1.0, 1.0, std::numbers::pi - 0.5};
+  a.reference = b.reference = c.reference = {Eigen::Vector3d::Zero()};
+  const SimilarityWeights w;
+  const double ab = key_distance(situation_key(a, w), situation_key(b, w));
+  EXPECT_NEAR(ab, w.robot_heading * 2.0 * std::sin(0.01), 1e-12);
+  EXPECT_LT(ab, key_distance(situation_key(a, w), situation_key(c, w)));
+}
+
+TEST(SituationKey, PersonsInCanonicalOrder) {
+  Situation s;
+  s.robot = {0.0, 0.0, 0.0};
+  s.reference = {Eigen::Vector3d::Zero()};
+  PersonSnapshot far, near;
+  far.position = {3.0, 0.0};
+  near.position = {1.0, 0.0};
+  s.persons = {far, near};
+  Situation t = s;
+  t.persons = {near, far};
+  canonicalize(s);
+  canonicalize(t);
+  EXPECT_EQ(situation_key(s, {}), situation_key(t, {}));
+  EXPECT_EQ(s.persons[0].position, near.position);
+}
+
+// The k-d tree answers exactly as the linear index (the oracle), also after
+// removals and the compaction they trigger.
+TEST(NearestNeighbors, KdTreeAnswersExactlyAsLinear) {
+  auto kd = make_nearest_neighbors("kdtree");
+  auto lin = make_nearest_neighbors("linear");
+  Rng rng(11);
+  const SimilarityWeights w;
+  for (std::uint64_t id = 1; id <= 3000; ++id) {
+    const SituationKey k = situation_key(random_situation(rng), w);
+    kd->add(id, k);
+    lin->add(id, k);
+  }
+  for (std::uint64_t id = 1; id <= 2000; id += 2) {
+    EXPECT_TRUE(kd->remove(id));
+    EXPECT_TRUE(lin->remove(id));
+  }
+  ASSERT_EQ(kd->size(), lin->size());
+  std::array<Neighbor, 5> a{}, b{};
+  for (int q = 0; q < 300; ++q) {
+    const SituationKey k = situation_key(random_situation(rng), w);
+    const double radius = q % 3 == 0 ? 1e9 : rng.uniform(0.5, 4.0);
+    const std::size_t na = kd->nearest(k, radius, a);
+    const std::size_t nb = lin->nearest(k, radius, b);
+    ASSERT_EQ(na, nb) << "query " << q;
+    for (std::size_t i = 0; i < na; ++i) {
+      EXPECT_EQ(a[i].id, b[i].id);
+      EXPECT_DOUBLE_EQ(a[i].distance, b[i].distance);
+      if (i > 0) {
+        EXPECT_LE(a[i - 1].distance, a[i].distance);
+      }
+      EXPECT_LE(a[i].distance, radius);
+    }
+  }
+}
+
+TEST(KnowledgeBase, EvictsTheOldestAtCapacity) {
+  KnowledgeConfig cfg;
+  cfg.capacity = 10;
+  KnowledgeBase kb(cfg);
+  Rng rng(5);
+  std::vector<std::uint64_t> ids;
+  for (int i = 0; i < 25; ++i) ids.push_back(kb.insert(random_situation(rng)));
+  EXPECT_EQ(kb.size(), 10u);
+  EXPECT_EQ(kb.evictions(), 15u);
+  EXPECT_EQ(kb.find(ids[14]), nullptr);
+  EXPECT_NE(kb.find(ids[15]), nullptr);
+  // A lookup never returns an evicted situation.
+  std::array<Neighbor, 10> out{};
+  const std::size_t n = kb.lookup(kb.key_of(*kb.find(ids[20])), 1e9, out);
+  EXPECT_EQ(n, 10u);
+  for (std::size_t i = 0; i < n; ++i) EXPECT_NE(kb.find(out[i].id), nullptr);
+  EXPECT_EQ(out[0].id, ids[20]);
+}
+
+TEST(KnowledgeStore, SaveLoadRoundTrip) {
+  const auto path = std::filesystem::temp_directory_path() / "strata-test" / "kb-roundtrip.sqlite";
+  std::filesystem::remove(path);
+  std::filesystem::remove(path.string() + "-wal");
+  std::filesystem::remove(path.string() + "-shm");
+  KnowledgeConfig cfg;
+  KnowledgeBase kb(cfg);
+  Rng rng(9);
+  for (int i = 0; i < 200; ++i) kb.insert(random_situation(rng, i % 3));
+  {
+    ExperienceStore store(path.string());
+    KnowledgeStore ks(store);
+    ks.save(kb);
+  }
+  ExperienceStore store(path.string());
+  KnowledgeStore ks(store);
+  EXPECT_EQ(ks.count(), 200);
+  KnowledgeBase loaded(cfg);
+  EXPECT_EQ(ks.load(loaded), 200u);
+  ASSERT_EQ(loaded.size(), kb.size());
+  for (std::uint64_t id : kb.order()) {
+    const Situation* a = kb.find(id);
+    const Situation* b = loaded.find(id);
+    ASSERT_NE(b, nullptr);
+    EXPECT_EQ(a->robot, b->robot);
+    ASSERT_EQ(a->persons.size(), b->persons.size());
+    for (std::size_t i = 0; i < a->persons.size(); ++i) {
+      EXPECT_EQ(a->persons[i].position, b->persons[i].position);
+      EXPECT_EQ(a->persons[i].velocity, b->persons[i].velocity);
+    }
+    EXPECT_EQ(a->reference, b->reference);
+    EXPECT_EQ(a->inputs, b->inputs);
+    EXPECT_EQ(a->has_goal, b->has_goal);
+    EXPECT_EQ(a->cost, b->cost);
+    EXPECT_EQ(kb.key_of(*a), loaded.key_of(*b));
+  }
+  ks.clear();
+  EXPECT_EQ(ks.count(), 0);
+}
+
+TEST(KnowledgeStore, CorruptRecordIsAnInputError) {
+  ExperienceStore store(":memory:");
+  KnowledgeStore ks(store);
+  store.exec("INSERT INTO kb_situations (id, cost, record) VALUES (7, 0.0, x'0102')");
+  KnowledgeBase kb(KnowledgeConfig{});
+  EXPECT_THROW(ks.load(kb), InputError);
+  Situation s;
+  EXPECT_FALSE(decode_situation(std::vector<std::uint8_t>(16, 0xff), s));
+}
+
+}  // namespace
+}  // namespace strata
