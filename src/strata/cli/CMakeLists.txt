@@ -1,7 +1,9 @@
 add_executable(strata
-  main.cc)
+  main.cc
+  map_command.cc)
 target_link_libraries(strata PRIVATE
   strata_core strata_world
+  strata_report
   CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   strata_warnings strata_sanitizers)
 install(TARGETS strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,5 +9,6 @@
 namespace strata::cli {
 
 // One line per subcommand file (cli/<name>_command.cc).
+void add_map_command(CLI::App& app, int& exit_code);
 
 }  // namespace strata::cli

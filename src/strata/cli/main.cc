@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
 
   int exit_code = kExitOk;
   // One line per subcommand, in the order `--help` lists them.
+  strata::cli::add_map_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

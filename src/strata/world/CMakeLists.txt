@@ -1,7 +1,9 @@
 strata_add_library(world
-  SOURCES occupancy_grid.cc distance_field.cc
-  PUBLIC_DEPS strata_core)
+  SOURCES occupancy_grid.cc distance_field.cc shapes.cc ros_map.cc pgm.cc connectivity.cc
+  PUBLIC_DEPS strata_core
+  PRIVATE_DEPS yaml-cpp)
 
 strata_add_test(strata_world_test
-  SOURCES test/distance_field_test.cc
+  SOURCES test/distance_field_test.cc test/shapes_test.cc test/ros_map_test.cc
+          test/connectivity_test.cc test/places_test.cc
   DEPS strata_world)

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Which cells a disc robot can reach from a start position without touching
+/// an obstacle: a flood fill over the cells where the disc fits. Scenario
+/// validation uses it to reject places the robot cannot get to.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "strata/core/geometry.h"
+#include "strata/world/distance_field.h"
+
+namespace strata {
+
+/// The cells reachable from a start, on the distance field's grid.
+class ReachableSet {
+ public:
+  ReachableSet() = default;
+
+  /// False when the disc does not fit at the start (or the start lies off
+  /// the grid); the set is then empty.
+  bool start_fits() const { return start_fits_; }
+  std::size_t count() const { return count_; }
+  /// Precondition: the grid contains (ix, iy); otherwise false is returned.
+  bool contains(int ix, int iy) const;
+  bool contains(CellIndex c) const { return contains(c.ix, c.iy); }
+  /// Whether the cell containing a world point is reachable.
+  bool contains(const Vec2& world) const;
+
+ private:
+  friend ReachableSet reachable_cells(const DistanceField&, const Vec2&, double);
+  OccupancyGrid grid_;  // geometry only (size, resolution, origin) for lookups
+  std::vector<std::uint8_t> reachable_;
+  std::size_t count_ = 0;
+  bool start_fits_ = false;
+};
+
+/// True when a disc of `radius_m` centred at the cell's centre touches no
+/// obstacle: the distance field's clearance at the centre is >= 0
+/// (cell_distance − resolution/2 >= radius_m, the same test as
+/// DistanceField::disc_is_free at the centre).
+bool disc_fits_cell(const DistanceField& field, int ix, int iy, double radius_m);
+
+/// Flood fill from the cell containing `start` over cells where the disc
+/// fits, stepping along rows and columns. (A diagonal step that is safe,
+/// i.e. whose two side cells also fit, adds nothing: the side cells connect
+/// the same pair, so 4-connectivity is not a restriction.) Cost O(cells).
+/// Throws std::invalid_argument when radius_m is negative or not finite.
+ReachableSet reachable_cells(const DistanceField& field, const Vec2& start, double radius_m);
+
+}  // namespace strata

@@ -1,0 +1,7 @@
+# expect: tests/data/bad/map_origin_nan.yaml:4:16: origin: y must be a finite number, found '.nan'
+image: ../maps/room.pgm
+resolution: 0.05
+origin: [-1.0, .nan, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196
