@@ -649,6 +649,18 @@ const Configuration& ModeSwitchDiagram::configuration(std::string_view mode) con
   return impl_->mode(mode).config;
 }
 
+std::vector<std::string> ModeSwitchDiagram::channels(std::string_view mode) const {
+  const auto& active = impl_->mode(mode).config.components;
+  std::vector<std::string> out;
+  for (const ChannelSpec& ch : impl_->spec.channels) {
+    if (active.count(ch.from.component) > 0 && active.count(ch.to.component) > 0) {
+      out.push_back(ch.id);
+    }
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<std::string> ModeSwitchDiagram::variables(std::string_view mode) const {
   const auto& vars = impl_->mode(mode).variables;
   return {vars.begin(), vars.end()};

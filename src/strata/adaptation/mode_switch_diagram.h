@@ -147,6 +147,9 @@ class ModeSwitchDiagram {
   /// included; the innermost algorithm choice wins).
   /// @throws std::invalid_argument for an unknown mode.
   const Configuration& configuration(std::string_view mode) const;
+  /// The ids of the channels active in `mode` (both ends active), sorted —
+  /// what System::active_channels() reports once the mode is applied.
+  std::vector<std::string> channels(std::string_view mode) const;
   /// The variables provided in `mode` (sorted; built-ins included).
   std::vector<std::string> variables(std::string_view mode) const;
 

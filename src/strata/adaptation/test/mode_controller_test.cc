@@ -19,6 +19,14 @@ class ControllerTest : public ::testing::Test {
   ModeSwitchDiagram diagram_ = load_mode_switch_diagram(kKitchen, registry_);
   System system_ = build_system(diagram_.system_spec(), registry_);
 
+  // The system runs exactly the diagram's configuration of `mode`.
+  void expect_applied(const std::string& mode, const Strings& components, const Strings& channels) {
+    EXPECT_EQ(system_.active_components(), components) << mode;
+    EXPECT_EQ(system_.active_channels(), channels) << mode;
+    EXPECT_EQ(diagram_.channels(mode), channels) << mode;
+    EXPECT_EQ(system_.configuration(), diagram_.configuration(mode)) << mode;
+  }
+
   // One tick of the executive: components exchange messages, then δ.
   std::optional<ModeSwitchRecord> tick(ModeController& c, double t) {
     script_.log.clear();
@@ -30,12 +38,11 @@ class ControllerTest : public ::testing::Test {
 TEST_F(ControllerTest, SwitchesReWireTheRunningSystem) {
   Component* const planner = system_.component("planner");
   ModeController c(diagram_, system_, 0.0);
+  const Strings driving{"sensor", "tracker", "planner", "mpc", "kb", "tasks"};
+  const Strings driving_channels{"feasibility", "pose_mpc",   "pose_planner",  "pose_tracker",
+                                 "reference",   "tracks_mpc", "tracks_planner"};
   EXPECT_EQ(c.current_mode(), "drive");
-  EXPECT_EQ(system_.active_components(),
-            (Strings{"sensor", "tracker", "planner", "mpc", "kb", "tasks"}));
-  EXPECT_EQ(system_.active_channels(),
-            (Strings{"feasibility", "pose_mpc", "pose_planner", "pose_tracker", "reference",
-                     "tracks_mpc", "tracks_planner"}));
+  expect_applied("drive", driving, driving_channels);
 
   EXPECT_EQ(tick(c, 0.1), std::nullopt);
   EXPECT_EQ(script_.log, (Strings{"step sensor:", "step tracker:", "step planner:sarsa",
@@ -51,6 +58,7 @@ TEST_F(ControllerTest, SwitchesReWireTheRunningSystem) {
   EXPECT_EQ(r->time_s, 0.2);
   EXPECT_EQ(r->values.at("min_person_distance"), 0.8);
   EXPECT_EQ(system_.configuration().components.at("mpc"), "ipopt");
+  expect_applied("careful", driving, driving_channels);  // same set, another algorithm
   tick(c, 0.3);
   EXPECT_EQ(script_.log[3], "step mpc:ipopt");
 
@@ -60,8 +68,8 @@ TEST_F(ControllerTest, SwitchesReWireTheRunningSystem) {
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->to, "wait");
   EXPECT_EQ(r->predicate, "!plan_feasible");
-  EXPECT_EQ(system_.active_components(), (Strings{"sensor", "tracker", "holder", "kb", "tasks"}));
-  EXPECT_EQ(system_.active_channels(), (Strings{"pose_holder", "pose_tracker"}));
+  expect_applied("wait", {"sensor", "tracker", "holder", "kb", "tasks"},
+                 {"pose_holder", "pose_tracker"});
   EXPECT_EQ(system_.variables().count("plan_feasible"), 0u);
   EXPECT_EQ(system_.variables().count("holding"), 0u);  // the holder has not stepped yet
   const auto planner_steps = planner->step_count();
@@ -81,8 +89,7 @@ TEST_F(ControllerTest, SwitchesReWireTheRunningSystem) {
   // The same planner object resumes; it was not stepped while waiting.
   EXPECT_EQ(system_.component("planner"), planner);
   EXPECT_EQ(planner->step_count(), planner_steps);
-  EXPECT_EQ(system_.active_components(),
-            (Strings{"sensor", "tracker", "planner", "mpc", "kb", "tasks"}));
+  expect_applied("drive", driving, driving_channels);
   EXPECT_EQ(system_.configuration().components.at("mpc"), "native");
 
   // All deliveries done: the outer transition leaves `deliver` from any sub-mode.
@@ -91,8 +98,7 @@ TEST_F(ControllerTest, SwitchesReWireTheRunningSystem) {
   ASSERT_TRUE(r.has_value());
   EXPECT_EQ(r->to, "done");
   EXPECT_EQ(r->declared_in, "deliver");
-  EXPECT_EQ(system_.active_components(), (Strings{"sensor"}));
-  EXPECT_TRUE(system_.active_channels().empty());
+  expect_applied("done", {"sensor"}, {});
   EXPECT_EQ(tick(c, 2.6), std::nullopt);
   EXPECT_EQ(script_.log, (Strings{"step sensor:"}));
 

@@ -292,5 +292,47 @@ TEST_F(DiagramTest, RejectsModesWhoseComponentsLackTheirInputs) {
             "t1.tracks and t2.tracks in mode 'both'");
 }
 
+// Whatever the input, a malformed block is an InputError, never a crash.
+TEST_F(DiagramTest, MalformedInputsAreInputErrors) {
+  const std::vector<std::string> bad = {
+      "",
+      "[]",
+      "modes: 5",
+      "modes: {a: 5}",
+      "modes: {a: {transitions: 5}}",
+      "modes: {a: {transitions: [5]}}",
+      "modes: {a: {transitions: [{to: a}]}}",
+      "modes: {a: {transitions: [{when: 'true'}]}}",
+      "modes: {a: {transitions: [{to: [x], when: 'true'}]}}",
+      "modes: {a: {transitions: [{to: b, when: [1]}]}, b: {}}",
+      "modes: {a: {modes: {}}}",
+      "modes: {a: {modes: []}}",
+      "modes: {a: {initial: b}}",
+      "modes: {a: {initial: c, modes: {b: {}}}, c: {}}",
+      "modes: {a: {components: 5}}",
+      "modes: {a: {components: [{x: 1, y: 2}]}}",
+      "modes: {'a b': {}}",
+      "components: [a]\nmodes: {a: {}}",
+      "components: {s: {algorithm: x}}\nmodes: {a: {}}",
+      "components: {s: {type: pose_sensor, extra: 1}}\nmodes: {a: {}}",
+      "components: {s: pose_sensor}\nchannels: {x: 1}\nmodes: {a: {}}",
+      "components: {s: pose_sensor}\nchannels: [{id: x, from: s.pose}]\nmodes: {a: {}}",
+      "components: {s: pose_sensor, t: person_tracker}\n"
+      "channels: [{id: x, from: s.pose, to: t.pose, delayed: maybe}]\nmodes: {a: {}}",
+      "components: {s: pose_sensor, t: person_tracker}\n"
+      "channels: [{id: x, from: s.pose, to: t.pose}, {id: x, from: s.pose, to: t.pose}]\n"
+      "modes: {a: {}}",
+      "modes: {a: {transitions: [{to: b, when: 'x'}]}, b: {}}",
+      "modes: {a: {transitions: [{to: b, when: '1 +* 2'}]}, b: {}}",
+      "modes: {a: {transitions: [{to: b, when: 'true', priority: 1e99}]}, b: {}}",
+      "modes: {a: {}}\nmodes: {b: {}}",
+      "modes: {a: {}}\ninitial: [a]",
+      "{{{",
+  };
+  for (const auto& yaml : bad) {
+    EXPECT_THROW(parse(yaml), InputError) << yaml;
+  }
+}
+
 }  // namespace
 }  // namespace strata
