@@ -9,3 +9,11 @@ strata_add_test(strata_adaptation_test
           test/component_registry_test.cc test/predicate_test.cc
           test/mode_switch_diagram_test.cc test/mode_controller_test.cc
   DEPS strata_adaptation yaml-cpp)
+
+if(STRATA_BUILD_BENCHMARKS)
+  add_executable(strata_adaptation_benchmark bench/adaptation_benchmark.cc)
+  target_link_libraries(strata_adaptation_benchmark PRIVATE strata_adaptation
+    benchmark::benchmark_main strata_warnings)
+  target_compile_definitions(strata_adaptation_benchmark PRIVATE
+    STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -630,10 +630,9 @@ bool ModeSwitchDiagram::is_leaf(std::string_view mode) const {
   return impl_->mode(mode).children.empty();
 }
 
-const std::string& ModeSwitchDiagram::parent(std::string_view mode) const {
-  static const std::string kNone;
+std::string ModeSwitchDiagram::parent(std::string_view mode) const {
   const int p = impl_->mode(mode).parent;
-  return p < 0 ? kNone : impl_->modes[static_cast<std::size_t>(p)].name;
+  return p < 0 ? std::string() : impl_->modes[static_cast<std::size_t>(p)].name;
 }
 
 std::string ModeSwitchDiagram::path(std::string_view mode) const {

@@ -137,7 +137,7 @@ class ModeSwitchDiagram {
   bool has_mode(std::string_view mode) const;
   bool is_leaf(std::string_view mode) const;
   /// The parent of `mode` ("" for a top-level mode).
-  const std::string& parent(std::string_view mode) const;
+  std::string parent(std::string_view mode) const;
   /// "deliver/drive": the names from the top level down.
   std::string path(std::string_view mode) const;
   /// The leaf entered when `mode` is entered.
