@@ -665,6 +665,31 @@ std::vector<std::string> ModeSwitchDiagram::variables(std::string_view mode) con
   return {vars.begin(), vars.end()};
 }
 
+std::string ModeSwitchDiagram::describe() const {
+  std::string out;
+  const int first = impl_->modes[static_cast<std::size_t>(impl_->initial_mode)].entry_leaf;
+  for (std::size_t m = 0; m < impl_->modes.size(); ++m) {
+    const Mode& mode = impl_->modes[m];
+    int depth = 0;
+    for (int p = mode.parent; p >= 0; p = impl_->modes[static_cast<std::size_t>(p)].parent) {
+      ++depth;
+    }
+    const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+    std::vector<std::string> own;
+    for (const ModeEntry& e : mode.components) {
+      own.push_back(e.algorithm.empty() ? e.component : e.component + ": " + e.algorithm);
+    }
+    out += indent + mode.name + (static_cast<int>(m) == first ? " *" : "") + " [" +
+           (own.empty() ? std::string() : join(own)) + "]\n";
+    for (const Transition& t : mode.transitions) {
+      out += indent + "  -> " + t.to + " when " + t.predicate.text();
+      if (t.priority != 0) out += " (priority " + std::to_string(t.priority) + ")";
+      out += '\n';
+    }
+  }
+  return out;
+}
+
 std::optional<ModeSwitch> ModeSwitchDiagram::next_mode(std::string_view current,
                                                        const VariableMap& inputs) const {
   const Mode& leaf = impl_->mode(current);

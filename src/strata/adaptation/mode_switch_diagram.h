@@ -153,6 +153,11 @@ class ModeSwitchDiagram {
   /// The variables provided in `mode` (sorted; built-ins included).
   std::vector<std::string> variables(std::string_view mode) const;
 
+  /// The diagram as an indented text tree, one mode per line with its own
+  /// components (and algorithm choices), then its transitions; `*` marks the
+  /// leaf entered first. For `strata validate`-style listings and logs.
+  std::string describe() const;
+
   /// δ: the transition that fires from leaf `current` for `inputs`, or
   /// nullopt. A function of its arguments (see predicate.h on threads).
   /// @throws std::invalid_argument if `current` is not a leaf mode.

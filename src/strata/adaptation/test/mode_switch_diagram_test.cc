@@ -84,6 +84,21 @@ TEST_F(DiagramTest, ParsesTheKitchenDiagram) {
   EXPECT_NE(std::find(drive.begin(), drive.end(), "result_solve_time_us"), drive.end());
 }
 
+TEST_F(DiagramTest, DescribesItselfAsATree) {
+  EXPECT_EQ(kitchen().describe(),
+            "deliver [sensor, tracker, kb, tasks]\n"
+            "  -> done when tasks_left == 0 (priority 100)\n"
+            "  drive * [planner: sarsa, mpc: native]\n"
+            "    -> wait when !plan_feasible (priority 10)\n"
+            "    -> careful when min_person_distance < 1.0\n"
+            "  careful [planner, mpc: ipopt]\n"
+            "    -> wait when !plan_feasible (priority 10)\n"
+            "    -> drive when min_person_distance > 1.5\n"
+            "  wait [holder]\n"
+            "    -> drive when time_in_mode_s >= 2 && way_clear\n"
+            "done [sensor]\n");
+}
+
 TEST_F(DiagramTest, NextModePicksTheHighestPriorityEnabledTransition) {
   const ModeSwitchDiagram d = kitchen();
   VariableMap in{{"plan_feasible", 1}, {"min_person_distance", 3}, {"tasks_left", 2}};
