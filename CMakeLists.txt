@@ -32,6 +32,7 @@ add_subdirectory(src/strata/knowledge)
 add_subdirectory(src/strata/control)
 add_subdirectory(src/strata/adaptation)
 add_subdirectory(src/strata/report)
+add_subdirectory(src/strata/executive)
 add_subdirectory(src/strata/cli)
 
 if(STRATA_BUILD_BENCHMARKS)

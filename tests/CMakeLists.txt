@@ -1,5 +1,12 @@
 # Whole-program tests: the CLI and the installed package.
 
+# The strata binary end to end: exit codes, every file in tests/data/bad/, runs.
+strata_add_test(strata_cli_test SOURCES cli_test.cc)
+if(TARGET strata_cli_test)
+  target_compile_definitions(strata_cli_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
+  add_dependencies(strata_cli_test strata)
+endif()
+
 # Sanitized static libraries need the sanitizer runtime in the consumer, so the
 # package test runs in the normal builds only.
 if(NOT STRATA_SANITIZE)

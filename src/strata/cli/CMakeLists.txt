@@ -1,8 +1,11 @@
 add_executable(strata
   main.cc
+  run_command.cc
+  validate_command.cc
   map_command.cc)
 target_link_libraries(strata PRIVATE
   strata_core strata_world
+  strata_scenario strata_executive
   strata_report
   CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
   strata_warnings strata_sanitizers)

@@ -9,6 +9,8 @@
 namespace strata::cli {
 
 // One line per subcommand file (cli/<name>_command.cc).
+void add_run_command(CLI::App& app, int& exit_code);
+void add_validate_command(CLI::App& app, int& exit_code);
 void add_map_command(CLI::App& app, int& exit_code);
 
 }  // namespace strata::cli

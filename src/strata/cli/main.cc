@@ -35,6 +35,8 @@ int main(int argc, char** argv) {
 
   int exit_code = kExitOk;
   // One line per subcommand, in the order `--help` lists them.
+  strata::cli::add_run_command(app, exit_code);
+  strata::cli::add_validate_command(app, exit_code);
   strata::cli::add_map_command(app, exit_code);
 
   try {

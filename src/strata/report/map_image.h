@@ -84,6 +84,9 @@ class MapImage {
   /// from +y towards +x).
   void draw_pose(const Pose2& pose, double length_m, const Stroke& stroke);
   /// Text whose lower-left corner is at the world point, size in pixels.
+  /// Text goes through fontconfig, whose caches live until exit: a test run
+  /// under LeakSanitizer calls cairo_debug_reset_static_data() and FcFini()
+  /// at the end (see report/test/map_image_test.cc).
   void draw_label(const Vec2& world, std::string_view text, const Rgb& colour,
                   double size_px = 14.0);
 

@@ -1,5 +1,6 @@
 #include "strata/report/map_image.h"
 
+#include <fontconfig/fontconfig.h>
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -101,6 +102,17 @@ TEST(MapImage, WritesAPngThatReadsBack) {
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
   EXPECT_THROW(img.write_png("/nonexistent-dir/x.png"), InputError);
 }
+
+// cairo keeps its font caches (and fontconfig patterns) until told to let
+// go; releasing them at the end keeps LeakSanitizer quiet in the asan preset.
+class CairoCaches : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    cairo_debug_reset_static_data();
+    FcFini();
+  }
+};
+const auto* const kCairoCaches = ::testing::AddGlobalTestEnvironment(new CairoCaches);
 
 }  // namespace
 }  // namespace strata

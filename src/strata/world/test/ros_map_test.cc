@@ -9,6 +9,8 @@
 #include <sstream>
 #include <string>
 
+#include "strata/core/rng.h"
+
 namespace strata {
 namespace {
 
@@ -358,6 +360,53 @@ TEST_F(SyntheticMap, BadImagesNameTheImageAndThePosition) {
       EXPECT_EQ(std::string(e.what()), img + tail);
     }
   }
+}
+
+// Robustness: random byte edits of a valid map (image and YAML) either load
+// or throw InputError; nothing else escapes and nothing crashes.
+TEST_F(SyntheticMap, MutatedFilesLoadOrThrowInputError) {
+  const std::string pgm5 = p5(6, 4, {0, 10, 100, 200, 254, 255, 0, 10, 100, 200, 254, 255,
+                                     1, 2,  3,   4,   5,   6,   7, 8,  9,   10,  11,  12},
+                              "# c\n");
+  const std::string pgm2 = "P2\n# c\n3 2\n255\n0 10 100\n200 254 255\n";
+  const std::string yaml =
+      "image: i.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+      "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: scale\n";
+  const std::string alphabet = std::string("0123456789 \n#-.:[],Pe\xff") + '\0' + "abc";
+  Rng rng(2026);
+  auto mutate = [&](std::string s) {
+    const int edits = 1 + static_cast<int>(rng.uniform_index(4));
+    for (int e = 0; e < edits && !s.empty(); ++e) {
+      const std::size_t at = rng.uniform_index(s.size());
+      switch (rng.uniform_index(3)) {
+        case 0:
+          s[at] = alphabet[rng.uniform_index(alphabet.size())];
+          break;
+        case 1:
+          s.erase(at, 1 + rng.uniform_index(3));
+          break;
+        default:
+          s.insert(at, 1, alphabet[rng.uniform_index(alphabet.size())]);
+      }
+    }
+    return s;
+  };
+  int loaded = 0, rejected = 0;
+  for (int i = 0; i < 300; ++i) {
+    const int which = static_cast<int>(rng.uniform_index(3));
+    write("i.pgm", which == 0 ? mutate(pgm5) : which == 1 ? mutate(pgm2) : pgm5);
+    const std::string y = write("m.yaml", which == 2 ? mutate(yaml) : yaml);
+    try {
+      const RosMap m = load_ros_map(y);
+      EXPECT_EQ(m.occupancy.size(), m.grid.size());
+      ++loaded;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      ++rejected;
+    }
+  }
+  EXPECT_GT(loaded, 0);
+  EXPECT_GT(rejected, 0);
 }
 
 // The shipped malformed files (tests/data/bad/map_*.yaml) carry their

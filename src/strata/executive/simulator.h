@@ -1,0 +1,69 @@
+#pragma once
+/// @file
+/// The world simulator: the robot's hybrid automaton (hybrid/robot_automaton.h)
+/// and the persons' automata (hybrid/person.h) of a scenario, stepped together
+/// at the control step Δt (scenario.control.dt_s, the paper's 0.1 s).
+///
+/// One step from t_k to t_{k+1}:
+///   1. the shared variable kPersonPositionsVar is set to the persons'
+///      positions at t_k;
+///   2. the robot automaton steps with u(t_k) (its z1 ↔ z2 guards read those
+///      positions, see automaton.h for the step semantics);
+///   3. every person automaton steps (persons do not react to the robot).
+/// Randomness: the persons draw from Rng(seed).derive(1 + i) (person i) and
+/// sensing from Rng(seed).derive(0), so the same scenario and seed give the
+/// same run bit for bit, and adding sensing calls does not change the walks.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "strata/core/geometry.h"
+#include "strata/core/rng.h"
+#include "strata/hybrid/automaton.h"
+#include "strata/hybrid/person.h"
+#include "strata/hybrid/robot.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+
+class WorldSimulator {
+ public:
+  /// Starts at t = 0 with the robot at scenario.robot_start, in the location
+  /// whose invariant holds there, and every person at its route's start.
+  /// Borrows nothing: the scenario's parts are copied.
+  WorldSimulator(const Scenario& scenario, std::uint64_t seed);
+
+  /// Advances the world by one Δt with robot input u (saturated to U).
+  StepResult step(const RobotInput& u);
+
+  double dt_s() const { return dt_s_; }
+  /// t_k = k·Δt (computed from k, so it does not drift).
+  double time_s() const { return static_cast<double>(steps_) * dt_s_; }
+  std::int64_t step_count() const { return steps_; }
+
+  RobotState robot_state() const { return {robot_.x[0], robot_.x[1], robot_.x[2]}; }
+  Pose2 robot_pose() const { return {robot_.x[0], robot_.x[1], robot_.x[2]}; }
+  RobotLocation robot_location() const { return static_cast<RobotLocation>(robot_.location); }
+  const HybridAutomaton& robot_automaton() const { return robot_ha_; }
+  const RobotParams& robot_params() const { return robot_params_; }
+
+  std::span<const PersonAutomaton> persons() const { return persons_; }
+  std::vector<Vec2> person_positions() const;
+  /// The persons' positions as a sensor reports them: each coordinate with
+  /// Gaussian noise of the scenario's measurement_noise_m.
+  std::vector<Vec2> sense_person_positions();
+
+ private:
+  RobotParams robot_params_;
+  HybridAutomaton robot_ha_;
+  HybridState robot_;
+  std::vector<PersonAutomaton> persons_;
+  SharedVariables shared_;
+  Rng sensing_rng_;
+  double noise_m_;
+  double dt_s_;
+  std::int64_t steps_ = 0;
+};
+
+}  // namespace strata

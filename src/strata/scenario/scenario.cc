@@ -1,0 +1,555 @@
+#include "strata/scenario/scenario.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "strata/scenario/yaml_field.h"
+#include "strata/world/connectivity.h"
+#include "strata/world/ros_map.h"
+
+namespace strata {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxLengthM = 1000.0;  // any map side, shape or route coordinate span
+
+std::string point_text(const Vec2& p) {
+  return fmt::format("({:.2f}, {:.2f})", p.x(), p.y());
+}
+
+// A positive number no larger than `max` (zero and negative sizes are rejected).
+double positive(const YamlField& f, double max) {
+  const double v = f.as_double();
+  if (!(v > 0.0)) f.fail("must be positive, got " + format_number(v));
+  if (v > max) f.fail("must be at most " + format_number(max) + ", got " + format_number(v));
+  return v;
+}
+
+double positive_or_default(const YamlField& f, double max, double fallback) {
+  return f.present() ? positive(f, max) : fallback;
+}
+
+// A pose {x, y, phi} or {x, y, yaw}; φ is the paper's heading, yaw REP-103's.
+Pose2 read_pose(const YamlField& f) {
+  f.require_map();
+  f.check_keys({"x", "y", "phi", "yaw"});
+  Pose2 pose;
+  pose.x = f.required("x").as_double();
+  pose.y = f.required("y").as_double();
+  const YamlField phi = f["phi"];
+  const YamlField yaw = f["yaw"];
+  if (phi.present() && yaw.present()) f.fail_at_key("yaw", "give either phi or yaw, not both");
+  if (phi.present()) {
+    pose.phi = wrap_angle(phi.as_double());
+  } else if (yaw.present()) {
+    pose.phi = phi_from_yaw(yaw.as_double());
+  } else {
+    f.fail("missing heading: give phi (the paper's, from +y) or yaw (REP-103, from +x)");
+  }
+  return pose;
+}
+
+// Bounding box of a shape, for the "entirely outside the map" check.
+void bounds_of(const Shape& shape, Vec2* lo, Vec2* hi) {
+  std::vector<Vec2> points;
+  if (const auto* r = std::get_if<Rectangle>(&shape)) {
+    points = rectangle_corners(*r);
+  } else if (const auto* c = std::get_if<Circle>(&shape)) {
+    points = {c->center - Vec2(c->radius, c->radius), c->center + Vec2(c->radius, c->radius)};
+  } else {
+    points = std::get<Polygon>(shape).vertices;
+  }
+  *lo = Vec2(kInf, kInf);
+  *hi = Vec2(-kInf, -kInf);
+  for (const Vec2& p : points) {
+    *lo = lo->cwiseMin(p);
+    *hi = hi->cwiseMax(p);
+  }
+}
+
+double polygon_area(const std::vector<Vec2>& v) {
+  double twice = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Vec2& a = v[i];
+    const Vec2& b = v[(i + 1) % v.size()];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * std::abs(twice);
+}
+
+std::size_t cells_along(double length_m, double resolution_m) {
+  return static_cast<std::size_t>(std::ceil(length_m / resolution_m * (1.0 - 1e-9)));
+}
+
+// Names that end up in folder names and CSV headers.
+bool is_plain_name(const std::string& name) {
+  const bool safe = std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  return safe && !name.empty() && name.front() != '.' && name.size() <= 100;
+}
+
+class Loader {
+ public:
+  Loader(std::string file, fs::path base_dir)
+      : file_(std::move(file)), base_dir_(std::move(base_dir)) {}
+
+  Scenario load(const std::string& text) {
+    const YamlField root(parse_yaml_document(text, file_), file_);
+    root.require_map();
+    root.check_keys({"name", "duration_s", "seed", "map", "places", "robot", "persons", "sensing",
+                     "tasks", "planning", "control", "knowledge_base", "adaptation"});
+    sc_.source = file_;
+    read_name(root.required("name"));
+    if (root["duration_s"].present()) sc_.duration_s = positive(root["duration_s"], 86400.0);
+    if (root["seed"].present()) sc_.seed = root["seed"].as_uint64();
+    read_params(root["planning"], sc_.planning);
+    read_params(root["control"], sc_.control);
+    read_params(root["knowledge_base"], sc_.knowledge_base);
+    if (sc_.duration_s / sc_.control.dt_s > kMaxSimulationSteps) {
+      root["duration_s"].fail(fmt::format("{} s at control.dt_s = {} s is more than {:.0f} steps",
+                                          format_number(sc_.duration_s),
+                                          format_number(sc_.control.dt_s), kMaxSimulationSteps));
+    }
+    read_robot(root.required("robot"));
+    const YamlField map = root.required("map");
+    read_map(map);
+    read_places(root.required("places"));
+    read_persons(root["persons"]);
+    read_sensing(root["sensing"]);
+    read_tasks(root["tasks"]);
+    const YamlField adaptation = root["adaptation"];
+    if (adaptation.present()) {
+      adaptation.require_map();
+      sc_.adaptation = adaptation.node();
+    }
+    build_world(map);
+    check_geometry();
+    return std::move(sc_);
+  }
+
+ private:
+  void read_name(const YamlField& f) {
+    const std::string name = f.as_string();
+    if (!is_plain_name(name)) {
+      f.fail("must be 1 to 100 letters, digits, '_', '-' or '.' (not first), got '" + name + "'");
+    }
+    sc_.name = name;
+  }
+
+  void read_robot(const YamlField& f) {
+    f.require_map();
+    f.check_keys({"radius", "speed", "turn_rate", "slow_radius", "start"});
+    RobotParams& r = sc_.robot;
+    r.radius_m = positive_or_default(f["radius"], 5.0, r.radius_m);
+    if (const YamlField s = f["speed"]; s.present()) {
+      const auto [lo, hi] = s.as_interval({-10.0, 10.0});
+      if (lo > 0.0)
+        s.at(0).fail("must be <= 0 so that the robot can stop, got " + format_number(lo));
+      if (!(hi > 0.0)) s.at(1).fail("must be positive, got " + format_number(hi));
+      r.speed_min_m_s = lo;
+      r.speed_max_m_s = hi;
+    }
+    if (const YamlField t = f["turn_rate"]; t.present()) {
+      const auto [lo, hi] = t.as_interval({-20.0, 20.0});
+      if (!(lo < 0.0)) t.at(0).fail("must be negative, got " + format_number(lo));
+      if (!(hi > 0.0)) t.at(1).fail("must be positive, got " + format_number(hi));
+      r.turn_rate_min_rad_s = lo;
+      r.turn_rate_max_rad_s = hi;
+    }
+    if (const YamlField s = f["slow_radius"]; s.present()) {
+      r.slow_radius_m = s.as_double({0.0, 100.0});
+    }
+    start_field_ = f.required("start");
+    sc_.robot_start = read_pose(*start_field_);
+  }
+
+  void read_map(const YamlField& f) {
+    f.require_map();
+    f.check_keys({"size", "resolution", "origin", "border_walls", "shapes", "map_yaml"});
+    const YamlField map_yaml = f["map_yaml"];
+    if (map_yaml.present()) {
+      for (const char* other : {"size", "resolution", "origin", "border_walls", "shapes"}) {
+        if (f[other].node().IsDefined()) f.fail_at_key(other, "not allowed together with map_yaml");
+      }
+      const std::string rel = map_yaml.as_string();
+      const fs::path path = fs::path(rel).is_absolute() ? fs::path(rel) : base_dir_ / rel;
+      std::error_code ec;
+      if (!fs::is_regular_file(path, ec)) {
+        map_yaml.fail("map file not found: '" + path.lexically_normal().string() + "'");
+      }
+      sc_.map_yaml_path = path.lexically_normal().string();
+      return;
+    }
+    const YamlField size = f.required("size");
+    if (!size.is_sequence() || size.size() != 2) size.fail("expected [width, height]");
+    const Vec2 size_m(positive(size.at(0), kMaxLengthM), positive(size.at(1), kMaxLengthM));
+    const YamlField res = f.required("resolution");
+    const double resolution = res.as_double({0.005, 1.0});
+    extent_.size_m = size_m;
+    extent_.resolution_m = resolution;
+    if (f["origin"].present()) {
+      const Vec2 o = f["origin"].as_vec2();
+      extent_.origin = GridOrigin{o.x(), o.y(), 0.0};
+    }
+    // Caps before anything is allocated.
+    const std::size_t nx = cells_along(size_m.x(), resolution);
+    const std::size_t ny = cells_along(size_m.y(), resolution);
+    if (nx > static_cast<std::size_t>(kMaxGridSide) ||
+        ny > static_cast<std::size_t>(kMaxGridSide) || nx * ny > kMaxGridCells) {
+      size.fail(
+          fmt::format("{} x {} cells at resolution {} m exceed the cap ({} per side, {} in all)",
+                      nx, ny, format_number(resolution), kMaxGridSide, kMaxGridCells));
+    }
+    const Vec2 lo(extent_.origin.x, extent_.origin.y);
+    const Vec2 hi = lo + size_m;
+    if (const YamlField walls = f["border_walls"]; walls.present()) {
+      border_m_ = walls.as_double({0.0, 0.5 * std::min(size_m.x(), size_m.y())});
+      if (border_m_ > 0.0 && border_m_ < resolution) {
+        walls.fail("thinner than one cell (" + format_number(resolution) +
+                   " m) would mark no cell");
+      }
+    }
+    if (border_m_ > 0.0) {
+      const double t = border_m_;
+      const Vec2 c = 0.5 * (lo + hi);
+      sc_.shapes.push_back(
+          {"border_south", Rectangle{{c.x(), lo.y() + t / 2}, {size_m.x(), t}, 0.0}});
+      sc_.shapes.push_back(
+          {"border_north", Rectangle{{c.x(), hi.y() - t / 2}, {size_m.x(), t}, 0.0}});
+      sc_.shapes.push_back(
+          {"border_west", Rectangle{{lo.x() + t / 2, c.y()}, {t, size_m.y()}, 0.0}});
+      sc_.shapes.push_back(
+          {"border_east", Rectangle{{hi.x() - t / 2, c.y()}, {t, size_m.y()}, 0.0}});
+    }
+    const YamlField shapes = f["shapes"];
+    if (!shapes.present()) return;
+    shapes.require_sequence(kMaxShapes);
+    for (std::size_t i = 0; i < shapes.size(); ++i) {
+      ShapeSpec spec = read_shape(shapes.at(i));
+      Vec2 slo, shi;
+      bounds_of(spec.shape, &slo, &shi);
+      if (shi.x() <= lo.x() || shi.y() <= lo.y() || slo.x() >= hi.x() || slo.y() >= hi.y()) {
+        shapes.at(i).fail("lies entirely outside the map " + point_text(lo) + " .. " +
+                          point_text(hi));
+      }
+      sc_.shapes.push_back(std::move(spec));
+    }
+  }
+
+  static ShapeSpec read_shape(const YamlField& f) {
+    f.require_map();
+    const YamlField type = f.required("type");
+    const std::string kind = type.as_string();
+    ShapeSpec spec;
+    if (kind == "rectangle") {
+      f.check_keys({"name", "type", "center", "size", "yaw"});
+      Rectangle r;
+      r.center = f.required("center").as_vec2();
+      const YamlField size = f.required("size");
+      if (!size.is_sequence() || size.size() != 2) size.fail("expected [length, width]");
+      r.size = Vec2(positive(size.at(0), kMaxLengthM), positive(size.at(1), kMaxLengthM));
+      if (f["yaw"].present()) r.yaw = f["yaw"].as_double({-100.0, 100.0});
+      spec.shape = r;
+    } else if (kind == "circle") {
+      f.check_keys({"name", "type", "center", "radius"});
+      Circle c;
+      c.center = f.required("center").as_vec2();
+      c.radius = positive(f.required("radius"), kMaxLengthM);
+      spec.shape = c;
+    } else if (kind == "polygon") {
+      f.check_keys({"name", "type", "points"});
+      const YamlField points = f.required("points");
+      points.require_sequence(kMaxPolygonPoints);
+      if (points.size() < 3) {
+        points.fail("a polygon needs at least 3 points, got " + std::to_string(points.size()));
+      }
+      Polygon p;
+      for (std::size_t i = 0; i < points.size(); ++i) p.vertices.push_back(points.at(i).as_vec2());
+      if (!(polygon_area(p.vertices) > 1e-12)) points.fail("the polygon has zero area");
+      spec.shape = std::move(p);
+    } else {
+      const std::vector<std::string> kinds = {"rectangle", "circle", "polygon"};
+      const std::string hint = did_you_mean(kind, kinds);
+      type.fail("unknown shape type '" + kind + "'" +
+                (hint.empty() ? " (rectangle, circle or polygon)" : hint));
+    }
+    if (f["name"].present()) spec.name = f["name"].as_string();
+    return spec;
+  }
+
+  void read_places(const YamlField& f) {
+    f.require_map();
+    if (f.size() == 0) f.fail("at least one place is needed");
+    if (f.size() > kMaxPlaces)
+      f.fail("too many places (at most " + std::to_string(kMaxPlaces) + ")");
+    std::vector<std::string> seen;
+    for (auto it = f.node().begin(); it != f.node().end(); ++it) {
+      if (!it->first.IsScalar() || it->first.Scalar().empty())
+        f.fail("place names must be plain names");
+      const std::string name = it->first.Scalar();
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
+        // fail_at_key finds the first occurrence; point at this one.
+        throw InputError({file_, it->first.Mark().line + 1, it->first.Mark().column + 1},
+                         f.path() + "." + name, "duplicate place name");
+      }
+      seen.push_back(name);
+      place_fields_.push_back(f[name]);
+      sc_.places.push_back({name, read_pose(f[name])});
+    }
+  }
+
+  void read_persons(const YamlField& f) {
+    if (!f.present()) return;
+    f.require_sequence(kMaxPersons);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const YamlField p = f.at(i);
+      p.require_map();
+      p.check_keys({"name", "radius", "route", "loop", "speed", "dwell", "skip_probability",
+                    "turn_back_probability", "pace_change_mean_s"});
+      PersonSpec spec;
+      const YamlField name = p.required("name");
+      spec.name = name.as_string();
+      if (!is_plain_name(spec.name)) {
+        name.fail("must be 1 to 100 letters, digits, '_', '-' or '.' (not first), got '" +
+                  spec.name + "'");
+      }
+      for (const PersonSpec& other : sc_.persons) {
+        if (other.name == spec.name) name.fail("duplicate person name '" + spec.name + "'");
+      }
+      spec.radius_m = positive_or_default(p["radius"], 2.0, spec.radius_m);
+      const YamlField route = p.required("route");
+      route.require_sequence(kMaxRouteWaypoints);
+      if (route.size() < 2) {
+        route.fail("a route needs at least 2 waypoints, got " + std::to_string(route.size()));
+      }
+      for (std::size_t k = 0; k < route.size(); ++k) spec.route.push_back(route.at(k).as_vec2());
+      if (p["loop"].present()) spec.loop = p["loop"].as_bool();
+      if (const YamlField s = p["speed"]; s.present()) {
+        const auto [lo, hi] = s.as_interval({0.0, 3.0});
+        if (!(lo > 0.0)) s.at(0).fail("must be positive, got " + format_number(lo));
+        spec.speed_min_m_s = lo;
+        spec.speed_max_m_s = hi;
+      }
+      if (const YamlField d = p["dwell"]; d.present()) {
+        const auto [lo, hi] = d.as_interval({0.0, 3600.0});
+        spec.dwell_min_s = lo;
+        spec.dwell_max_s = hi;
+      }
+      if (p["skip_probability"].present()) {
+        spec.skip_probability = p["skip_probability"].as_double({0.0, 1.0});
+      }
+      if (const YamlField t = p["turn_back_probability"]; t.present()) {
+        spec.turn_back_probability = t.as_double({0.0, 1.0});
+      }
+      if (spec.skip_probability + spec.turn_back_probability > 1.0) {
+        p["turn_back_probability"].fail("skip_probability + turn_back_probability exceeds 1");
+      }
+      if (p["pace_change_mean_s"].present()) {
+        spec.pace_change_mean_s = p["pace_change_mean_s"].as_double({0.0, 3600.0});
+      }
+      person_fields_.push_back(p);
+      sc_.persons.push_back(std::move(spec));
+    }
+  }
+
+  void read_sensing(const YamlField& f) {
+    if (!f.present()) return;
+    f.check_keys({"measurement_noise"});
+    if (f["measurement_noise"].present()) {
+      sc_.measurement_noise_m = f["measurement_noise"].as_double({0.0, 1.0});
+    }
+  }
+
+  void read_tasks(const YamlField& f) {
+    if (!f.present()) return;
+    f.require_sequence(kMaxTasks);
+    std::vector<std::string> names;
+    for (const PlaceSpec& p : sc_.places) names.push_back(p.name);
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const YamlField t = f.at(i);
+      t.require_map();
+      t.check_keys({"object", "from", "to"});
+      TaskSpec task;
+      task.object = t.required("object").as_string();
+      for (const char* key : {"from", "to"}) {
+        const YamlField place = t.required(key);
+        const std::string name = place.as_string();
+        if (!sc_.find_place(name))
+          place.fail("unknown place '" + name + "'" + did_you_mean(name, names));
+        (key[0] == 'f' ? task.from : task.to) = name;
+      }
+      if (task.from == task.to) t["to"].fail("the same place as 'from' ('" + task.to + "')");
+      sc_.tasks.push_back(std::move(task));
+    }
+  }
+
+  void build_world(const YamlField& map) {
+    if (!sc_.map_yaml_path.empty()) {
+      // Problems inside the map file are reported at their place in that file.
+      sc_.grid = load_ros_map(sc_.map_yaml_path).grid;
+    } else {
+      std::vector<Shape> shapes;
+      for (const ShapeSpec& s : sc_.shapes) shapes.push_back(s.shape);
+      try {
+        sc_.grid = grid_from_shapes(extent_, shapes);
+      } catch (const std::invalid_argument& e) {
+        map["size"].fail(e.what());
+      }
+    }
+    sc_.distance_field = DistanceField(sc_.grid);
+  }
+
+  bool on_map(const Vec2& p) const { return sc_.grid.contains(sc_.grid.cell_of(p)); }
+
+  // The fill starts from the cell of the start or, if its centre is a little
+  // too close to a wall for the disc, from its freest neighbour.
+  CellIndex seed_cell(const Vec2& p) const {
+    const CellIndex c = sc_.grid.cell_of(p);
+    CellIndex best = c;
+    double best_d = -1.0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex n{c.ix + dx, c.iy + dy};
+        if (!sc_.grid.contains(n)) continue;
+        const double d = sc_.distance_field.cell_distance(n.ix, n.iy);
+        if (d > best_d) {
+          best_d = d;
+          best = n;
+        }
+      }
+    }
+    return best;
+  }
+
+  bool reachable_near(const ReachableSet& reach, const Vec2& p) const {
+    const CellIndex c = sc_.grid.cell_of(p);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const CellIndex n{c.ix + dx, c.iy + dy};
+        if (sc_.grid.contains(n) && reach.contains(n)) return true;
+      }
+    }
+    return false;
+  }
+
+  void check_free(const YamlField& f, const Vec2& p, double radius, const std::string& what) const {
+    if (!on_map(p)) f.fail(what + " at " + point_text(p) + " lies outside the map");
+    const double clearance = sc_.distance_field.clearance(p, radius);
+    if (clearance < 0.0) {
+      f.fail(fmt::format("{} (radius {} m) at {} overlaps an obstacle (clearance {:.2f} m)", what,
+                         format_number(radius), point_text(p), clearance));
+    }
+  }
+
+  void check_geometry() const {
+    const double radius = sc_.robot.radius_m;
+    const Vec2 start = sc_.robot_start.position();
+    check_free(*start_field_, start, radius, "the robot's start");
+    const ReachableSet reach =
+        reachable_cells(sc_.distance_field, sc_.grid.cell_center(seed_cell(start)), radius);
+    for (std::size_t i = 0; i < sc_.places.size(); ++i) {
+      const Vec2 p = sc_.places[i].approach.position();
+      check_free(place_fields_[i], p, radius, "the robot");
+      if (!reachable_near(reach, p)) {
+        place_fields_[i].fail(fmt::format(
+            "unreachable from the robot's start {}: no free path for a disc of radius {} m",
+            point_text(start), format_number(radius)));
+      }
+    }
+    for (std::size_t i = 0; i < sc_.persons.size(); ++i) check_route(i);
+  }
+
+  void check_route(std::size_t i) const {
+    const PersonSpec& person = sc_.persons[i];
+    const YamlField route = person_fields_[i]["route"];
+    const std::size_t n = person.route.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      check_free(route.at(k), person.route[k], person.radius_m,
+                 "waypoint of '" + person.name + "'");
+    }
+    const std::size_t legs = person.loop ? n : n - 1;
+    for (std::size_t k = 0; k < legs; ++k) {
+      const Vec2& a = person.route[k];
+      const Vec2& b = person.route[(k + 1) % n];
+      const double step = 0.25 * sc_.grid.resolution();
+      const int samples = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+      for (int s = 1; s < samples; ++s) {
+        const Vec2 p = a + (b - a) * (static_cast<double>(s) / samples);
+        if (sc_.distance_field.clearance(p, person.radius_m) < 0.0) {
+          route.at((k + 1) % n)
+              .fail(fmt::format("the {}leg from {} to {} passes through an obstacle near {}",
+                                k + 1 == n ? "closing " : "", point_text(a), point_text(b),
+                                point_text(p)));
+        }
+      }
+    }
+  }
+
+  std::string file_;
+  fs::path base_dir_;
+  Scenario sc_;
+  GridExtent extent_;
+  double border_m_ = 0.1;
+  std::optional<YamlField> start_field_;
+  std::vector<YamlField> place_fields_;
+  std::vector<YamlField> person_fields_;
+};
+
+}  // namespace
+
+const PlaceSpec* Scenario::find_place(std::string_view name) const {
+  return strata::find_place(places, name);
+}
+
+Scenario load_scenario_text(const std::string& yaml, const std::string& source_name) {
+  if (yaml.size() > kMaxScenarioFileBytes) {
+    throw InputError(
+        {source_name, 0, 0}, "",
+        fmt::format("file too large ({} bytes, at most {})", yaml.size(), kMaxScenarioFileBytes));
+  }
+  return Loader(source_name, fs::path()).load(yaml);
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError({path, 0, 0}, "", "cannot open file");
+  const auto bytes = fs::file_size(path, ec);
+  if (ec) throw InputError({path, 0, 0}, "", "cannot open file");
+  if (bytes > kMaxScenarioFileBytes) {
+    throw InputError(
+        {path, 0, 0}, "",
+        fmt::format("file too large ({} bytes, at most {})", bytes, kMaxScenarioFileBytes));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError({path, 0, 0}, "", "cannot open file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return Loader(path, fs::path(path).parent_path()).load(text.str());
+}
+
+Scenario builtin_kitchen() {
+  return load_scenario_text(std::string(builtin_kitchen_yaml()), "<builtin kitchen>");
+}
+
+std::string scenario_summary(const Scenario& s) {
+  const OccupancyGrid& g = s.grid;
+  return fmt::format(
+      "{}: map {} x {} m ({} x {} cells, {} m), {} places, {} persons, {} tasks, {} s", s.name,
+      format_number(g.width_m()), format_number(g.height_m()), g.width(), g.height(),
+      format_number(g.resolution()), s.places.size(), s.persons.size(), s.tasks.size(),
+      format_number(s.duration_s));
+}
+
+}  // namespace strata

@@ -1,0 +1,144 @@
+#pragma once
+/// @file
+/// Scenario files: the world (map, places), the robot, the persons, the
+/// tasks and the layers' parameter blocks, loaded and fully validated.
+///
+/// Format (YAML, snake_case keys, SI units: metres, seconds, radians):
+///
+///   name: kitchen                 # required, used in run folder names
+///   duration_s: 60                # simulated time, (0, 86400]
+///   seed: 1                       # non-negative integer, the run's Rng seed
+///   map:                          # either a geometric map ...
+///     size: [8.0, 6.0]            #   width, height (m); the map spans origin .. origin + size
+///     resolution: 0.05            #   m per cell, [0.005, 1]
+///     origin: [0.0, 0.0]          #   lower-left corner (optional)
+///     border_walls: 0.1           #   thickness of walls around the border (0: none)
+///     shapes:                     #   obstacles, each optionally named
+///       - {name: table, type: rectangle, center: [4, 3], size: [1.6, 0.9], yaw: 0.0}
+///       - {type: circle, center: [1, 1], radius: 0.2}
+///       - {type: polygon, points: [[0, 0], [1, 0], [0, 1]]}
+///   # map: {map_yaml: maps/lab.yaml}   # ... or a ROS map_server file, relative to this file
+///   places:                       # name → approach pose; heading as phi (the paper's φ,
+///     table: {x: 4, y: 2.2, phi: 0}   #   from +y towards +x) or yaw (REP-103, from +x)
+///   robot:
+///     radius: 0.3
+///     speed: [-0.2, 1.0]          # input bounds on u1 = v, m/s (min <= 0 < max)
+///     turn_rate: [-1.0, 1.0]      # input bounds on u2 = ω, rad/s (min < 0 < max)
+///     slow_radius: 1.2            # r_slow of location z2
+///     start: {x: 1, y: 1, phi: 0}
+///   persons:
+///     - name: anna
+///       radius: 0.25
+///       route: [[1, 1], [7, 5]]   # waypoints (at least 2), walked in order
+///       loop: true
+///       speed: [0.4, 1.0]         # m/s, drawn per leg and at pace changes
+///       dwell: [0.0, 2.0]         # s, drawn per waypoint
+///       skip_probability: 0.05    # optional, see hybrid/person.h
+///       turn_back_probability: 0.05
+///       pace_change_mean_s: 6.0
+///   sensing: {measurement_noise: 0.02}   # std-dev of sensed person positions, m
+///   tasks:
+///     - {object: plate, from: kitchenette, to: table}
+///   planning: {...}               # PlanningConfig fields (planning/planning_config.h)
+///   control: {...}                # ControlConfig fields
+///   knowledge_base: {...}         # KnowledgeConfig fields
+///   adaptation: {...}             # kept as raw YAML for the adaptation layer
+///
+/// Validation checks everything and throws the FIRST problem found as an
+/// InputError `file:line:column: field: what is wrong`: unknown keys (with a
+/// "did you mean"), wrong types, NaN/inf, out-of-range or non-positive sizes,
+/// absurd map sizes (before allocating), missing map files, shapes entirely
+/// outside the map, the start or a place off the map or overlapping an
+/// obstacle, places unreachable from the start (flood fill with the robot's
+/// radius), person waypoints and route legs through obstacles, unknown place
+/// names in tasks. Type and range errors of every block come before the
+/// geometric checks, which need the whole map.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "strata/control/control_config.h"
+#include "strata/core/error.h"
+#include "strata/core/geometry.h"
+#include "strata/hybrid/person.h"
+#include "strata/hybrid/robot.h"
+#include "strata/knowledge/knowledge_config.h"
+#include "strata/planning/planning_config.h"
+#include "strata/world/distance_field.h"
+#include "strata/world/occupancy_grid.h"
+#include "strata/world/places.h"
+#include "strata/world/shapes.h"
+
+namespace strata {
+
+/// A named place and its approach pose (paper heading φ).
+using PlaceSpec = Place;
+/// A person of the scenario: the parameters of its PersonAutomaton.
+using PersonSpec = PersonParams;
+
+struct TaskSpec {
+  std::string object;
+  std::string from;  ///< place name
+  std::string to;    ///< place name
+};
+
+/// An obstacle of a geometric map (name may be empty).
+struct ShapeSpec {
+  std::string name;
+  Shape shape;
+};
+
+struct Scenario {
+  std::string name;               ///< "kitchen"
+  std::string source;             ///< file path, or "<builtin kitchen>"
+  OccupancyGrid grid;             ///< the static map
+  DistanceField distance_field;   ///< of `grid`
+  std::vector<ShapeSpec> shapes;  ///< the obstacles of a geometric map, border walls first
+  std::string map_yaml_path;      ///< the ROS map file when the map came from one, else ""
+  std::vector<PlaceSpec> places;
+  RobotParams robot;
+  Pose2 robot_start;
+  std::vector<PersonSpec> persons;
+  double measurement_noise_m = 0.02;  ///< std-dev of sensed person positions
+  std::vector<TaskSpec> tasks;
+  double duration_s = 60.0;
+  std::uint64_t seed = 1;
+  PlanningConfig planning;
+  ControlConfig control;
+  KnowledgeConfig knowledge_base;
+  YAML::Node adaptation;  ///< raw `adaptation:` block (parsed by the adaptation layer)
+
+  /// The place called `name`, or nullptr.
+  const PlaceSpec* find_place(std::string_view name) const;
+};
+
+/// Caps on the sizes a scenario may ask for (checked before allocating).
+inline constexpr std::size_t kMaxScenarioFileBytes = 16u * 1024u * 1024u;
+inline constexpr std::size_t kMaxShapes = 10000;
+inline constexpr std::size_t kMaxPolygonPoints = 10000;
+inline constexpr std::size_t kMaxPlaces = 1000;
+inline constexpr std::size_t kMaxPersons = 100;
+inline constexpr std::size_t kMaxRouteWaypoints = 1000;
+inline constexpr std::size_t kMaxTasks = 10000;
+inline constexpr double kMaxSimulationSteps = 1e7;  ///< duration_s / control.dt_s
+
+/// Loads and validates a scenario file; `path` is used verbatim in messages
+/// and a relative `map_yaml` is resolved against its folder. Throws InputError.
+Scenario load_scenario_file(const std::string& path);
+/// Loads and validates scenario text; `source_name` names it in messages and
+/// a relative `map_yaml` is resolved against the current directory.
+Scenario load_scenario_text(const std::string& yaml, const std::string& source_name);
+/// The built-in kitchen (scenarios/kitchen.yaml, embedded at build time).
+Scenario builtin_kitchen();
+/// The embedded text of scenarios/kitchen.yaml.
+std::string_view builtin_kitchen_yaml();
+
+/// One line describing a loaded scenario, e.g.
+/// "kitchen: map 8 x 6 m (160 x 120 cells, 0.05 m), 4 places, 2 persons, 6 tasks, 60 s".
+std::string scenario_summary(const Scenario& scenario);
+
+}  // namespace strata

@@ -1,0 +1,118 @@
+#include "strata/scenario/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+namespace strata {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_scenario_text(yaml, "s.yaml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// A small valid scenario that the tests below break one key at a time.
+const char* kRoom = R"(name: room
+map:
+  size: [4.0, 3.0]
+  resolution: 0.05
+  shapes:
+    - {name: block, type: rectangle, center: [2.0, 1.5], size: [0.4, 3.0]}
+places:
+  left: {x: 1.0, y: 1.5, phi: 0}
+robot:
+  start: {x: 0.7, y: 0.7, yaw: 0}
+)";
+
+TEST(Scenario, BuiltinKitchenLoads) {
+  const Scenario s = builtin_kitchen();
+  EXPECT_EQ(s.name, "kitchen");
+  EXPECT_EQ(s.source, "<builtin kitchen>");
+  EXPECT_EQ(s.grid.width(), 160);
+  EXPECT_EQ(s.grid.height(), 120);
+  EXPECT_EQ(s.persons.size(), 2u);
+  ASSERT_NE(s.find_place("kitchenette"), nullptr);
+  ASSERT_NE(s.find_place("table"), nullptr);
+  ASSERT_NE(s.find_place("fridge"), nullptr);
+  EXPECT_EQ(s.find_place("garage"), nullptr);
+  for (const TaskSpec& t : s.tasks) {
+    EXPECT_NE(s.find_place(t.from), nullptr);
+    EXPECT_NE(s.find_place(t.to), nullptr);
+  }
+  EXPECT_DOUBLE_EQ(s.control.dt_s, 0.1);
+  EXPECT_EQ(s.control.horizon, 10);
+  EXPECT_EQ(scenario_summary(s).rfind("kitchen: map 8 x 6 m (160 x 120 cells, 0.05 m)", 0), 0u);
+  // The border walls are real obstacles.
+  EXPECT_EQ(s.grid.state_at(Vec2(0.02, 3.0)), CellState::kOccupied);
+  EXPECT_EQ(s.grid.state_at(Vec2(3.5, 2.8)), CellState::kOccupied);  // the table
+  EXPECT_EQ(s.grid.state_at(Vec2(3.5, 4.2)), CellState::kFree);
+}
+
+TEST(Scenario, FileLoadsTheSameAsTheEmbeddedText) {
+  const Scenario a = load_scenario_file(std::string(STRATA_SOURCE_DIR) + "/scenarios/kitchen.yaml");
+  const Scenario b = builtin_kitchen();
+  EXPECT_EQ(a.grid.cells(), b.grid.cells());
+  EXPECT_EQ(a.places.size(), b.places.size());
+}
+
+TEST(Scenario, HeadingsAsPhiOrYaw) {
+  const Scenario s = load_scenario_text(kRoom, "s.yaml");
+  EXPECT_DOUBLE_EQ(s.robot_start.phi, std::numbers::pi / 2);  // yaw 0 faces +x
+  EXPECT_DOUBLE_EQ(s.find_place("left")->approach.phi, 0.0);
+  EXPECT_DOUBLE_EQ(s.duration_s, 60.0);
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.shapes.size(), 5u);  // four border walls and the block
+}
+
+TEST(Scenario, ReportsProblemsOnOneLineWithPosition) {
+  std::string bad = kRoom;
+  bad.replace(bad.find("robot:\n"), 7, "robot:\n  radiu: 0.3\n");
+  EXPECT_EQ(error_of(bad), "s.yaml:10:3: robot.radiu: unknown key (did you mean 'radius'?)");
+
+  bad = kRoom;
+  bad.replace(bad.find("left: {x: 1.0"), 13, "left: {x: 3.0");
+  EXPECT_EQ(error_of(bad),
+            "s.yaml:8:9: places.left: unreachable from the robot's start (0.70, 0.70): no free "
+            "path for a disc of radius 0.3 m");
+
+  bad = kRoom;
+  bad.replace(bad.find("x: 0.7"), 6, "x: 2.0");
+  EXPECT_EQ(
+      error_of(bad).rfind("s.yaml:10:10: robot.start: the robot's start (radius 0.3 m) at (2.00, "
+                          "0.70) overlaps an obstacle",
+                          0),
+      0u);
+
+  bad = std::string(kRoom) + "tasks:\n  - {object: cup, from: left, to: lft}\n";
+  EXPECT_EQ(error_of(bad), "s.yaml:12:35: tasks[0].to: unknown place 'lft' (did you mean 'left'?)");
+
+  bad = kRoom;
+  bad.replace(bad.find("size: [4.0, 3.0]\n  resolution: 0.05"), 35,
+              "size: [900, 800]\n  resolution: 0.01");
+  EXPECT_EQ(error_of(bad),
+            "s.yaml:3:9: map.size: 90000 x 80000 cells at resolution 0.01 m exceed the "
+            "cap (20000 per side, 67108864 in all)");
+}
+
+TEST(Scenario, MissingFileAndMapFile) {
+  try {
+    load_scenario_file("no/such/file.yaml");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "no/such/file.yaml: cannot open file");
+  }
+  const std::string ros =
+      "name: r\nmap: {map_yaml: nowhere.yaml}\nplaces: {a: {x: 1, y: 1, phi: 0}}\n"
+      "robot: {start: {x: 1, y: 1, phi: 0}}\n";
+  EXPECT_EQ(error_of(ros), "s.yaml:2:17: map.map_yaml: map file not found: 'nowhere.yaml'");
+}
+
+}  // namespace
+}  // namespace strata

@@ -1,0 +1,193 @@
+// Whole-program tests of the `strata` binary: exit codes, the one-line error
+// of every malformed file in tests/data/bad/, and byte-identical runs.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Outcome {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string first_line(const std::string& text) {
+  return text.substr(0, text.find('\n'));
+}
+
+// A fresh folder per test, removed at the end.
+class TempDir {
+ public:
+  TempDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+    std::replace_if(
+        name.begin(), name.end(),
+        [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
+    path_ =
+        fs::temp_directory_path() / ("strata_cli_test_" + std::to_string(::getpid()) + "_" + name);
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// Runs `strata ARGS` in `cwd` (default: the source dir, so paths read as in the docs).
+Outcome run_strata(const std::string& args, const fs::path& scratch,
+                   const fs::path& cwd = STRATA_SOURCE_DIR) {
+  const fs::path out = scratch / "stdout.txt";
+  const fs::path err = scratch / "stderr.txt";
+  const std::string cmd = "cd '" + cwd.string() + "' && '" STRATA_BINARY "' " + args + " >'" +
+                          out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  Outcome o;
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = read_file(out);
+  o.err = read_file(err);
+  return o;
+}
+
+const char* kBadDir = "tests/data/bad";
+
+std::vector<std::string> bad_files() {
+  std::vector<std::string> files;
+  const fs::path dir = fs::path(STRATA_SOURCE_DIR) / kBadDir;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".yaml") {
+      files.push_back(entry.path().filename().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// The subcommand a bad file is meant for, by its name's prefix.
+std::string command_for(const std::string& file) {
+  const std::string path = std::string(kBadDir) + "/" + file;
+  if (file.rfind("map_", 0) == 0) return "map " + path;
+  if (file.rfind("mdp_", 0) == 0) return "mdp " + path + " --learner value-iteration";
+  return "validate " + path;
+}
+
+class BadFile : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BadFile, FailsWithItsExpectedOneLineMessageAndExitCode2) {
+  const std::string& file = GetParam();
+  const std::string text = read_file(fs::path(STRATA_SOURCE_DIR) / kBadDir / file);
+  const std::string header = first_line(text);
+  const std::string tag = "# expect: ";
+  ASSERT_EQ(header.rfind(tag, 0), 0u) << file << " must start with '" << tag << "<message>'";
+  const std::string expected = header.substr(tag.size());
+  ASSERT_FALSE(expected.empty()) << file;
+  TempDir tmp;
+  const Outcome o = run_strata(command_for(file), tmp.path());
+  EXPECT_EQ(o.exit_code, 2) << "strata " << command_for(file) << "\nstderr: " << o.err;
+  EXPECT_EQ(first_line(o.err), expected) << "strata " << command_for(file);
+}
+
+std::string param_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string name = info.param.substr(0, info.param.size() - 5);  // without ".yaml"
+  std::replace_if(
+      name.begin(), name.end(), [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); },
+      '_');
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Cli, BadFile, ::testing::ValuesIn(bad_files()), param_name);
+
+TEST(Cli, ThereAreAtLeast30BadFiles) {
+  EXPECT_GE(bad_files().size(), 30u);
+}
+
+TEST(Cli, ValidateAcceptsTheShippedKitchen) {
+  TempDir tmp;
+  const Outcome o = run_strata("validate scenarios/kitchen.yaml", tmp.path());
+  EXPECT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(o.out.rfind("ok: scenarios/kitchen.yaml: kitchen: map 8 x 6 m", 0), 0u) << o.out;
+}
+
+TEST(Cli, ValidateOfAMissingFileIsBadInput) {
+  TempDir tmp;
+  const Outcome o = run_strata("validate no/such/scenario.yaml", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(first_line(o.err), "no/such/scenario.yaml: cannot open file");
+}
+
+TEST(Cli, VersionAndHelpExit0) {
+  TempDir tmp;
+  const Outcome version = run_strata("--version", tmp.path());
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out.rfind("strata ", 0), 0u) << version.out;
+  const Outcome help = run_strata("--help", tmp.path());
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("validate"), std::string::npos);
+  EXPECT_NE(help.out.find("run"), std::string::npos);
+}
+
+TEST(Cli, UnknownSubcommandExits2) {
+  TempDir tmp;
+  const Outcome o = run_strata("frobnicate", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_FALSE(o.err.empty());
+}
+
+TEST(Cli, RunWritesTheDefaultFolderAndTheSameSeedGivesTheSameBytes) {
+  TempDir tmp;
+  const Outcome first = run_strata("run", tmp.path(), tmp.path());
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  const fs::path csv = tmp.path() / "runs" / "kitchen-1" / "trajectory.csv";
+  ASSERT_TRUE(fs::exists(csv)) << first.out;
+  const std::string a = read_file(csv);
+  // 60 s at Δt = 0.1 s: rows t_0 .. t_600 and the header.
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 602);
+  EXPECT_EQ(first_line(a),
+            "t,robot_x,robot_y,robot_phi,robot_yaw,robot_location,anna_x,anna_y,anna_location,"
+            "ben_x,ben_y,ben_location");
+
+  const Outcome again = run_strata(
+      "run scenarios/kitchen.yaml --seed 1 --out '" + (tmp.path() / "again").string() + "'",
+      tmp.path());
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(read_file(tmp.path() / "again" / "trajectory.csv"), a);
+
+  const Outcome other =
+      run_strata("run --seed 2 --out '" + (tmp.path() / "other").string() + "'", tmp.path());
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(read_file(tmp.path() / "other" / "trajectory.csv"), a);
+}
+
+TEST(Cli, RunOfABadScenarioIsBadInput) {
+  TempDir tmp;
+  const Outcome o = run_strata(
+      "run tests/data/bad/unknown_key.yaml --out '" + tmp.path().string() + "'", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(
+      first_line(o.err),
+      "tests/data/bad/unknown_key.yaml:15:3: robot.radiu: unknown key (did you mean 'radius'?)");
+}
+
+}  // namespace
