@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
 namespace strata {
 namespace {
@@ -281,6 +282,11 @@ CellState cell_state_of(const RosMapMetadata& m, std::int8_t occupancy) {
 }
 
 RosMap ros_map_from_image(const RosMapMetadata& metadata, const PgmImage& image) {
+  if (image.width <= 0 || image.height <= 0 || image.maxval < 1 || image.maxval > 65535 ||
+      image.samples.size() !=
+          static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
+    throw std::invalid_argument("ros_map_from_image: image size and samples disagree");
+  }
   RosMap map;
   map.metadata = metadata;
   map.image_maxval = image.maxval;
@@ -301,6 +307,7 @@ RosMap ros_map_from_image(const RosMapMetadata& metadata, const PgmImage& image)
     const std::uint16_t* src = image.samples.data() + static_cast<std::size_t>(row) * w;
     for (int ix = 0; ix < image.width; ++ix) {
       const std::uint16_t v = src[ix];
+      if (v > image.maxval) throw std::invalid_argument("ros_map_from_image: sample above maxval");
       map.occupancy[map.grid.linear(ix, iy)] = value_of[v];
       map.grid.set(ix, iy, state_of[v]);
     }

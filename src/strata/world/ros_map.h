@@ -94,12 +94,15 @@ struct RosMap {
   std::vector<std::string> warnings;  ///< ignored keys and the like, one line each
 };
 
-/// Classifies one sample by the rules above: the nav_msgs value (−1..100).
+/// Classifies one sample (0 <= sample <= maxval) by the rules above: the
+/// nav_msgs value (−1..100).
 std::int8_t occupancy_value(const RosMapMetadata& metadata, int maxval, int sample);
 /// The CellState of a nav_msgs value under the metadata's mode and thresholds.
 CellState cell_state_of(const RosMapMetadata& metadata, std::int8_t occupancy);
 
 /// Builds the grid from an already read image (row flip, classification).
+/// Throws std::invalid_argument when the image is inconsistent (sample count
+/// not width x height, a sample above maxval): read_pgm never returns one.
 RosMap ros_map_from_image(const RosMapMetadata& metadata, const PgmImage& image);
 
 /// Loads `yaml_path` and its image. Throws InputError.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "strata/core/rng.h"
@@ -360,6 +361,17 @@ TEST_F(SyntheticMap, BadImagesNameTheImageAndThePosition) {
       EXPECT_EQ(std::string(e.what()), img + tail);
     }
   }
+}
+
+TEST(RosMapFromImage, RejectsAnInconsistentImage) {
+  RosMapMetadata meta;
+  meta.resolution = 0.05;
+  PgmImage img{.width = 2, .height = 2, .maxval = 255, .ascii = false, .samples = {0, 1, 2}};
+  EXPECT_THROW(ros_map_from_image(meta, img), std::invalid_argument);
+  img.samples = {0, 1, 2, 256};
+  EXPECT_THROW(ros_map_from_image(meta, img), std::invalid_argument);
+  img.samples = {0, 1, 2, 255};
+  EXPECT_EQ(ros_map_from_image(meta, img).grid.count(CellState::kOccupied), 3u);
 }
 
 // Robustness: random byte edits of a valid map (image and YAML) either load
