@@ -425,8 +425,13 @@ TEST_F(SyntheticMap, MutatedFilesLoadOrThrowInputError) {
 // expected message on the first line; the library gives exactly that message.
 TEST(RosMapBadFiles, ShippedBadMapsGiveTheirExpectedMessage) {
   const fs::path src(STRATA_SOURCE_DIR);
-  const fs::path old = fs::current_path();
-  fs::current_path(src);  // the messages use paths relative to the source dir
+  // The messages use paths relative to the source dir; the guard restores
+  // the working directory even when an assertion returns early.
+  struct Cwd {
+    fs::path old = fs::current_path();
+    ~Cwd() { fs::current_path(old); }
+  } cwd;
+  fs::current_path(src);
   int checked = 0;
   for (const auto& e : fs::directory_iterator("tests/data/bad")) {
     const std::string name = e.path().filename().string();
@@ -445,7 +450,6 @@ TEST(RosMapBadFiles, ShippedBadMapsGiveTheirExpectedMessage) {
     }
     ++checked;
   }
-  fs::current_path(old);
   EXPECT_GE(checked, 10);
 }
 
