@@ -302,7 +302,7 @@ class Loader {
       if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
         // fail_at_key finds the first occurrence; point at this one.
         throw InputError({file_, it->first.Mark().line + 1, it->first.Mark().column + 1},
-                         f.path() + "." + name, "duplicate place name");
+                         one_line(f.path() + "." + name, 200), "duplicate place name");
       }
       seen.push_back(name);
       place_fields_.push_back(f[name]);

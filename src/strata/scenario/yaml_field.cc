@@ -58,6 +58,27 @@ std::string format_number(double v) {
   return fmt::format("{}", v);
 }
 
+std::string one_line(std::string_view text, std::size_t max_chars) {
+  std::string out;
+  for (char c : text) {
+    if (out.size() >= max_chars) {
+      out += "...";
+      break;
+    }
+    const auto u = static_cast<unsigned char>(c);
+    if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 std::size_t edit_distance(std::string_view a, std::string_view b) {
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
@@ -111,7 +132,8 @@ SourceLocation YamlField::location() const {
 }
 
 void YamlField::fail(const std::string& message) const {
-  throw InputError(location(), path_.empty() ? "scenario" : path_, message);
+  throw InputError(location(), one_line(path_.empty() ? "scenario" : path_, 200),
+                   one_line(message, 300));
 }
 
 void YamlField::fail_at_key(std::string_view key, const std::string& message) const {
@@ -124,7 +146,8 @@ void YamlField::fail_at_key(std::string_view key, const std::string& message) co
       }
     }
   }
-  throw InputError(location_of(file_, key_mark), child_path(path_, key), message);
+  throw InputError(location_of(file_, key_mark), one_line(child_path(path_, key), 200),
+                   one_line(message, 300));
 }
 
 YAML::Mark YamlField::mark() const {
@@ -154,9 +177,7 @@ std::string YamlField::describe() const {
   if (!node_.IsDefined() || node_.IsNull()) return "nothing";
   if (is_map()) return "a map";
   if (is_sequence()) return "a list";
-  std::string s = node_.Scalar();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  return "'" + s + "'";
+  return "'" + one_line(node_.Scalar(), 40) + "'";
 }
 
 void YamlField::require_map() const {
@@ -188,11 +209,13 @@ void YamlField::check_keys(const std::vector<std::string>& allowed) const {
     }
     const std::string& k = key.Scalar();
     if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      throw InputError(location_of(file_, key.Mark()), child_path(path_, k),
+      throw InputError(location_of(file_, key.Mark()),
+                       one_line(child_path(path_, one_line(k, 40)), 200),
                        "unknown key" + did_you_mean(k, allowed));
     }
     if (std::find(seen.begin(), seen.end(), k) != seen.end()) {
-      throw InputError(location_of(file_, key.Mark()), child_path(path_, k), "duplicate key");
+      throw InputError(location_of(file_, key.Mark()), one_line(child_path(path_, k), 200),
+                       "duplicate key");
     }
     seen.push_back(k);
   }

@@ -108,6 +108,10 @@ class YamlField {
   YAML::Mark fallback_;
 };
 
+/// Text from the input made safe for a one-line message: control characters
+/// are escaped (\n, \t, \xNN) and text beyond max_chars is cut with "...".
+std::string one_line(std::string_view text, std::size_t max_chars = 60);
+
 /// Formats a number for messages: shortest round-trip form.
 std::string format_number(double v);
 

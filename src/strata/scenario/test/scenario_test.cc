@@ -5,6 +5,10 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <typeinfo>
+#include <vector>
+
+#include "strata/core/rng.h"
 
 namespace strata {
 namespace {
@@ -112,6 +116,75 @@ TEST(Scenario, MissingFileAndMapFile) {
       "name: r\nmap: {map_yaml: nowhere.yaml}\nplaces: {a: {x: 1, y: 1, phi: 0}}\n"
       "robot: {start: {x: 1, y: 1, phi: 0}}\n";
   EXPECT_EQ(error_of(ros), "s.yaml:2:17: map.map_yaml: map file not found: 'nowhere.yaml'");
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+// Mutated versions of the kitchen either load or fail with an InputError;
+// no other exception (a yaml-cpp one, say) may leak out of the loader.
+TEST(Scenario, MutatedFilesLoadOrThrowInputErrorOnly) {
+  const std::string original(builtin_kitchen_yaml());
+  const std::vector<std::string> junk = {".nan",
+                                         "-1",
+                                         "[",
+                                         "]",
+                                         "{a: b}",
+                                         "1e308",
+                                         "''",
+                                         "0",
+                                         "[1, 2, 3]",
+                                         ":",
+                                         "- x",
+                                         "~",
+                                         "!!str 4",
+                                         "&a",
+                                         "*a",
+                                         "-.inf",
+                                         "99999999999999999999",
+                                         "\"",
+                                         "\t"};
+  Rng rng(2024);
+  int loaded = 0, rejected = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::string text = original;
+    const int edits = 1 + static_cast<int>(rng.uniform_index(3));
+    for (int e = 0; e < edits; ++e) {
+      const std::size_t pos = rng.uniform_index(text.size());
+      switch (rng.uniform_index(3)) {
+        case 0:  // delete a few characters
+          text.erase(pos, 1 + rng.uniform_index(8));
+          break;
+        case 1:  // insert junk
+          text.insert(pos, junk[rng.uniform_index(junk.size())]);
+          break;
+        default: {  // replace a value token after a ':'
+          const std::size_t colon = text.find(": ", pos);
+          if (colon == std::string::npos) break;
+          const std::size_t end = text.find_first_of(",}\n", colon + 2);
+          text.replace(colon + 2, end == std::string::npos ? 0 : end - colon - 2,
+                       junk[rng.uniform_index(junk.size())]);
+        }
+      }
+    }
+    try {
+      load_scenario_text(text, "fuzz.yaml");
+      ++loaded;
+    } catch (const InputError& e) {
+      ++rejected;
+      const std::string what = e.what();
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+      EXPECT_EQ(what.rfind("fuzz.yaml:", 0), 0u) << what;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "unexpected " << typeid(e).name() << ": " << e.what() << "\n--- input:\n"
+                    << text;
+    }
+  }
+  EXPECT_GT(rejected, 200);
+  EXPECT_GT(loaded, 0);
 }
 
 }  // namespace
