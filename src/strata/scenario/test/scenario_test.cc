@@ -1,8 +1,11 @@
 #include "strata/scenario/scenario.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <string>
 #include <typeinfo>
@@ -185,6 +188,59 @@ TEST(Scenario, MutatedFilesLoadOrThrowInputErrorOnly) {
   }
   EXPECT_GT(rejected, 200);
   EXPECT_GT(loaded, 0);
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+// A scenario on a ROS map_server map: a 4 m x 3 m room (0.1 m cells) with a
+// wall at x = 2 m that has a door unless `closed`.
+std::filesystem::path write_ros_room(const std::filesystem::path& dir, bool closed) {
+  std::filesystem::create_directories(dir / "maps");
+  std::ofstream pgm(dir / "maps" / "room.pgm");
+  pgm << "P2\n# a room\n40 30\n255\n";
+  for (int row = 0; row < 30; ++row) {  // row 0 is the top of the image
+    for (int col = 0; col < 40; ++col) {
+      const bool border = row == 0 || row == 29 || col == 0 || col == 39;
+      const bool wall = col == 20 && (closed || row < 10 || row > 20);
+      pgm << ((border || wall) ? 0 : 254) << (col == 39 ? "\n" : " ");
+    }
+  }
+  std::ofstream(dir / "maps" / "room.yaml")
+      << "image: room.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const std::filesystem::path scenario = dir / "scenario.yaml";
+  std::ofstream(scenario) << "name: ros_room\nmap: {map_yaml: maps/room.yaml}\n"
+                             "places:\n  far: {x: 3.2, y: 1.5, phi: 0}\n"
+                             "robot: {radius: 0.25, start: {x: 0.8, y: 1.5, phi: 0}}\n";
+  return scenario;
+}
+
+TEST(Scenario, RosMapIsResolvedRelativeToTheScenarioFile) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("strata_scenario_ros_" + std::to_string(::getpid()));
+  const std::filesystem::path open_room = write_ros_room(dir / "open", false);
+  const Scenario s = load_scenario_file(open_room.string());
+  EXPECT_EQ(s.grid.width(), 40);
+  EXPECT_EQ(s.grid.height(), 30);
+  EXPECT_EQ(s.grid.state_at(Vec2(2.05, 0.5)), CellState::kOccupied);
+  EXPECT_EQ(s.grid.state_at(Vec2(2.05, 1.5)), CellState::kFree);
+  EXPECT_TRUE(s.shapes.empty());
+  EXPECT_NE(s.map_yaml_path.find("maps/room.yaml"), std::string::npos);
+
+  const std::filesystem::path closed_room = write_ros_room(dir / "closed", true);
+  try {
+    load_scenario_file(closed_room.string());
+    ADD_FAILURE() << "the place behind the closed wall was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), closed_room.string() +
+                                         ":4:8: places.far: unreachable from the robot's start "
+                                         "(0.80, 1.50): no free path for a disc of radius 0.25 m");
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
