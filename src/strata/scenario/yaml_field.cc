@@ -124,6 +124,12 @@ YAML::Node parse_yaml_document(const std::string& text, const std::string& file)
 YamlField::YamlField(YAML::Node node, std::string file)
     : node_(std::move(node)), file_(std::move(file)), fallback_(YAML::Mark::null_mark()) {}
 
+YamlField::YamlField(YAML::Node node, std::string file, std::string path)
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      fallback_(YAML::Mark::null_mark()) {}
+
 YamlField::YamlField(YAML::Node node, std::string file, std::string path, YAML::Mark fallback)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), fallback_(fallback) {}
 

@@ -45,6 +45,9 @@ class YamlField {
  public:
   /// The document root (path "").
   YamlField(YAML::Node node, std::string file);
+  /// A node read on its own, named `path` in messages (e.g. a raw block kept
+  /// by the scenario: YamlField(scenario.adaptation, scenario.source, "adaptation")).
+  YamlField(YAML::Node node, std::string file, std::string path);
 
   /// Present: defined and not null (`key:` with no value counts as absent).
   bool present() const { return node_.IsDefined() && !node_.IsNull(); }

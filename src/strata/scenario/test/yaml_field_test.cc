@@ -70,6 +70,14 @@ TEST(YamlField, SequencesNameTheirElements) {
             "t.yaml:2:25: persons[0].route[1][1]: expected a number, got 'oops'");
 }
 
+TEST(YamlField, AKeptBlockIsReadUnderItsOwnPath) {
+  const YAML::Node block =
+      parse_yaml_document("x: 1\nadaptation:\n  modes: 3\n", "k.yaml")["adaptation"];
+  const YamlField f(block, "k.yaml", "adaptation");
+  EXPECT_EQ(error_of([&] { f.check_keys({"mode"}); }),
+            "k.yaml:3:3: adaptation.modes: unknown key (did you mean 'mode'?)");
+}
+
 TEST(YamlField, SyntaxErrorsHaveAPosition) {
   EXPECT_EQ(error_of([] { parse_yaml_document("a: [1, 2\n", "s.yaml"); }).rfind("s.yaml:", 0), 0u);
 }
