@@ -2,7 +2,9 @@ add_executable(strata
   main.cc
   run_command.cc
   validate_command.cc
-  map_command.cc)
+  map_command.cc
+  bench_command.cc kb_command.cc)
+target_link_libraries(strata PRIVATE strata_control strata_knowledge strata_planning)
 target_link_libraries(strata PRIVATE
   strata_core strata_world
   strata_scenario strata_executive

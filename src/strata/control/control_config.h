@@ -13,8 +13,9 @@ namespace strata {
 
 /// The native SQP solver (control/native_solver.h).
 struct NativeSolverConfig {
-  int max_iterations = 40;              ///< SQP iterations
-  double step_tolerance = 1e-7;         ///< stop when the QP step is this small (∞-norm of Δu)
+  int max_iterations = 40;       ///< SQP iterations
+  double step_tolerance = 1e-7;  ///< stop when the QP step is this small (∞-norm of Δu)
+  double cost_tolerance = 1e-5;  ///< ... or when an iteration gains less than this share of J
   double feasibility_tolerance = 1e-7;  ///< internal target; feasible results are checked at 1e-6
   double relevance_distance_m = 1.5;    ///< constraints with more slack are left out of the QP
 
@@ -22,6 +23,8 @@ struct NativeSolverConfig {
     v.field("max_iterations", max_iterations, "SQP iterations", {.min = 1, .max = 10000});
     v.field("step_tolerance", step_tolerance, "stop when |Δu|∞ is below this",
             {.min = 1e-14, .max = 1.0});
+    v.field("cost_tolerance", cost_tolerance, "stop when the relative merit gain is below this",
+            {.min = 0.0, .max = 1.0});
     v.field("feasibility_tolerance", feasibility_tolerance, "internal constraint tolerance",
             {.min = 1e-12, .max = 1e-6});
     v.field("relevance_distance_m", relevance_distance_m,

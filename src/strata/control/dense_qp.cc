@@ -13,9 +13,10 @@ DenseQp::DenseQp(int n, int max_constraints)
       a(n),
       normals(n, max_constraints),
       b(max_constraints),
+      unit(static_cast<std::size_t>(max_constraints), 0),
       n_(n),
       max_m_(max_constraints),
-      l_(n, n),
+      llt_(n),
       j_(n, n),
       r_(n, n),
       j0_(n, n),
@@ -26,35 +27,18 @@ DenseQp::DenseQp(int n, int max_constraints)
       u_(n + 1),
       tmp_(n),
       s_(max_constraints),
+      norm_inv_(max_constraints),
       active_(static_cast<std::size_t>(n), -1),
       lambda_(static_cast<std::size_t>(max_constraints), 0.0),
       excluded_(static_cast<std::size_t>(max_constraints), 0) {}
 
 bool DenseQp::factor() {
-  // In-place Cholesky G = L Lᵀ, then J0 = L⁻ᵀ (upper triangular).
-  l_.setZero();
-  for (int j = 0; j < n_; ++j) {
-    double diag = G(j, j);
-    for (int k = 0; k < j; ++k) diag -= l_(j, k) * l_(j, k);
-    if (!(diag > 0.0) || !std::isfinite(diag)) return false;
-    const double ljj = std::sqrt(diag);
-    l_(j, j) = ljj;
-    for (int i = j + 1; i < n_; ++i) {
-      double v = G(i, j);
-      for (int k = 0; k < j; ++k) v -= l_(i, k) * l_(j, k);
-      l_(i, j) = v / ljj;
-    }
-  }
-  // Linv lower triangular by forward substitution, J0 = Linvᵀ.
-  j0_.setZero();
-  for (int c = 0; c < n_; ++c) {
-    for (int i = c; i < n_; ++i) {
-      double v = (i == c) ? 1.0 : 0.0;
-      for (int k = c; k < i; ++k) v -= l_(i, k) * j0_(c, k);
-      j0_(c, i) = v / l_(i, i);  // j0_(c, i) = Linv(i, c)
-    }
-  }
-  return true;
+  // G = L Lᵀ = Uᵀ U, then J0 = L⁻ᵀ = U⁻¹ (upper triangular).
+  llt_.compute(G);
+  if (llt_.info() != Eigen::Success) return false;
+  j0_.setIdentity();
+  llt_.matrixU().solveInPlace(j0_);
+  return j0_.allFinite();
 }
 
 void DenseQp::start() {
@@ -68,7 +52,7 @@ void DenseQp::start() {
 void DenseQp::add_constraint(int p) {
   // d = Jᵀ n_p is current in d_. Zero d[q+1..n−1] by rotations from the bottom.
   for (int j = n_ - 1; j > q_; --j) {
-    const double h = std::hypot(d_[j - 1], d_[j]);
+    const double h = std::sqrt(d_[j - 1] * d_[j - 1] + d_[j] * d_[j]);
     if (h == 0.0) continue;
     const double c = d_[j - 1] / h, s = d_[j] / h;
     d_[j - 1] = h;
@@ -91,7 +75,7 @@ void DenseQp::drop_constraint(int l) {
   --q_;
   // R is now upper Hessenberg in columns l..q−1: rotate rows (k, k+1).
   for (int k = l; k < q_; ++k) {
-    const double h = std::hypot(r_(k, k), r_(k + 1, k));
+    const double h = std::sqrt(r_(k, k) * r_(k, k) + r_(k + 1, k) * r_(k + 1, k));
     if (h == 0.0) continue;
     const double c = r_(k, k) / h, s = r_(k + 1, k) / h;
     for (int col = k; col < q_; ++col) {
@@ -112,6 +96,10 @@ DenseQp::Status DenseQp::solve() {
   for (int i = 0; i < num_constraints; ++i) excluded_[static_cast<std::size_t>(i)] = 0;
   if (!factor()) return Status::kNotConvex;
   const int max_iter = 10 * (n_ + num_constraints) + 20;
+  for (int i = 0; i < num_constraints; ++i) {
+    const double nn = normals.col(i).norm();
+    norm_inv_[i] = nn > 0.0 ? 1.0 / nn : 1.0;
+  }
   bool restart = true;
   while (restart) {
     restart = false;
@@ -124,10 +112,10 @@ DenseQp::Status DenseQp::solve() {
       double s_p = 0.0;
       for (int i = 0; i < num_constraints; ++i) {
         if (excluded_[static_cast<std::size_t>(i)]) continue;
-        const double s = normals.col(i).dot(x_) - b[i];
-        const double nn = normals.col(i).norm();
-        const double scaled = nn > 0.0 ? s / nn : s;
-        s_[i] = s;
+        const int u = unit[static_cast<std::size_t>(i)];
+        const double s =
+            (u == 0 ? normals.col(i).dot(x_) : (u > 0 ? x_[u - 1] : -x_[-u - 1])) - b[i];
+        const double scaled = s * norm_inv_[i];
         if (scaled < worst - 1e-12) {
           bool active = false;
           for (int k = 0; k < q_ && !active; ++k)
@@ -149,7 +137,12 @@ DenseQp::Status DenseQp::solve() {
       // Step 2: move until p is active or an active constraint must go.
       for (;;) {
         if (++iterations_ > max_iter) return Status::kIterationLimit;
-        d_.noalias() = j_.transpose() * normals.col(p);
+        const int up = unit[static_cast<std::size_t>(p)];
+        if (up == 0) {
+          d_.noalias() = j_.transpose() * normals.col(p);
+        } else {
+          d_ = (up > 0 ? 1.0 : -1.0) * j_.row(std::abs(up) - 1).transpose();
+        }
         z_.noalias() = j_.rightCols(n_ - q_) * d_.tail(n_ - q_);
         for (int i = q_ - 1; i >= 0; --i) {
           double v = d_[i];

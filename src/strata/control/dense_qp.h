@@ -13,6 +13,7 @@
 /// solve restarts without it; such constraints are reported. All memory is
 /// reserved in the constructor; solve() does not allocate.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -31,6 +32,9 @@ class DenseQp {
   Eigen::VectorXd a;
   Eigen::MatrixXd normals;
   Eigen::VectorXd b;
+  /// Optional fast path for bound constraints: unit[i] = k + 1 if n_i = +e_k,
+  /// −(k + 1) if n_i = −e_k (the column of `normals` must still hold it), 0 otherwise.
+  std::vector<int> unit;
   int num_constraints = 0;
 
   Status solve();
@@ -51,11 +55,11 @@ class DenseQp {
 
   int n_;
   int max_m_;
-  Eigen::MatrixXd l_;   // Cholesky factor of G
+  Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd j_;   // J = L⁻ᵀ Q
   Eigen::MatrixXd r_;   // upper triangular, first q columns used
   Eigen::MatrixXd j0_;  // L⁻ᵀ, kept for restarts
-  Eigen::VectorXd x_, d_, z_, r_dir_, u_, tmp_, s_;
+  Eigen::VectorXd x_, d_, z_, r_dir_, u_, tmp_, s_, norm_inv_;
   std::vector<int> active_;
   std::vector<double> lambda_;
   std::vector<char> excluded_;

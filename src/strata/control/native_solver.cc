@@ -164,9 +164,11 @@ class NativeSolver final : public MpcSolver {
           const int i = 2 * j + c;
           qp.normals.col(k).setZero();
           qp.normals(i, k) = 1.0;
+          qp.unit[static_cast<std::size_t>(k)] = i + 1;
           qp.b[k++] = lo[c] - w.u[static_cast<std::size_t>(j)][c];
           qp.normals.col(k).setZero();
           qp.normals(i, k) = -1.0;
+          qp.unit[static_cast<std::size_t>(k)] = -(i + 1);
           qp.b[k++] = w.u[static_cast<std::size_t>(j)][c] - hi[c];
         }
       }
@@ -174,6 +176,7 @@ class NativeSolver final : public MpcSolver {
       for (int l = 0; l < m; ++l) {
         if (w.slack[l] > cfg_.relevance_distance_m) continue;
         constraint_gradient(p, w.states, w.s, l, qp.normals.col(k));
+        qp.unit[static_cast<std::size_t>(k)] = 0;
         qp.b[k++] = -w.slack[l];
       }
       qp.num_constraints = k;
@@ -205,7 +208,11 @@ class NativeSolver final : public MpcSolver {
       if (!accepted) break;
       std::swap(w.u, w.trial);
       cur = simulate(p, w.u, w.states, w.locations, &w.slack);
-      if (alpha * du.lpNorm<Eigen::Infinity>() < cfg_.step_tolerance &&
+      const double phi_new = cur.cost + mu * cur.violation_sum;
+      // Gauss-Newton converges linearly on these residuals: stop when a full
+      // iteration gains less than cost_tolerance of the merit.
+      const bool small_gain = phi - phi_new <= cfg_.cost_tolerance * std::max(phi, 1e-9);
+      if ((small_gain || alpha * du.lpNorm<Eigen::Infinity>() < cfg_.step_tolerance) &&
           cur.violation_max <= cfg_.feasibility_tolerance) {
         out.converged = true;
         break;

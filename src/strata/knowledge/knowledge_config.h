@@ -10,24 +10,20 @@ namespace strata {
 
 /// Weights of the situation distance (knowledge/situation.h): each block of
 /// the key is multiplied by its weight, so the key's Euclidean distance is
-/// the documented weighted distance. Units: 1/m for positions, s/m for
-/// velocities, 1/rad (approximately, via the chord) for the heading.
+/// the documented weighted distance. Units: 1/m for positions, 1/rad
+/// (approximately, via the chord) for the heading.
 struct SimilarityWeights {
   double robot_position = 1.0;
   double robot_heading = 0.5;
   double person_position = 1.0;
-  double person_velocity = 0.5;
   double reference = 1.0;
-  double goal = 0.2;
 
   void visit_params(ParamVisitor& v) {
     v.field("robot_position", robot_position, "weight of the robot position, 1/m", {.min = 0.0});
     v.field("robot_heading", robot_heading, "weight of the robot heading (cos, sin)", {.min = 0.0});
     v.field("person_position", person_position, "weight of person positions, 1/m", {.min = 0.0});
-    v.field("person_velocity", person_velocity, "weight of person velocities, s/m", {.min = 0.0});
     v.field("reference", reference, "weight of the reference relative to the robot, 1/m",
             {.min = 0.0});
-    v.field("goal", goal, "weight of the goal relative to the robot, 1/m", {.min = 0.0});
   }
 };
 

@@ -39,6 +39,7 @@ class BoundedResult {
     return full() ? out_[count_ - 1].distance : std::nextafter(max_sq_, kInf);
   }
   bool addPoint(double dist_sq, std::uint32_t index) {
+    if (alive_ && !(*alive_)[index]) return true;
     insert(dist_sq, (*ids_)[index]);
     return true;
   }
@@ -61,6 +62,7 @@ class BoundedResult {
     for (std::size_t i = 0; i < count_; ++i) out_[i].distance = std::sqrt(out_[i].distance);
   }
   const std::vector<std::uint64_t>* ids_ = nullptr;
+  const std::vector<char>* alive_ = nullptr;
 
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -118,87 +120,145 @@ class LinearIndex final : public NearestNeighbors {
   std::unordered_map<std::uint64_t, std::size_t> slot_;
 };
 
-class KdTreeIndex final : public NearestNeighbors {
- public:
-  KdTreeIndex() : NearestNeighbors("kdtree") { rebuild(); }
-
-  // nanoflann dataset adaptor interface.
-  std::size_t kdtree_get_point_count() const { return points_.size(); }
-  double kdtree_get_pt(std::uint32_t idx, std::size_t dim) const { return points_[idx][dim]; }
+// A point set seen by nanoflann through its dataset-adaptor interface.
+struct KeySet {
+  std::vector<SituationKey> points;
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  double kdtree_get_pt(std::uint32_t idx, std::size_t dim) const { return points[idx][dim]; }
   template <class Bbox>
   bool kdtree_get_bbox(Bbox&) const {
     return false;
   }
+};
+
+// Two levels: the bulk of the keys in a static nanoflann tree (one compact
+// tree; its search touches few cache lines) and the recent insertions in
+// nanoflann's dynamic tree (a logarithmic forest). When the recent part
+// outgrows a quarter of the bulk, both are merged into a new static tree.
+// Deletion is lazy in both (a dead flag checked for candidates only); the
+// bulk is rebuilt when half of it is dead.
+class KdTreeIndex final : public NearestNeighbors {
+ public:
+  KdTreeIndex() : NearestNeighbors("kdtree") { reset_recent(); }
 
  private:
-  using Tree =
-      nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, KdTreeIndex>,
-                                                 KdTreeIndex, kKeyDim, std::uint32_t>;
+  using Bulk = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, KeySet>,
+                                                   KeySet, kKeyDim, std::uint32_t>;
+  using Recent =
+      nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, KeySet>,
+                                                 KeySet, kKeyDim, std::uint32_t>;
+  struct Slot {
+    bool recent;
+    std::size_t index;
+  };
 
-  void rebuild() {
-    // Keep only live points, then index them afresh.
-    std::vector<SituationKey> pts;
+  void reset_recent() {
+    recent_ = KeySet{};
+    recent_ids_.clear();
+    recent_alive_.clear();
+    recent_tree_ = std::make_unique<Recent>(
+        kKeyDim, recent_, nanoflann::KDTreeSingleIndexAdaptorParams(16), std::size_t{1} << 24);
+  }
+
+  void rebuild_bulk() {
+    KeySet merged;
     std::vector<std::uint64_t> ids;
-    pts.reserve(live_);
+    std::vector<char> alive;
+    merged.points.reserve(live_);
     ids.reserve(live_);
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      if (alive_[i]) {
-        pts.push_back(points_[i]);
-        ids.push_back(ids_[i]);
+    for (std::size_t i = 0; i < bulk_.points.size(); ++i) {
+      if (bulk_alive_[i]) {
+        merged.points.push_back(bulk_.points[i]);
+        ids.push_back(bulk_ids_[i]);
       }
     }
-    points_ = std::move(pts);
-    ids_ = std::move(ids);
-    alive_.assign(points_.size(), 1);
+    for (std::size_t i = 0; i < recent_.points.size(); ++i) {
+      if (recent_alive_[i]) {
+        merged.points.push_back(recent_.points[i]);
+        ids.push_back(recent_ids_[i]);
+      }
+    }
+    bulk_tree_.reset();
+    bulk_ = std::move(merged);
+    bulk_ids_ = std::move(ids);
+    bulk_alive_.assign(bulk_ids_.size(), 1);
+    bulk_dead_ = 0;
     slot_.clear();
-    for (std::size_t i = 0; i < ids_.size(); ++i) slot_[ids_[i]] = i;
-    live_ = points_.size();
-    tree_ = std::make_unique<Tree>(kKeyDim, *this, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    for (std::size_t i = 0; i < bulk_ids_.size(); ++i) slot_[bulk_ids_[i]] = {false, i};
+    if (!bulk_.points.empty()) {
+      bulk_tree_ =
+          std::make_unique<Bulk>(kKeyDim, bulk_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+      bulk_tree_->buildIndex();
+    }
+    reset_recent();
   }
 
   void do_add(std::uint64_t id, const SituationKey& key) override {
     do_remove(id);
-    const std::size_t idx = points_.size();
-    points_.push_back(key);
-    ids_.push_back(id);
-    alive_.push_back(1);
-    slot_[id] = idx;
+    const std::size_t idx = recent_.points.size();
+    recent_.points.push_back(key);
+    recent_ids_.push_back(id);
+    recent_alive_.push_back(1);
+    slot_[id] = {true, idx};
     ++live_;
-    tree_->addPoints(static_cast<std::uint32_t>(idx), static_cast<std::uint32_t>(idx));
+    recent_tree_->addPoints(static_cast<std::uint32_t>(idx), static_cast<std::uint32_t>(idx));
+    if (recent_.points.size() > std::max<std::size_t>(512, bulk_.points.size() / 16))
+      rebuild_bulk();
   }
+
   bool do_remove(std::uint64_t id) override {
     auto it = slot_.find(id);
     if (it == slot_.end()) return false;
-    tree_->removePoint(it->second);
-    alive_[it->second] = 0;
+    const Slot s = it->second;
     slot_.erase(it);
     --live_;
-    if (points_.size() > 1024 && live_ < points_.size() / 2) rebuild();
+    if (s.recent) {
+      recent_alive_[s.index] = 0;
+      recent_tree_->removePoint(s.index);
+    } else {
+      bulk_alive_[s.index] = 0;
+      if (++bulk_dead_ > bulk_.points.size() / 2 && bulk_.points.size() > 64) rebuild_bulk();
+    }
     return true;
   }
+
   std::size_t do_nearest(const SituationKey& q, double max_sq,
                          std::span<Neighbor> out) const override {
     BoundedResult r(out, max_sq);
-    r.ids_ = &ids_;
-    if (live_ > 0) tree_->findNeighbors(r, q.data(), nanoflann::SearchParams(32, 0.0f, true));
+    const nanoflann::SearchParams params(32, 0.0f, false);
+    if (bulk_tree_) {
+      r.ids_ = &bulk_ids_;
+      r.alive_ = &bulk_alive_;
+      bulk_tree_->findNeighbors(r, q.data(), params);
+    }
+    if (!recent_.points.empty()) {
+      r.ids_ = &recent_ids_;
+      r.alive_ = &recent_alive_;
+      recent_tree_->findNeighbors(r, q.data(), params);
+    }
     r.finish();
     return r.size();
   }
   std::size_t do_size() const override { return live_; }
   void do_clear() override {
-    points_.clear();
-    ids_.clear();
-    alive_.clear();
+    bulk_tree_.reset();
+    bulk_ = KeySet{};
+    bulk_ids_.clear();
+    bulk_alive_.clear();
+    bulk_dead_ = 0;
+    slot_.clear();
     live_ = 0;
-    rebuild();
+    reset_recent();
   }
 
-  std::vector<SituationKey> points_;
-  std::vector<std::uint64_t> ids_;
-  std::vector<char> alive_;
-  std::unordered_map<std::uint64_t, std::size_t> slot_;
+  KeySet bulk_, recent_;
+  std::vector<std::uint64_t> bulk_ids_, recent_ids_;
+  std::vector<char> bulk_alive_, recent_alive_;
+  std::size_t bulk_dead_ = 0;
+  std::unordered_map<std::uint64_t, Slot> slot_;
   std::size_t live_ = 0;
-  std::unique_ptr<Tree> tree_;
+  std::unique_ptr<Bulk> bulk_tree_;
+  std::unique_ptr<Recent> recent_tree_;
 };
 
 }  // namespace

@@ -26,26 +26,15 @@ SituationKey situation_key(const Situation& s, const SimilarityWeights& w) {
   k[i++] = w.robot_heading * std::cos(s.robot[2]);
   k[i++] = w.robot_heading * std::sin(s.robot[2]);
   for (int p = 0; p < kKeyPersons; ++p) {
-    Eigen::Vector2d rel(kAbsentPersonOffset, kAbsentPersonOffset), vel(0.0, 0.0);
-    if (p < static_cast<int>(s.persons.size())) {
+    Eigen::Vector2d rel(kAbsentPersonOffset, kAbsentPersonOffset);
+    if (p < static_cast<int>(s.persons.size()))
       rel = s.persons[static_cast<std::size_t>(p)].position - x;
-      vel = s.persons[static_cast<std::size_t>(p)].velocity;
-    }
     k[i++] = w.person_position * rel[0];
     k[i++] = w.person_position * rel[1];
-    k[i++] = w.person_velocity * vel[0];
-    k[i++] = w.person_velocity * vel[1];
   }
-  const std::size_t h = s.reference.size();
-  const Eigen::Vector3d mid = h ? s.reference[(h - 1) / 2] : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d end = h ? s.reference[h - 1] : Eigen::Vector3d::Zero();
-  k[i++] = w.reference * mid[0];
-  k[i++] = w.reference * mid[1];
+  const Eigen::Vector3d end = s.reference.empty() ? Eigen::Vector3d::Zero() : s.reference.back();
   k[i++] = w.reference * end[0];
   k[i++] = w.reference * end[1];
-  const Eigen::Vector2d g = s.has_goal ? Eigen::Vector2d(s.goal - x) : Eigen::Vector2d::Zero();
-  k[i++] = w.goal * g[0];
-  k[i++] = w.goal * g[1];
   return k;
 }
 

@@ -5,19 +5,22 @@
 /// velocities, the reference relative to the robot, the goal, the input
 /// sequence over H and its cost J.
 ///
-/// Similarity: the weighted Euclidean distance between keys
+/// Similarity (the paper's: robot state and persons' positions, plus where
+/// the reference goes): the weighted Euclidean distance between keys
 ///
-///   key(θ) = ( w_p·x1, w_p·x2, w_h·cos φ, w_h·sin φ,                robot
-///              for the kKeyPersons nearest persons, nearest first:
-///                w_q·(q − x), w_v·q̇,                                persons
-///              w_r·(y_{⌈H/2⌉} − x), w_r·(y_H − x),                 reference (positions)
-///              w_g·(g − x) )                                        goal (0 if none)
+///   key(θ) = ( w_p·x1, w_p·x2, w_h·cos φ, w_h·sin φ,          robot
+///              w_q·(q_i − x) for the kKeyPersons nearest persons, nearest first,
+///              w_r·(y_H − x) )                                 end of the reference
 ///
 /// Heading wrap-around: φ enters as (cos φ, sin φ), so headings π − ε and
 /// −π + ε are close; the chord 2 sin(Δφ/2) ≈ Δφ for small differences.
 /// Canonical order of persons: by distance to the robot (then x, then y);
 /// fewer persons than kKeyPersons are padded with a far-away standing person
-/// (kAbsentPersonOffset ahead of the robot in x1 and x2).
+/// (kAbsentPersonOffset ahead of the robot in x1 and x2). Persons' velocities,
+/// the rest of the reference and the goal are part of θ but not of the key:
+/// they would add 8 dimensions and make an exact k-d tree search slow (see
+/// nearest_neighbors.h); the knowledge base's hit test re-simulates the stored
+/// inputs on the full current problem instead, so nothing is reused unchecked.
 
 #include <Eigen/Core>
 #include <array>
@@ -29,7 +32,7 @@
 namespace strata {
 
 inline constexpr int kKeyPersons = 2;
-inline constexpr int kKeyDim = 4 + 4 * kKeyPersons + 4 + 2;
+inline constexpr int kKeyDim = 4 + 2 * kKeyPersons + 2;
 inline constexpr double kAbsentPersonOffset = 10.0;
 using SituationKey = std::array<double, kKeyDim>;
 

@@ -1,0 +1,192 @@
+// `strata bench mpc`: every MPC solver on the same random kitchen problems,
+// and the knowledge base's lookup times and mission replay.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "strata/cli/commands.h"
+#include "strata/control/mpc_bench.h"
+#include "strata/control/mpc_solver.h"
+#include "strata/core/error.h"
+#include "strata/planning/abstraction.h"
+#include "strata/planning/value_iteration.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata::cli {
+namespace {
+
+struct BenchMpcArgs {
+  int problems = 200;
+  std::uint64_t seed = 1;
+  bool json = false;
+  std::string scenario = "kitchen";
+  std::vector<std::string> solvers;
+};
+
+// Reference trajectories of the planning layer between the scenario's
+// places: Σ abstracted from the robot flow, the static optimum by value
+// iteration, its greedy plan grounded in the continuous dynamics, integrated
+// every Δt. The legs follow the tasks (from → to, then on to the next task).
+std::vector<std::vector<RobotState>> planned_paths(const Scenario& sc) {
+  const PlanningConfig& cfg = sc.planning;
+  const Abstraction abstraction(sc.distance_field, sc.robot, AbstractionParams::from(cfg));
+  std::vector<std::pair<std::string, std::string>> legs;
+  std::string at = sc.places.empty() ? "" : sc.places.front().name;
+  for (const TaskSpec& t : sc.tasks) {
+    if (!at.empty() && at != t.from) legs.emplace_back(at, t.from);
+    legs.emplace_back(t.from, t.to);
+    at = t.to;
+  }
+  if (legs.empty() && sc.places.size() >= 2) {
+    for (std::size_t i = 0; i + 1 < sc.places.size(); ++i) {
+      legs.emplace_back(sc.places[i].name, sc.places[i + 1].name);
+    }
+  }
+  std::sort(legs.begin(), legs.end());
+  legs.erase(std::unique(legs.begin(), legs.end()), legs.end());
+  std::vector<std::vector<RobotState>> paths;
+  for (const auto& [from_name, to_name] : legs) {
+    const PlaceSpec* from = sc.find_place(from_name);
+    const PlaceSpec* to = sc.find_place(to_name);
+    if (!from || !to) continue;
+    std::vector<StateId> goals =
+        abstraction.states_near(to->approach.position(), cfg.goal_radius_m);
+    if (goals.empty()) {
+      goals = abstraction.states_of_cell(
+          abstraction.cell_of_state(abstraction.nearest_state(to->approach)));
+    }
+    const TransitionSystem system = abstraction.system()
+                                        .with_start(abstraction.nearest_state(from->approach))
+                                        .with_goals(goals);
+    PlanningProblem problem;
+    problem.system = &system;
+    problem.max_steps = cfg.max_steps;
+    const ValueIterationResult vi = value_iteration(problem, cfg.gamma);
+    const GroundedPlan plan = ground_greedy_plan(abstraction, problem, vi.q, from->approach);
+    if (!plan.reached_goal || plan.actions.empty()) continue;
+    std::vector<RobotState> y = reference_trajectory(abstraction, from->approach, plan.actions);
+    if (y.size() >= 2) paths.push_back(std::move(y));
+  }
+  return paths;
+}
+
+int run_bench_mpc(const BenchMpcArgs& args) {
+  if (args.problems < 1) throw InputError({}, "--problems", "must be at least 1");
+  const Scenario sc =
+      args.scenario == "kitchen" ? builtin_kitchen() : load_scenario_file(args.scenario);
+  std::vector<std::string> solvers = args.solvers.empty() ? mpc_solver_names() : args.solvers;
+  for (const std::string& s : solvers) make_mpc_solver(s, sc.control);  // unknown name: InputError
+
+  MpcBenchSetup setup;
+  setup.map = &sc.distance_field;
+  setup.robot = sc.robot;
+  setup.control = sc.control;
+  setup.knowledge = sc.knowledge_base;
+  setup.measurement_noise_m = sc.measurement_noise_m;
+  setup.persons = std::max<int>(2, static_cast<int>(sc.persons.size()));
+  if (!sc.persons.empty()) setup.person_radius_m = sc.persons.front().radius_m;
+  setup.paths = planned_paths(sc);
+  if (setup.paths.empty()) {
+    throw InputError({sc.source, 0, 0}, "places",
+                     "no reference path between the scenario's places");
+  }
+  const MpcBenchReport rep = run_mpc_bench(setup, args.problems, args.seed, solvers);
+
+  nlohmann::json out;
+  out["problems"] = rep.problems;
+  out["seed"] = args.seed;
+  out["scenario"] = sc.name;
+  out["reference_paths"] = setup.paths.size();
+  out["horizon"] = sc.control.horizon;
+  out["dt_s"] = sc.control.dt_s;
+  for (const SolverBenchStats& s : rep.solvers) {
+    out["solvers"][s.name] = {{"median_us", s.median_us},
+                              {"p99_us", s.p99_us},
+                              {"feasible_rate", s.feasible_rate},
+                              {"violations", s.violations},
+                              {"cost_gap_median", s.cost_gap_median},
+                              {"cost_gap_p95", s.cost_gap_p95},
+                              {"within_1pct_rate", s.within_1pct_rate},
+                              {"both_solved", s.both_solved},
+                              {"mean_iterations", s.mean_iterations}};
+  }
+  out["native_over_ipopt_median_time"] = rep.native_over_ipopt_median;
+  out["kb"] = {{"lookup_us",
+                {{"1000", rep.kb.lookup_1000.revisit_us},
+                 {"10000", rep.kb.lookup_10000.revisit_us},
+                 {"100000", rep.kb.lookup_100000.revisit_us}}},
+               {"lookup_found_rate",
+                {{"1000", rep.kb.lookup_1000.revisit_found},
+                 {"10000", rep.kb.lookup_10000.revisit_found},
+                 {"100000", rep.kb.lookup_100000.revisit_found}}},
+               {"lookup_novel_us",
+                {{"1000", rep.kb.lookup_1000.novel_us},
+                 {"10000", rep.kb.lookup_10000.novel_us},
+                 {"100000", rep.kb.lookup_100000.novel_us}}},
+               {"lookup_novel_found_rate",
+                {{"1000", rep.kb.lookup_1000.novel_found},
+                 {"10000", rep.kb.lookup_10000.novel_found},
+                 {"100000", rep.kb.lookup_100000.novel_found}}},
+               {"hit_rate", rep.kb.hit_rate},
+               {"warm_rate", rep.kb.warm_rate},
+               {"iterations_kb", rep.kb.iterations_kb},
+               {"iterations_shift", rep.kb.iterations_shift},
+               {"mission_problems", rep.kb.mission_problems},
+               {"feasible_rate_kb", rep.kb.feasible_rate_kb},
+               {"mean_cost_kb", rep.kb.cost_kb},
+               {"mean_cost_shift", rep.kb.cost_shift}};
+  if (args.json) {
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << "MPC benchmark: " << rep.problems << " problems from " << sc.name << " ("
+            << setup.paths.size() << " planned reference paths), seed " << args.seed << "\n";
+  std::printf("%-8s %10s %10s %9s %6s %10s %10s %8s\n", "solver", "median_us", "p99_us", "feasible",
+              "viol", "gap_med", "gap_p95", "<=1%");
+  for (const SolverBenchStats& s : rep.solvers) {
+    std::printf("%-8s %10.1f %10.1f %9.3f %6d %10.2e %10.2e %8.3f\n", s.name.c_str(), s.median_us,
+                s.p99_us, s.feasible_rate, s.violations, s.cost_gap_median, s.cost_gap_p95,
+                s.within_1pct_rate);
+  }
+  std::printf("native / ipopt median time: %.4f\n", rep.native_over_ipopt_median);
+  std::printf("kb lookup, revisited situation: %.2f us (1000), %.2f us (10000), %.2f us (100000)\n",
+              rep.kb.lookup_1000.revisit_us, rep.kb.lookup_10000.revisit_us,
+              rep.kb.lookup_100000.revisit_us);
+  std::printf("kb lookup, novel situation:     %.2f us (1000), %.2f us (10000), %.2f us (100000)\n",
+              rep.kb.lookup_1000.novel_us, rep.kb.lookup_10000.novel_us,
+              rep.kb.lookup_100000.novel_us);
+  std::printf(
+      "kb mission replay (%d problems): hit rate %.3f, warm %.3f, iterations %.2f (kb) vs "
+      "%.2f (shift)\n",
+      rep.kb.mission_problems, rep.kb.hit_rate, rep.kb.warm_rate, rep.kb.iterations_kb,
+      rep.kb.iterations_shift);
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code) {
+  CLI::App* bench = app.add_subcommand("bench", "measure the algorithms on generated problems");
+  bench->require_subcommand(1);
+  auto args = std::make_shared<BenchMpcArgs>();
+  CLI::App* mpc = bench->add_subcommand(
+      "mpc",
+      "every MPC solver on the same random kitchen problems (robot poses along planned\n"
+      "reference paths, persons near them): median/p99 solve time, feasible rate, violations\n"
+      "on exact simulation, cost gap to IPOPT; knowledge-base lookup time and mission replay");
+  mpc->add_option("--problems", args->problems, "number of random problems")->capture_default_str();
+  mpc->add_option("--seed", args->seed, "seed of the problem generator")->capture_default_str();
+  mpc->add_flag("--json", args->json, "print the results as JSON");
+  mpc->add_option("--scenario", args->scenario, "scenario file, or 'kitchen' (built in)")
+      ->capture_default_str();
+  mpc->add_option("--solvers", args->solvers, "solver names (default: all registered)")
+      ->delimiter(',');
+  mpc->callback([args, &exit_code] { exit_code = run_bench_mpc(*args); });
+}
+
+}  // namespace strata::cli

@@ -1,0 +1,103 @@
+#include "strata/control/experience_policy.h"
+
+#include <array>
+#include <chrono>
+
+namespace strata {
+
+const char* to_string(KbOutcome o) {
+  switch (o) {
+    case KbOutcome::kHit:
+      return "hit";
+    case KbOutcome::kWarm:
+      return "warm";
+    case KbOutcome::kCold:
+      return "cold";
+  }
+  return "unknown";
+}
+
+Situation situation_of(const MpcProblem& p, std::span<const RobotInput> inputs, double cost) {
+  Situation s;
+  s.robot = p.x0;
+  const double dt = p.config.dt_s;
+  for (const PersonForecast& f : p.persons) {
+    PersonSnapshot ps;
+    ps.position = f.positions.front();
+    ps.velocity =
+        f.positions.size() > 1 ? Vec2((f.positions[1] - f.positions[0]) / dt) : Vec2::Zero();
+    ps.radius_m = f.radius_m;
+    s.persons.push_back(ps);
+  }
+  for (const RobotState& y : p.reference) {
+    s.reference.emplace_back(y[0] - p.x0[0], y[1] - p.x0[1], wrap_angle(y[2] - p.x0[2]));
+  }
+  s.has_goal = p.has_goal;
+  s.goal = p.goal.center;
+  s.inputs.assign(inputs.begin(), inputs.end());
+  s.cost = cost;
+  canonicalize(s);
+  return s;
+}
+
+ExperienceGuidedMpc::ExperienceGuidedMpc(const MpcSolver& solver, KnowledgeBase& kb)
+    : solver_(&solver), kb_(&kb) {}
+
+KbStepResult ExperienceGuidedMpc::solve(const MpcProblem& p, std::span<const RobotInput> previous,
+                                        MpcResult& out, bool learn) {
+  const auto t0 = std::chrono::steady_clock::now();
+  KbStepResult step;
+  const int h = p.horizon();
+  guess_.resize(static_cast<std::size_t>(std::max(h, 0)));
+  const bool valid = validate_problem(p).empty();
+  const Situation* match = nullptr;
+  if (valid && kb_->config().enabled && kb_->size() > 0) {
+    // The key needs only state, persons, reference and goal: no inputs yet.
+    const Situation probe = situation_of(p, {}, 0.0);
+    std::array<Neighbor, 1> nn{};
+    if (kb_->lookup(kb_->key_of(probe), kb_->config().max_distance, nn) == 1) {
+      match = kb_->find(nn[0].id);
+      step.matched_id = nn[0].id;
+      step.distance = nn[0].distance;
+    }
+  }
+  if (match && static_cast<int>(match->inputs.size()) == h) {
+    for (int j = 0; j < h; ++j) {
+      guess_[static_cast<std::size_t>(j)] = match->inputs[static_cast<std::size_t>(j)];
+    }
+    out.states.resize(static_cast<std::size_t>(h) + 1);
+    const MpcEvaluation ev = evaluate(p, guess_, out.states, {});
+    const KnowledgeConfig& c = kb_->config();
+    if (ev.finite && ev.max_violation <= 1e-6 && inputs_within_bounds(p, guess_) &&
+        ev.cost <= match->cost * (1.0 + c.hit_relative_tolerance) + c.hit_absolute_tolerance) {
+      step.outcome = KbOutcome::kHit;
+      out.status = MpcStatus::kFeasible;
+      out.inputs = guess_;
+      out.cost = ev.cost;
+      out.iterations = 0;
+      out.max_violation = ev.max_violation;
+      out.cause = {};
+      out.used_fallback = false;
+      out.claim_rejected = false;
+      out.message.clear();
+      out.solve_time_us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+      return step;
+    }
+    step.outcome = KbOutcome::kWarm;
+  } else {
+    step.outcome = KbOutcome::kCold;
+    step.matched_id = 0;
+    if (valid) shift_inputs(p, previous, guess_);
+  }
+  solver_->solve_into(p,
+                      valid ? std::span<const RobotInput>(guess_) : std::span<const RobotInput>(),
+                      workspace_, out);
+  out.solve_time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  if (learn && out.ok() && kb_->config().enabled)
+    kb_->insert(situation_of(p, out.inputs, out.cost));
+  return step;
+}
+
+}  // namespace strata

@@ -1,0 +1,386 @@
+#include "strata/control/mpc_bench.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "strata/control/experience_policy.h"
+#include "strata/control/mpc_solver.h"
+#include "strata/control/person_prediction.h"
+#include "strata/knowledge/knowledge_base.h"
+
+namespace strata {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+const RobotState& path_at(const std::vector<RobotState>& path, std::size_t i) {
+  return path[std::min(i, path.size() - 1)];
+}
+
+MpcProblem base_problem(const MpcBenchSetup& s) {
+  MpcProblem p;
+  p.robot = s.robot;
+  p.config = s.control;
+  p.map = s.map;
+  return p;
+}
+
+void fill_reference(const MpcBenchSetup& s, const std::vector<RobotState>& path, std::size_t k,
+                    MpcProblem& p) {
+  p.reference.clear();
+  for (int j = 1; j <= s.control.horizon; ++j) {
+    p.reference.push_back(path_at(path, k + static_cast<std::size_t>(j)));
+  }
+  // Unwrap the reference headings next to the robot's, so the feed-forward
+  // guess turns the short way.
+  for (RobotState& y : p.reference) y[2] = p.x0[2] + wrap_angle(y[2] - p.x0[2]);
+}
+
+bool clear_of_map(const MpcBenchSetup& s, const Vec2& pos, double radius) {
+  return !s.map || s.map->distance(pos) >= radius;
+}
+
+}  // namespace
+
+std::vector<MpcProblem> random_mpc_problems(const MpcBenchSetup& s, int n, Rng& rng) {
+  std::vector<MpcProblem> out;
+  if (s.paths.empty()) return out;
+  const int h = s.control.horizon;
+  const double dt = s.control.dt_s;
+  const double need_robot = s.robot.radius_m + s.control.static_margin_m + 0.02;
+  while (static_cast<int>(out.size()) < n) {
+    const auto& path = s.paths[rng.uniform_index(s.paths.size())];
+    const std::size_t k = rng.uniform_index(std::max<std::size_t>(path.size() - 1, 1));
+    MpcProblem p = base_problem(s);
+    const RobotState& on = path[k];
+    p.x0 = RobotState(on[0] + rng.normal(0.0, 0.1), on[1] + rng.normal(0.0, 0.1),
+                      wrap_angle(on[2] + rng.normal(0.0, 0.15)));
+    if (!clear_of_map(s, p.x0.head<2>(), need_robot)) continue;
+    fill_reference(s, path, k, p);
+    bool ok = true;
+    for (int i = 0; i < s.persons && ok; ++i) {
+      PersonForecast f;
+      f.radius_m = s.person_radius_m;
+      const double ahead_m = rng.uniform(0.5, 3.0);
+      // Path samples are Δt apart; walk along until `ahead_m` is covered.
+      std::size_t idx = k;
+      double covered = 0.0;
+      while (idx + 1 < path.size() && covered < ahead_m) {
+        covered += (path[idx + 1].head<2>() - path[idx].head<2>()).norm();
+        ++idx;
+      }
+      const Vec2 q0 = path[idx].head<2>() + Vec2(rng.normal(0.0, 0.6), rng.normal(0.0, 0.6));
+      Vec2 vel = Vec2::Zero();
+      if (!rng.bernoulli(0.2)) {
+        const double speed = rng.uniform(0.2, 1.0);
+        const double dir = rng.uniform(-std::numbers::pi, std::numbers::pi);
+        vel = speed * Vec2(std::cos(dir), std::sin(dir));
+      }
+      const double clear = s.robot.radius_m + f.radius_m + s.control.person_margin_m + 0.05;
+      if ((q0 - p.x0.head<2>()).norm() < clear || !clear_of_map(s, q0, f.radius_m)) {
+        ok = false;
+        break;
+      }
+      for (int j = 0; j <= h; ++j) f.positions.push_back(q0 + (j * dt) * vel);
+      p.persons.push_back(std::move(f));
+    }
+    if (!ok) continue;
+    p.z0 = location_at_step(p, p.x0.head<2>(), 0);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int queries, Rng& rng) {
+  KnowledgeConfig cfg = setup.knowledge;
+  cfg.capacity = std::max(entries, 1);
+  cfg.index = "kdtree";
+  KnowledgeBase kb(cfg);
+  const std::vector<RobotInput> no_inputs;
+  std::vector<Situation> kept;
+  const int keep_every = std::max(1, entries / std::max(queries, 1));
+  int drawn = 0;
+  // Problems are drawn in chunks to keep memory small.
+  while (static_cast<int>(kb.size()) < entries) {
+    const int chunk = std::min(5000, entries - static_cast<int>(kb.size()));
+    for (const MpcProblem& p : random_mpc_problems(setup, chunk, rng)) {
+      Situation s = situation_of(p, no_inputs, 0.0);
+      if (drawn++ % keep_every == 0 && static_cast<int>(kept.size()) < queries) kept.push_back(s);
+      kb.insert(std::move(s));
+    }
+  }
+  std::vector<SituationKey> revisit, novel;
+  const double sigma = setup.measurement_noise_m;
+  for (Situation s : kept) {
+    s.robot[0] += rng.normal(0.0, sigma);
+    s.robot[1] += rng.normal(0.0, sigma);
+    s.robot[2] += rng.normal(0.0, sigma);
+    for (PersonSnapshot& q : s.persons)
+      q.position += Vec2(rng.normal(0.0, sigma), rng.normal(0.0, sigma));
+    canonicalize(s);
+    revisit.push_back(kb.key_of(s));
+  }
+  for (const MpcProblem& p : random_mpc_problems(setup, queries, rng)) {
+    novel.push_back(kb.key_of(situation_of(p, no_inputs, 0.0)));
+  }
+  auto time_us = [&](const std::vector<SituationKey>& keys, double* found) {
+    std::array<Neighbor, 1> nn{};
+    std::size_t n = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const SituationKey& k : keys) n += kb.lookup(k, cfg.max_distance, nn);
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    *found = static_cast<double>(n) / std::max<double>(1.0, static_cast<double>(keys.size()));
+    return us / std::max<double>(1.0, static_cast<double>(keys.size()));
+  };
+  KbLookupTimes t;
+  t.revisit_us = time_us(revisit, &t.revisit_found);
+  t.novel_us = time_us(novel, &t.novel_found);
+  return t;
+}
+
+namespace {
+
+// A mission: the robot drives every path in turn in closed loop with the
+// native solver; two persons walk back and forth across its way. Returns the
+// problems of each tick with predictions from noisy measurements drawn from
+// `noise_seed`, for the recorded robot states.
+struct MissionRecord {
+  std::vector<RobotState> robot;
+  std::vector<RobotLocation> location;
+  std::vector<std::pair<int, std::size_t>> path_tick;  // path index, sample index
+  std::vector<std::vector<Vec2>> persons;              // true positions per tick
+};
+
+struct Walker {
+  Vec2 a, b;
+  double speed;
+  double s = 0.0;  // position along a → b → a, m
+  Vec2 at() const {
+    const double len = (b - a).norm();
+    const double period = 2.0 * len;
+    double u = std::fmod(s, period);
+    if (u > len) u = period - u;
+    return a + (len > 0 ? u / len : 0.0) * (b - a);
+  }
+};
+
+MissionRecord record_mission(const MpcBenchSetup& s, Rng& rng, int max_ticks) {
+  MissionRecord rec;
+  const auto native = make_mpc_solver("native", s.control);
+  std::unique_ptr<MpcWorkspace> ws;
+  std::vector<Walker> walkers;
+  for (int i = 0; i < s.persons; ++i) {
+    // Crossing segments centred on random points of random paths.
+    const auto& path = s.paths[rng.uniform_index(s.paths.size())];
+    const Vec2 c = path[rng.uniform_index(path.size())].head<2>();
+    const double dir = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    const Vec2 d(std::cos(dir), std::sin(dir));
+    walkers.push_back({c - 1.5 * d, c + 1.5 * d, rng.uniform(0.3, 0.8), rng.uniform(0.0, 3.0)});
+  }
+  std::vector<RobotInput> previous;
+  for (std::size_t pi = 0; pi < s.paths.size(); ++pi) {
+    const auto& path = s.paths[pi];
+    RobotState x = path.front();
+    RobotLocation z = RobotLocation::kZ1;
+    previous.clear();
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+      if (static_cast<int>(rec.robot.size()) >= max_ticks) return rec;
+      std::vector<Vec2> truth;
+      for (const Walker& w : walkers) truth.push_back(w.at());
+      MpcProblem p = base_problem(s);
+      p.x0 = x;
+      p.z0 = z;
+      fill_reference(s, path, k, p);
+      for (const Walker& w : walkers) {
+        PersonForecast f;
+        f.radius_m = s.person_radius_m;
+        Walker ahead = w;
+        for (int j = 0; j <= s.control.horizon; ++j) {
+          f.positions.push_back(ahead.at());
+          ahead.s += w.speed * s.control.dt_s;
+        }
+        p.persons.push_back(std::move(f));
+      }
+      rec.robot.push_back(x);
+      rec.location.push_back(z);
+      rec.path_tick.emplace_back(static_cast<int>(pi), k);
+      rec.persons.push_back(truth);
+      const MpcResult r = native->solve(p, previous, ws);
+      previous = r.inputs;
+      x = r.states[1];
+      z = location_at_step(p, x.head<2>(), 1);
+      for (Walker& w : walkers) w.s += w.speed * s.control.dt_s;
+    }
+  }
+  return rec;
+}
+
+std::vector<MpcProblem> mission_problems(const MpcBenchSetup& s, const MissionRecord& rec,
+                                         std::uint64_t noise_seed) {
+  Rng noise(noise_seed);
+  std::vector<MpcProblem> out;
+  std::vector<PersonTracker> trackers;
+  for (int i = 0; i < s.persons; ++i) {
+    trackers.emplace_back(s.control.prediction, s.measurement_noise_m, s.person_radius_m);
+  }
+  for (std::size_t t = 0; t < rec.robot.size(); ++t) {
+    MpcProblem p = base_problem(s);
+    p.x0 = rec.robot[t];
+    p.z0 = rec.location[t];
+    fill_reference(s, s.paths[static_cast<std::size_t>(rec.path_tick[t].first)],
+                   rec.path_tick[t].second, p);
+    for (int i = 0; i < s.persons; ++i) {
+      const Vec2 truth = rec.persons[t][static_cast<std::size_t>(i)];
+      trackers[static_cast<std::size_t>(i)].update(
+          truth + Vec2(noise.normal(0.0, s.measurement_noise_m),
+                       noise.normal(0.0, s.measurement_noise_m)),
+          s.control.dt_s);
+      p.persons.push_back(
+          trackers[static_cast<std::size_t>(i)].predict(s.control.horizon, s.control.dt_s));
+    }
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+}  // namespace
+
+MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint64_t seed,
+                             std::span<const std::string> solvers) {
+  MpcBenchReport rep;
+  rep.problems = problems;
+  Rng rng(seed);
+  Rng problem_rng = rng.derive(1);
+  const std::vector<MpcProblem> probs = random_mpc_problems(setup, problems, problem_rng);
+
+  std::vector<std::string> names(solvers.begin(), solvers.end());
+  if (std::find(names.begin(), names.end(), "ipopt") == names.end()) names.push_back("ipopt");
+  // IPOPT first: it is the reference of the cost gaps.
+  std::stable_partition(names.begin(), names.end(), [](const auto& n) { return n == "ipopt"; });
+  std::vector<std::vector<MpcResult>> results(names.size());
+  for (std::size_t si = 0; si < names.size(); ++si) {
+    auto solver = make_mpc_solver(names[si], setup.control);
+    std::unique_ptr<MpcWorkspace> ws;
+    MpcResult r;
+    for (const MpcProblem& p : probs) {
+      // Same initial guess for all: the reference feed-forward (empty warm start).
+      solver->solve_into(p, {}, ws, r);
+      results[si].push_back(r);
+    }
+  }
+  const std::vector<MpcResult>& ref = results[0];
+  double ipopt_median = 0.0, native_median = 0.0;
+  for (std::size_t si = 0; si < names.size(); ++si) {
+    SolverBenchStats st;
+    st.name = names[si];
+    std::vector<double> times, gaps;
+    int feasible = 0;
+    double iterations = 0.0;
+    for (std::size_t i = 0; i < probs.size(); ++i) {
+      const MpcResult& r = results[si][i];
+      times.push_back(r.solve_time_us);
+      iterations += r.iterations;
+      if (r.claim_rejected) ++st.violations;
+      if (r.ok()) {
+        ++feasible;
+        if (evaluate(probs[i], r.inputs, {}, {}).max_violation > 1e-6 ||
+            !inputs_within_bounds(probs[i], r.inputs)) {
+          ++st.violations;
+        }
+        if (ref[i].ok()) gaps.push_back((r.cost - ref[i].cost) / std::max(ref[i].cost, 1e-6));
+      }
+    }
+    const double n = std::max<double>(1.0, static_cast<double>(probs.size()));
+    st.median_us = quantile(times, 0.5);
+    st.p99_us = quantile(times, 0.99);
+    st.feasible_rate = feasible / n;
+    st.mean_iterations = iterations / n;
+    st.both_solved = static_cast<int>(gaps.size());
+    st.cost_gap_median = quantile(gaps, 0.5);
+    st.cost_gap_p95 = quantile(gaps, 0.95);
+    st.within_1pct_rate = gaps.empty()
+                              ? 0.0
+                              : static_cast<double>(std::count_if(
+                                    gaps.begin(), gaps.end(), [](double g) { return g <= 0.01; })) /
+                                    static_cast<double>(gaps.size());
+    if (st.name == "ipopt") ipopt_median = st.median_us;
+    if (st.name == "native") native_median = st.median_us;
+    rep.solvers.push_back(st);
+  }
+  std::sort(rep.solvers.begin(), rep.solvers.end(),
+            [](const auto& a, const auto& b) { return a.name < b.name; });
+  rep.native_over_ipopt_median = ipopt_median > 0.0 ? native_median / ipopt_median : 0.0;
+
+  // Knowledge base: lookup times.
+  Rng kb_rng = rng.derive(2);
+  rep.kb.lookup_1000 = measure_kb_lookup_us(setup, 1000, 2000, kb_rng);
+  rep.kb.lookup_10000 = measure_kb_lookup_us(setup, 10000, 2000, kb_rng);
+  rep.kb.lookup_100000 = measure_kb_lookup_us(setup, 100000, 2000, kb_rng);
+
+  // Knowledge base: a mission replayed twice (second pass reported).
+  Rng mission_rng = rng.derive(3);
+  const MissionRecord rec = record_mission(setup, mission_rng, 400);
+  const auto pass1 = mission_problems(setup, rec, seed * 2 + 11);
+  const auto pass2 = mission_problems(setup, rec, seed * 2 + 12);
+  auto native = make_mpc_solver("native", setup.control);
+  KnowledgeConfig kcfg = setup.knowledge;
+  kcfg.enabled = true;
+  KnowledgeBase kb(kcfg);
+  ExperienceGuidedMpc guided(*native, kb);
+  MpcResult r;
+  std::vector<RobotInput> previous;
+  for (std::size_t t = 0; t < pass1.size(); ++t) {
+    if (t > 0 && rec.path_tick[t].first != rec.path_tick[t - 1].first) previous.clear();
+    guided.solve(pass1[t], previous, r);
+    previous = r.inputs;
+  }
+  int hits = 0, warms = 0, feasible = 0;
+  double it_kb = 0.0, cost_kb = 0.0;
+  previous.clear();
+  for (std::size_t t = 0; t < pass2.size(); ++t) {
+    if (t > 0 && rec.path_tick[t].first != rec.path_tick[t - 1].first) previous.clear();
+    const KbStepResult k = guided.solve(pass2[t], previous, r);
+    hits += k.outcome == KbOutcome::kHit;
+    warms += k.outcome == KbOutcome::kWarm;
+    feasible += r.ok();
+    it_kb += r.iterations;
+    cost_kb += r.cost;
+    previous = r.inputs;
+  }
+  std::unique_ptr<MpcWorkspace> ws;
+  std::vector<RobotInput> guess(static_cast<std::size_t>(setup.control.horizon));
+  double it_shift = 0.0, cost_shift = 0.0;
+  previous.clear();
+  for (std::size_t t = 0; t < pass2.size(); ++t) {
+    if (t > 0 && rec.path_tick[t].first != rec.path_tick[t - 1].first) previous.clear();
+    shift_inputs(pass2[t], previous, guess);
+    native->solve_into(pass2[t], guess, ws, r);
+    it_shift += r.iterations;
+    cost_shift += r.cost;
+    previous = r.inputs;
+  }
+  const double m = std::max<double>(1.0, static_cast<double>(pass2.size()));
+  rep.kb.mission_problems = static_cast<int>(pass2.size());
+  rep.kb.hit_rate = hits / m;
+  rep.kb.warm_rate = warms / m;
+  rep.kb.iterations_kb = it_kb / m;
+  rep.kb.iterations_shift = it_shift / m;
+  rep.kb.feasible_rate_kb = feasible / m;
+  rep.kb.cost_kb = cost_kb / m;
+  rep.kb.cost_shift = cost_shift / m;
+  return rep;
+}
+
+}  // namespace strata

@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// The MPC benchmark behind `strata bench mpc`: random problems from a map
+/// and reference paths (robot poses along the paths, persons near them with
+/// random velocities), every solver on the same problems, and the knowledge
+/// base replay of a mission. The map and the paths are inputs, so the control
+/// layer does not depend on the planning or scenario layers; the CLI passes
+/// the kitchen and the planning layer's reference trajectories.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "strata/control/mpc_problem.h"
+#include "strata/core/rng.h"
+#include "strata/knowledge/knowledge_config.h"
+
+namespace strata {
+
+struct MpcBenchSetup {
+  const DistanceField* map = nullptr;  ///< borrowed
+  RobotParams robot;
+  ControlConfig control;
+  KnowledgeConfig knowledge;
+  /// Reference trajectories sampled every Δt (each at least 2 entries).
+  std::vector<std::vector<RobotState>> paths;
+  double measurement_noise_m = 0.02;
+  double person_radius_m = 0.25;
+  int persons = 2;
+};
+
+/// N problems: a path and a point on it, the robot near it (position ±0.1 m,
+/// heading ±0.15 rad std-dev, clear of obstacles), the next H path samples as
+/// reference, persons 0.5–3 m ahead near the path (standing with probability
+/// 0.2, else walking at up to 1 m/s in a random direction) with constant-
+/// velocity predictions, never overlapping the robot at t_k.
+std::vector<MpcProblem> random_mpc_problems(const MpcBenchSetup& setup, int n, Rng& rng);
+
+struct SolverBenchStats {
+  std::string name;
+  double median_us = 0.0;
+  double p99_us = 0.0;
+  double feasible_rate = 0.0;
+  int violations = 0;  ///< reported feasible yet violating on exact simulation, plus refuted claims
+  double cost_gap_median = 0.0;  ///< (J − J_ipopt)/max(J_ipopt, 1e-6), problems both solved
+  double cost_gap_p95 = 0.0;
+  double within_1pct_rate = 0.0;
+  int both_solved = 0;
+  double mean_iterations = 0.0;
+};
+
+/// Mean lookup time of the k-d tree for two kinds of query: a stored
+/// situation seen again with measurement noise (the regime of a knowledge base
+/// that is reused: a similar situation exists), and a fresh random situation
+/// (often nothing within max_distance, the worst case of an exact search).
+struct KbLookupTimes {
+  double revisit_us = 0.0;
+  double revisit_found = 0.0;  ///< share of queries with a neighbour within max_distance
+  double novel_us = 0.0;
+  double novel_found = 0.0;
+};
+
+struct KbBenchStats {
+  KbLookupTimes lookup_1000;
+  KbLookupTimes lookup_10000;
+  KbLookupTimes lookup_100000;
+  int mission_problems = 0;
+  double hit_rate = 0.0;
+  double warm_rate = 0.0;
+  double iterations_kb = 0.0;     ///< mean native iterations with the KB (hit = 0), 2nd pass
+  double iterations_shift = 0.0;  ///< same problems, shifted previous solution only
+  double feasible_rate_kb = 0.0;
+  double cost_kb = 0.0;     ///< mean J with the KB
+  double cost_shift = 0.0;  ///< mean J with the shift
+};
+
+struct MpcBenchReport {
+  int problems = 0;
+  std::vector<SolverBenchStats> solvers;
+  KbBenchStats kb;
+  double native_over_ipopt_median = 0.0;  ///< median time ratio
+};
+
+/// Runs `solvers` (registry names; "ipopt" is added as the reference if
+/// missing) on `problems` random problems and the knowledge-base replay.
+MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint64_t seed,
+                             std::span<const std::string> solvers);
+
+/// k-d tree lookup times (µs) in a base of `entries` situations drawn like
+/// the bench problems, over `queries` queries of each kind.
+KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int queries, Rng& rng);
+
+}  // namespace strata
