@@ -383,16 +383,17 @@ class Loader {
       t.check_keys({"object", "from", "to"});
       TaskSpec task;
       task.object = t.required("object").as_string();
-      for (const char* key : {"from", "to"}) {
-        const YamlField place = t.required(key);
-        const std::string name = place.as_string();
-        if (!sc_.find_place(name))
-          place.fail("unknown place '" + name + "'" + did_you_mean(name, names));
-        (key[0] == 'f' ? task.from : task.to) = name;
-      }
+      task.from = read_place_name(t.required("from"), names);
+      task.to = read_place_name(t.required("to"), names);
       if (task.from == task.to) t["to"].fail("the same place as 'from' ('" + task.to + "')");
       sc_.tasks.push_back(std::move(task));
     }
+  }
+
+  std::string read_place_name(const YamlField& f, const std::vector<std::string>& names) const {
+    const std::string name = f.as_string();
+    if (!sc_.find_place(name)) f.fail("unknown place '" + name + "'" + did_you_mean(name, names));
+    return name;
   }
 
   void build_world(const YamlField& map) {
