@@ -66,9 +66,12 @@ tasks:
   - {object: butter, from: fridge, to: table}
 
 planning:
-  cell_size_m: 0.25
-  heading_bins: 8
-  primitive_time_s: 1.0
+  # 231 drivable 0.35 m cells x 4 headings = 924 states; one forward
+  # primitive drives one cell in T = 2 s (the defaults of planning_config.h).
+  cell_size_m: 0.35
+  heading_bins: 4
+  primitive_time_s: 2.0
+  speed_factor_m_s: 0.175
   learner: sarsa
 
 control:

@@ -1,5 +1,7 @@
 add_executable(strata
   main.cc
+  plan_command.cc
+  mdp_command.cc
   run_command.cc
   validate_command.cc
   map_command.cc
@@ -7,6 +9,7 @@ add_executable(strata
 target_link_libraries(strata PRIVATE strata_control strata_knowledge strata_planning)
 target_link_libraries(strata PRIVATE
   strata_core strata_world
+  strata_planning
   strata_scenario strata_executive
   strata_report
   CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json

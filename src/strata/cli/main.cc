@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   strata::cli::add_run_command(app, exit_code);
   strata::cli::add_validate_command(app, exit_code);
   strata::cli::add_map_command(app, exit_code);
+  strata::cli::add_plan_command(app, exit_code);
+  strata::cli::add_mdp_command(app, exit_code);
   strata::cli::add_bench_command(app, exit_code);
   strata::cli::add_kb_command(app, exit_code);
 

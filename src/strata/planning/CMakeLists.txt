@@ -12,3 +12,17 @@ strata_add_library(planning
     value_iteration.cc
   PUBLIC_DEPS strata_core strata_world strata_hybrid strata_knowledge
   PRIVATE_DEPS yaml-cpp)
+
+strata_add_test(strata_planning_test
+  SOURCES
+    test/abstraction_test.cc
+    test/convergence_test.cc
+    test/learners_test.cc
+    test/mdp_file_test.cc
+    test/person_penalty_test.cc
+    test/planner_test.cc
+    test/q_experience_test.cc
+    test/replanner_test.cc
+    test/transition_system_test.cc
+    test/value_iteration_test.cc
+  DEPS strata_planning strata_scenario Eigen3::Eigen)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -124,6 +125,25 @@ StateId Abstraction::state_of(const Pose2& pose) const {
   if (phi < 0) phi += kTwoPi;
   const int bin = static_cast<int>(std::floor(phi / w + 0.5)) % params_.heading_bins;
   return cell_rank_[lin] * params_.heading_bins + bin;
+}
+
+StateId Abstraction::nearest_state(const Pose2& pose) const {
+  if (const StateId s = state_of(pose); s != kNoState) return s;
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.phi)) return kNoState;
+  int best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < cell_index_.size(); ++r) {
+    const double d = (cell_center(cell_index_[r]) - pose.position()).squaredNorm();
+    if (d < best_d) {
+      best_d = d;
+      best = static_cast<int>(r);
+    }
+  }
+  const double w = kTwoPi / params_.heading_bins;
+  double phi = std::fmod(pose.phi, kTwoPi);
+  if (phi < 0) phi += kTwoPi;
+  return best * params_.heading_bins +
+         static_cast<int>(std::floor(phi / w + 0.5)) % params_.heading_bins;
 }
 
 std::vector<StateId> Abstraction::states_of_cell(int lin) const {
@@ -354,7 +374,10 @@ GroundedPlan ground_greedy_plan(const Abstraction& abstraction, const PlanningPr
       return plan;
     }
     order.assign(ts.available_actions(s).begin(), ts.available_actions(s).end());
-    const double* qs = q.data() + static_cast<std::size_t>(s) * na;
+    const int layers =
+        static_cast<int>(q.size() / (static_cast<std::size_t>(ts.num_states()) * na));
+    const double* qs = q.data() + q_layer_offset(k, layers, ts.num_states(), na) +
+                       static_cast<std::size_t>(s) * na;
     std::stable_sort(order.begin(), order.end(),
                      [qs](ActionId x, ActionId y) { return qs[x] > qs[y]; });
     bool moved = false;

@@ -37,10 +37,10 @@
 namespace strata {
 
 struct AbstractionParams {
-  double cell_size_m = 0.25;
-  int heading_bins = 8;
-  double primitive_time_s = 1.0;
-  double speed_factor_m_s = 0.25;
+  double cell_size_m = 0.35;
+  int heading_bins = 4;
+  double primitive_time_s = 2.0;
+  double speed_factor_m_s = 0.175;
   double turn_rate_factor_rad_s = 3.141592653589793;
   double integration_dt_s = 0.1;
   int position_samples = 3;
@@ -106,6 +106,9 @@ class Abstraction {
   double heading_center(int bin) const;
   /// The state of a pose, kNoState if its cell is not drivable or off the map.
   StateId state_of(const Pose2& pose) const;
+  /// state_of(pose), or else the state of the drivable cell whose centre is
+  /// nearest to the pose's position, with the pose's heading bin.
+  StateId nearest_state(const Pose2& pose) const;
   /// Every heading of the drivable cells whose centre is within radius_m of p,
   /// and of the cell containing p if it is drivable.
   std::vector<StateId> states_near(const Vec2& p, double radius_m) const;

@@ -25,8 +25,14 @@ struct StepModel {
   const StepPenalties* penalties = nullptr;
   int penalty_steps = 0;
   int num_actions = 0;
+  int layers = 1;  // time layers of Q (planner.h)
+  std::size_t layer_size = 0;
   double blocked_reward = -10.0;
 };
+
+inline double* layer(const StepModel& m, double* q, int k) {
+  return q + (k < m.layers - 1 ? k : m.layers - 1) * m.layer_size;
+}
 
 // ε-greedy choice among the available actions, ties broken at random.
 inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon, Rng& rng) {
@@ -80,9 +86,52 @@ inline double expected_q(const StepModel& m, const double* q, StateId s, double 
   return (1.0 - epsilon) * best + epsilon * sum / count;
 }
 
+// Eligibility traces, allocated once per solve: a dense e over all pairs and
+// the list of pairs with e > 0.
+struct Traces {
+  std::vector<double> e;
+  std::vector<std::int32_t> active;
+  void reset() {
+    for (std::int32_t p : active) e[p] = 0.0;
+    active.clear();
+  }
+};
+
+constexpr double kTraceCutoff = 1e-3;
+
+// Q += α·δ·e over the trace, then decay it; the one-step update when λ = 0.
+inline void apply_td(double* q, std::size_t pair, double delta, const LearnerOptions& o,
+                     Traces& tr) {
+  if (o.lambda <= 0.0) {
+    q[pair] += o.alpha * delta;
+    return;
+  }
+  const double decay = o.gamma * o.lambda;
+  for (std::size_t i = 0; i < tr.active.size();) {
+    const std::int32_t p = tr.active[i];
+    q[p] += o.alpha * delta * tr.e[p];
+    tr.e[p] *= decay;
+    if (tr.e[p] < kTraceCutoff) {
+      tr.e[p] = 0.0;
+      tr.active[i] = tr.active.back();
+      tr.active.pop_back();
+    } else {
+      ++i;
+    }
+  }
+}
+
+inline void visit(Traces& tr, std::size_t pair, const LearnerOptions& o) {
+  if (o.lambda <= 0.0) return;
+  if (tr.e[pair] == 0.0) tr.active.push_back(static_cast<std::int32_t>(pair));
+  tr.e[pair] = 1.0;
+}
+
 template <TdRule kRule>
 EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_steps,
-                         const LearnerOptions& o, double epsilon, Rng& rng, std::int64_t& updates) {
+                         const LearnerOptions& o, double epsilon, Rng& rng, Traces& tr,
+                         std::int64_t& updates) {
+  tr.reset();
   EpisodeStats st;
   st.epsilon = epsilon;
   if (m.goal[start]) {
@@ -90,12 +139,15 @@ EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_s
     return st;
   }
   StateId s = start;
-  ActionId a = choose(m, q, s, epsilon, rng);
+  ActionId a = choose(m, layer(m, q, 0), s, epsilon, rng);
   const int num_actions = m.num_actions;
+  double* q_now = layer(m, q, 0);
   for (int k = 0; k < max_steps && a >= 0; ++k) {
-    const std::size_t pair = static_cast<std::size_t>(s) * num_actions + a;
-    std::int32_t i = m.begin[pair];
-    const std::int32_t last = m.begin[pair + 1] - 1;
+    const std::size_t sa = static_cast<std::size_t>(s) * num_actions + a;
+    const std::size_t pair = static_cast<std::size_t>(q_now - q) + sa;
+    double* q_next = layer(m, q, k + 1);
+    std::int32_t i = m.begin[sa];
+    const std::int32_t last = m.begin[sa + 1] - 1;
     if (i < last) {
       const double u = rng.uniform01();
       while (i < last && m.cumulative[i] <= u) ++i;
@@ -110,28 +162,36 @@ EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_s
     st.total_reward += r;
     ++st.steps;
     ++updates;
-    double& qsa = q[pair];
+    visit(tr, pair, o);
     if (m.goal[next]) {
-      qsa += o.alpha * (r - qsa);
+      apply_td(q, pair, r - q[pair], o, tr);
       st.reached_goal = true;
       break;
     }
-    const ActionId next_a = choose(m, q, next, epsilon, rng);
+    const ActionId next_a = choose(m, q_next, next, epsilon, rng);
     if (next_a < 0) {  // no action available: the episode ends in next
-      qsa += o.alpha * (r - qsa);
+      apply_td(q, pair, r - q[pair], o, tr);
       break;
     }
     double target;
     if constexpr (kRule == TdRule::kSarsa) {
-      target = q[static_cast<std::size_t>(next) * num_actions + next_a];
+      target = q_next[static_cast<std::size_t>(next) * num_actions + next_a];
     } else if constexpr (kRule == TdRule::kQLearning) {
-      target = max_q(m, q, next);
+      target = max_q(m, q_next, next);
     } else {
-      target = expected_q(m, q, next, epsilon);
+      target = expected_q(m, q_next, next, epsilon);
     }
-    qsa += o.alpha * (r + o.gamma * target - qsa);
+    apply_td(q, pair, r + o.gamma * target - q[pair], o, tr);
+    if constexpr (kRule == TdRule::kQLearning) {
+      // Watkins: the trace only follows greedy behaviour.
+      if (o.lambda > 0.0 &&
+          q_next[static_cast<std::size_t>(next) * num_actions + next_a] < target) {
+        tr.reset();
+      }
+    }
     s = next;
     a = next_a;
+    q_now = q_next;
   }
   return st;
 }
@@ -157,12 +217,19 @@ class TdPlanner final : public Planner {
     m.penalty_steps = problem.penalties ? problem.penalties->steps() : 0;
     m.num_actions = ts.num_actions();
     m.blocked_reward = problem.blocked_reward;
+    m.layers = result.q_layers;
+    m.layer_size = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
     m.avail_begin = ts.available_offsets().data();
     m.avail = ts.available_flat().data();
 
     const auto t0 = std::chrono::steady_clock::now();
     const StateId start = problem.start_state();
     double epsilon = options_.epsilon;
+    Traces traces;
+    if (options_.lambda > 0.0) {
+      traces.e.assign(result.q.size(), 0.0);
+      traces.active.reserve(result.q.size());
+    }
     result.episodes.reserve(static_cast<std::size_t>(std::min(budget.max_episodes, 1 << 20)));
     for (int e = 0; e < budget.max_episodes; ++e) {
       if (e > 0 && std::isfinite(budget.max_wall_time_s)) {
@@ -171,8 +238,8 @@ class TdPlanner final : public Planner {
         if (elapsed >= budget.max_wall_time_s) break;
       }
       EpisodeStats st = run_episode<kRule>(m, result.q.data(), start, problem.max_steps, options_,
-                                           epsilon, rng, result.updates);
-      if (budget.track_greedy_return) st.greedy_return = greedy_expected_return(problem, result.q);
+                                           epsilon, rng, traces, result.updates);
+      if (budget.track_greedy_return) st.greedy_return = evaluate_greedy_return(problem, result.q);
       result.episodes.push_back(st);
       epsilon = std::max(epsilon * options_.epsilon_decay, options_.epsilon_min);
     }

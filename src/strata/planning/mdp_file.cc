@@ -21,13 +21,14 @@ class Reader {
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& field,
                          const std::string& message) const {
+    fail(node.IsDefined() ? node.Mark() : YAML::Mark::null_mark(), field, message);
+  }
+  [[noreturn]] void fail(const YAML::Mark& m, const std::string& field,
+                         const std::string& message) const {
     SourceLocation loc{source_, 0, 0};
-    if (node.IsDefined()) {
-      const YAML::Mark m = node.Mark();
-      if (m.line >= 0) {
-        loc.line = m.line + 1;
-        loc.column = m.column + 1;
-      }
+    if (m.line >= 0) {
+      loc.line = m.line + 1;
+      loc.column = m.column + 1;
     }
     throw InputError(loc, field, message);
   }
@@ -139,7 +140,7 @@ TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
   if (!tr.IsSequence()) rd.fail(tr, "transitions", "expected a list of transitions");
   struct PairSum {
     double sum = 0.0;
-    YAML::Node first;
+    YAML::Mark first = YAML::Mark::null_mark();
     std::string field;
   };
   std::map<std::pair<StateId, ActionId>, PairSum> sums;
@@ -165,8 +166,8 @@ TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
               "duplicate entry for (" + states[from] + ", " + aname + ", " + states[to] + ")");
     }
     PairSum& ps = sums[{from, ait->second}];
-    if (!ps.first.IsDefined()) {
-      ps.first = e;
+    if (ps.field.empty()) {
+      ps.first = e.Mark();
       ps.field = f;
     }
     ps.sum += p;

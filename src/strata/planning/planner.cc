@@ -16,6 +16,10 @@ StepPenalties::StepPenalties(int steps, int num_states)
       num_states_(num_states),
       values_(static_cast<std::size_t>(std::max(steps, 0)) * std::max(num_states, 0), 0.0f) {}
 
+int q_layers(const StepPenalties* penalties) {
+  return penalties && !penalties->empty() ? penalties->steps() + 1 : 1;
+}
+
 const char* to_string(PlanStatus s) {
   switch (s) {
     case PlanStatus::kOk:
@@ -44,8 +48,10 @@ std::string check_problem(const PlanningProblem& p, std::size_t q_size) {
   if (p.penalties && p.penalties->num_states() != ts.num_states() && !p.penalties->empty()) {
     return "penalty table does not match the number of states";
   }
-  const std::size_t want = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
-  if (q_size != 0 && q_size != want) return "initial Q-table has the wrong size";
+  const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
+  if (q_size != 0 && q_size != layer && q_size != layer * q_layers(p.penalties)) {
+    return "initial Q-table has the wrong size";
+  }
   return {};
 }
 
@@ -66,23 +72,40 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
     return result;
   }
   const TransitionSystem& ts = *problem.system;
-  if (q.empty()) q.assign(static_cast<std::size_t>(ts.num_states()) * ts.num_actions(), 0.0);
+  const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
+  const int layers = q_layers(problem.penalties);
+  if (q.empty()) q.assign(layer, 0.0);
+  if (q.size() == layer && layers > 1) {
+    q.resize(layer * layers);
+    for (int l = 1; l < layers; ++l) std::copy(q.begin(), q.begin() + layer, q.begin() + l * layer);
+  }
   // Unavailable actions never win an argmax, whatever the initial table says.
-  for (StateId s = 0; s < ts.num_states(); ++s) {
-    for (ActionId a = 0; a < ts.num_actions(); ++a) {
-      double& v = q[static_cast<std::size_t>(s) * ts.num_actions() + a];
-      if (!ts.available(s, a))
-        v = kUnavailableQ;
-      else if (std::isnan(v))
-        v = 0.0;
+  for (int l = 0; l < layers; ++l) {
+    for (StateId s = 0; s < ts.num_states(); ++s) {
+      for (ActionId a = 0; a < ts.num_actions(); ++a) {
+        double& v = q[l * layer + static_cast<std::size_t>(s) * ts.num_actions() + a];
+        if (!ts.available(s, a)) {
+          v = kUnavailableQ;
+        } else if (std::isnan(v)) {
+          v = 0.0;
+        }
+      }
     }
   }
   result.q = std::move(q);
+  result.q_layers = layers;
   if (budget.track_greedy_return) {
-    result.initial_greedy_return = greedy_expected_return(problem, result.q);
+    result.initial_greedy_return = evaluate_greedy_return(problem, result.q);
   }
   do_solve(problem, budget, rng, result);
-  result.greedy_return = greedy_expected_return(problem, result.q);
+  if (result.q.size() == layer && layers > 1) {  // a stationary answer (value iteration)
+    result.q.resize(layer * layers);
+    for (int l = 1; l < layers; ++l) {
+      std::copy(result.q.begin(), result.q.begin() + layer, result.q.begin() + l * layer);
+    }
+  }
+  result.greedy_return = evaluate_greedy_return(problem, result.q);
+  result.greedy_expected_return = greedy_expected_return(problem, result.q);
   if (capabilities().learns_from_episodes) {
     if (budget.track_greedy_return) {
       result.convergence_episode =

@@ -58,18 +58,35 @@ class StepPenalties {
   std::vector<float> values_;
 };
 
+/// Q-tables are time-layered when a problem has person penalties, so that
+/// the policy can depend on when a state is reached (the time-expanded Σ):
+/// P + 1 layers of |S|·|A| entries for a penalty table of P steps, layer
+/// min(k, P) used at step k (the last layer is stationary). Without penalties
+/// there is one layer.
+int q_layers(const StepPenalties* penalties);
+inline std::size_t q_layer_offset(int k, int layers, int num_states, int num_actions) {
+  const int layer = k < layers - 1 ? k : layers - 1;
+  return static_cast<std::size_t>(layer) * num_states * num_actions;
+}
+
 /// What to plan: Σ (borrowed; it must outlive the solve), start, the extra
 /// blocked states reported by the control layer, person penalties and the
 /// initial Q-table.
 struct PlanningProblem {
   const TransitionSystem* system = nullptr;
   StateId start = kNoState;                  ///< kNoState: the system's start
-  std::vector<StateId> blocked;              ///< treated like forbidden states
+  std::vector<StateId> blocked{};            ///< treated like forbidden states
   const StepPenalties* penalties = nullptr;  ///< optional, borrowed
   double blocked_reward = -10.0;             ///< reward of a refused move
   int max_steps = 1000;                      ///< per episode, and horizon of reported returns
-  /// |S|·|A| entries (s-major) to start learning from; empty = all zero.
-  std::vector<double> initial_q;
+  /// Q-table to start learning from, s-major: |S|·|A| entries (copied into
+  /// every time layer) or q_layers·|S|·|A|; empty = all zero.
+  std::vector<double> initial_q{};
+  /// The return of the greedy plan of a Q-table, used for the per-episode
+  /// curve and the convergence episode. Empty: the return along the greedy
+  /// policy's most likely path in Σ (greedy_path_return in value_iteration.h).
+  /// The abstraction sets it to the plan grounded in the continuous dynamics.
+  std::function<double(std::span<const double> q)> greedy_evaluator{};
 
   StateId start_state() const { return start == kNoState && system ? system->start() : start; }
 };
@@ -81,8 +98,8 @@ struct PlanningBudget {
   /// Convergence: see convergence_episode() in convergence.h.
   int convergence_window = 10;
   double convergence_tolerance = 0.02;
-  /// Evaluate the greedy policy's expected return after every episode (needed
-  /// for the convergence episode; the updates/s benchmark turns it off).
+  /// Evaluate the greedy plan's return after every episode (needed for the
+  /// convergence episode; the updates/s benchmark turns it off).
   bool track_greedy_return = true;
 };
 
@@ -93,6 +110,9 @@ struct LearnerOptions {
   double epsilon = 0.1;        ///< exploration probability of ε-greedy
   double epsilon_decay = 1.0;  ///< ε ← max(ε·decay, epsilon_min) after every episode
   double epsilon_min = 0.0;
+  /// Eligibility-trace decay λ of the TD learners (0: one-step updates, the
+  /// paper's SARSA; > 0: SARSA(λ) with replacing traces, Watkins' Q(λ)).
+  double lambda = 0.0;
   double vi_tolerance = 1e-10;  ///< value iteration stops below this max change
   int vi_max_iterations = 100000;
 };
@@ -102,7 +122,7 @@ struct EpisodeStats {
   int steps = 0;
   bool reached_goal = false;
   double epsilon = 0.0;  ///< ε used in this episode
-  /// Expected return of the greedy policy after this episode (NaN when not tracked).
+  /// Return of the greedy plan after this episode (NaN when not tracked).
   double greedy_return = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -114,12 +134,16 @@ struct PlanResult {
   std::string message;         ///< the reason when not ok
   std::vector<ActionId> plan;  ///< greedy actions from the start
   std::vector<StateId> path;   ///< states visited (most likely successors), plan.size()+1
-  std::vector<double> q;       ///< |S|·|A|, s-major
+  std::vector<double> q;       ///< q_layers·|S|·|A|, layer-major, then s-major
+  int q_layers = 1;
   std::vector<EpisodeStats> episodes;
   int convergence_episode = -1;  ///< 1-based; -1 = not converged within the budget
-  double greedy_return = std::numeric_limits<double>::quiet_NaN();  ///< expected, of the final Q
-  /// Expected return of the greedy policy of the initial Q (before learning).
+  /// Return of the greedy plan of the final Q (see PlanningProblem::greedy_evaluator).
+  double greedy_return = std::numeric_limits<double>::quiet_NaN();
+  /// The same for the initial Q (before learning).
   double initial_greedy_return = std::numeric_limits<double>::quiet_NaN();
+  /// Expected return of the final greedy policy over all of Σ's outcomes.
+  double greedy_expected_return = std::numeric_limits<double>::quiet_NaN();
   std::int64_t updates = 0;  ///< Q updates (steps) done
   int value_iterations = 0;  ///< sweeps, for value iteration
   double wall_time_s = 0.0;
@@ -143,7 +167,7 @@ class Planner {
   PlannerCapabilities capabilities() const { return do_capabilities(); }
   /// Never throws on a bad problem: returns kInvalidProblem with the reason.
   PlanResult solve(const PlanningProblem& problem, const PlanningBudget& budget, Rng& rng) const;
-  /// Continues from `q` (|S|·|A|, replaced by the learned table): for replanning.
+  /// Continues from `q` (sizes as initial_q): for replanning.
   PlanResult solve_from(const PlanningProblem& problem, std::vector<double> q,
                         const PlanningBudget& budget, Rng& rng) const;
 

@@ -15,11 +15,14 @@ namespace strata {
 
 struct PlanningConfig {
   // Abstraction Σ (SPEC §1.2): states = drivable cells x heading bins.
-  double cell_size_m = 0.25;      ///< edge of an abstraction cell
-  int heading_bins = 8;           ///< headings per cell
-  double primitive_time_s = 1.0;  ///< T, how long each primitive is applied
+  // Kitchen: 231 drivable cells x 4 headings = 924 states; u1 drives one cell
+  // (0.35 m) in T = 2 s, u2 turns one heading bin (π/2) in T at π/4 rad/s,
+  // within the robot's 1 rad/s.
+  double cell_size_m = 0.35;      ///< edge of an abstraction cell
+  int heading_bins = 4;           ///< headings per cell
+  double primitive_time_s = 2.0;  ///< T, how long each primitive is applied
   /// Speed of a primitive's unit translation: u1 = 1 is driven at this speed.
-  double speed_factor_m_s = 0.25;
+  double speed_factor_m_s = 0.175;
   /// Turn rate of a primitive's unit rotation: u2 = ±1/4 turns at a quarter of this.
   double turn_rate_factor_rad_s = std::numbers::pi;
   double integration_dt_s = 0.1;   ///< step of the z1 flow integration (the control Δt)
@@ -39,11 +42,12 @@ struct PlanningConfig {
   std::string init = "static";  ///< "static" (value iteration without persons) or "zero"
   int episodes = 300;
   int max_steps = 300;  ///< per episode; also the horizon of the reported returns
-  double alpha = 0.5;
+  double alpha = 0.1;
   double gamma = 0.99;
   double epsilon = 0.1;
   double epsilon_decay = 0.98;  ///< ε is multiplied by this after every episode
   double epsilon_min = 0.0;
+  double lambda = 0.0;  ///< eligibility-trace decay λ (0: one-step SARSA)
 
   void visit_params(ParamVisitor& v) {
     v.field("cell_size_m", cell_size_m, "edge of an abstraction cell, m",
@@ -83,6 +87,7 @@ struct PlanningConfig {
     v.field("epsilon_decay", epsilon_decay, "factor on ε after every episode",
             {.min = 0.0, .max = 1.0});
     v.field("epsilon_min", epsilon_min, "lower bound of the decayed ε", {.min = 0.0, .max = 1.0});
+    v.field("lambda", lambda, "eligibility-trace decay λ", {.min = 0.0, .max = 1.0});
   }
 };
 

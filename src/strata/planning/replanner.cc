@@ -39,7 +39,7 @@ Replanner::Replanner(const TransitionSystem& system, std::unique_ptr<Planner> le
   if (!learner_) throw std::invalid_argument("Replanner needs a learner");
   const std::size_t want = static_cast<std::size_t>(system.num_states()) * system.num_actions();
   if (q_.empty()) q_.assign(want, 0.0);
-  if (q_.size() != want) throw std::invalid_argument("Replanner: Q-table has the wrong size");
+  if (q_.size() % want != 0) throw std::invalid_argument("Replanner: Q-table has the wrong size");
 }
 
 PlanResult Replanner::replan(const ReplanRequest& request, Rng& rng, const PlanningBudget& budget) {
@@ -80,8 +80,16 @@ PlanResult Replanner::replan(const ReplanRequest& request, Rng& rng, const Plann
                           .penalties = request.penalties,
                           .blocked_reward = blocked_reward_,
                           .max_steps = max_steps_,
-                          .initial_q = {}};
-  result = learner_->solve_from(problem, q_, budget, rng);
+                          .initial_q = {},
+                          .greedy_evaluator = {}};
+  // A table with other time layers than this request restarts from its
+  // stationary (last) layer.
+  const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
+  std::vector<double> start_q = q_;
+  if (start_q.size() != layer && start_q.size() != layer * q_layers(request.penalties)) {
+    start_q.erase(start_q.begin(), start_q.end() - static_cast<std::ptrdiff_t>(layer));
+  }
+  result = learner_->solve_from(problem, std::move(start_q), budget, rng);
   if (result.status != PlanStatus::kInvalidProblem) q_ = result.q;
   if (result.status == PlanStatus::kNoPlan) {
     result.message = "learning within the budget found no plan: " + result.message;

@@ -19,7 +19,7 @@ class Rng;
 struct ReplanRequest {
   StateId current = kNoState;
   /// Newly blocked states (added to the ones blocked before).
-  std::vector<StateId> newly_blocked;
+  std::vector<StateId> newly_blocked{};
   /// Person penalties indexed from now (step 0 = the current state); borrowed, optional.
   const StepPenalties* penalties = nullptr;
 };

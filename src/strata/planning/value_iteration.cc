@@ -169,8 +169,26 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
   const auto to = ts.successor_states();
   const auto prob = ts.successor_probabilities();
   const auto rew = ts.successor_rewards();
-  std::vector<ActionId> policy(n);
-  for (StateId s = 0; s < n; ++s) policy[s] = greedy_action(ts, q, s);
+  // The greedy policy breaks ties uniformly at random, as the learners do:
+  // tied[tied_begin[s] .. tied_begin[s + 1]) are the maximising actions of s.
+  // With time layers (planner.h) the sets are per layer: index layer·n + s.
+  const std::size_t layer_size = static_cast<std::size_t>(n) * ts.num_actions();
+  const int layers = static_cast<int>(q.size() / layer_size);
+  std::vector<std::int32_t> tied_begin(static_cast<std::size_t>(layers) * n + 1, 0);
+  std::vector<ActionId> tied;
+  for (int l = 0; l < layers; ++l) {
+    const std::span<const double> ql = q.subspan(l * layer_size, layer_size);
+    for (StateId s = 0; s < n; ++s) {
+      tied_begin[static_cast<std::size_t>(l) * n + s] = static_cast<std::int32_t>(tied.size());
+      const ActionId best = greedy_action(ts, ql, s);
+      if (best < 0) continue;
+      const double best_q = ql[static_cast<std::size_t>(s) * ts.num_actions() + best];
+      for (ActionId a : ts.available_actions(s)) {
+        if (ql[static_cast<std::size_t>(s) * ts.num_actions() + a] == best_q) tied.push_back(a);
+      }
+    }
+  }
+  tied_begin[static_cast<std::size_t>(layers) * n] = static_cast<std::int32_t>(tied.size());
   // Forward propagation of the state distribution; only states carrying mass are visited.
   std::vector<double> mass(n, 0.0), next_mass(n, 0.0);
   std::vector<StateId> live, next_live;
@@ -182,22 +200,26 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
   double expected = 0.0;
   for (int k = 0; k < problem.max_steps && !live.empty(); ++k) {
     next_live.clear();
+    const std::size_t base = static_cast<std::size_t>(std::min(k, layers - 1)) * n;
     for (StateId s : live) {
       const double ms = mass[s];
       mass[s] = 0.0;
-      const ActionId a = policy[s];
-      if (a < 0 || ms == 0.0) continue;
-      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
-        const bool refused = mask[to[i]] != 0;
-        const StateId nx = refused ? s : to[i];
-        const double w = ms * prob[i];
-        expected += w * ((refused ? problem.blocked_reward : rew[i]) -
-                         penalty(problem.penalties, k + 1, nx));
-        if (ts.is_goal(nx)) continue;
-        next_mass[nx] += w;
-        if (!listed[nx]) {
-          listed[nx] = 1;
-          next_live.push_back(nx);
+      const int ties = tied_begin[base + s + 1] - tied_begin[base + s];
+      if (ties == 0 || ms == 0.0) continue;
+      for (std::int32_t t = tied_begin[base + s]; t < tied_begin[base + s + 1]; ++t) {
+        const ActionId a = tied[t];
+        for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+          const bool refused = mask[to[i]] != 0;
+          const StateId nx = refused ? s : to[i];
+          const double w = ms * prob[i] / ties;
+          expected += w * ((refused ? problem.blocked_reward : rew[i]) -
+                           penalty(problem.penalties, k + 1, nx));
+          if (ts.is_goal(nx)) continue;
+          next_mass[nx] += w;
+          if (!listed[nx]) {
+            listed[nx] = 1;
+            next_live.push_back(nx);
+          }
         }
       }
     }
@@ -209,28 +231,53 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
 }
 
 bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
-                 std::vector<ActionId>* plan, std::vector<StateId>* path) {
+                 std::vector<ActionId>* plan, std::vector<StateId>* path, double* total_reward) {
   const TransitionSystem& ts = *problem.system;
   const std::vector<std::uint8_t> mask = refused_mask(problem);
   const auto to = ts.successor_states();
   const auto prob = ts.successor_probabilities();
+  const auto rew = ts.successor_rewards();
+  double total = 0.0;
+  if (total_reward) *total_reward = 0.0;
   plan->clear();
   path->clear();
   StateId s = problem.start_state();
   path->push_back(s);
   for (int k = 0; k < problem.max_steps; ++k) {
     if (ts.is_goal(s)) return true;
-    const ActionId a = greedy_action(ts, q, s);
+    const std::size_t layer_size = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
+    const int layers = static_cast<int>(q.size() / layer_size);
+    const ActionId a = greedy_action(
+        ts, q.subspan(q_layer_offset(k, layers, ts.num_states(), ts.num_actions()), layer_size), s);
     if (a < 0) return false;
     std::int32_t best = ts.begin(s, a);
     for (std::int32_t i = best + 1; i < ts.end(s, a); ++i) {
       if (prob[i] > prob[best]) best = i;
     }
-    s = mask[to[best]] ? s : to[best];
+    const bool refused = mask[to[best]] != 0;
+    s = refused ? s : to[best];
+    total += (refused ? problem.blocked_reward : rew[best]) - penalty(problem.penalties, k + 1, s);
+    if (total_reward) *total_reward = total;
     plan->push_back(a);
     path->push_back(s);
   }
   return ts.is_goal(s);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+double greedy_path_return(const PlanningProblem& problem, std::span<const double> q) {
+  std::vector<ActionId> plan;
+  std::vector<StateId> path;
+  double total = 0.0;
+  greedy_path(problem, q, &plan, &path, &total);
+  return total;
+}
+
+double evaluate_greedy_return(const PlanningProblem& problem, std::span<const double> q) {
+  return problem.greedy_evaluator ? problem.greedy_evaluator(q) : greedy_path_return(problem, q);
 }
 
 }  // namespace strata

@@ -33,14 +33,23 @@ ValueIterationResult value_iteration(const PlanningProblem& problem, double gamm
 double optimal_expected_return(const PlanningProblem& problem);
 
 /// Expected undiscounted return within max_steps of the greedy policy of `q`
-/// (argmax over available actions, lowest action on ties), penalties included.
+/// (argmax over available actions, ties split evenly as the learners break
+/// them at random), penalties included.
 double greedy_expected_return(const PlanningProblem& problem, std::span<const double> q);
 
 /// The greedy policy of `q` from the start, following each action's most
 /// likely successor, until a goal or max_steps. `path` gets plan.size() + 1 states.
 /// Returns true if it ends in a goal.
+/// `total_reward` (optional) gets the return along the path, penalties included.
 bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
-                 std::vector<ActionId>* plan, std::vector<StateId>* path);
+                 std::vector<ActionId>* plan, std::vector<StateId>* path,
+                 double* total_reward = nullptr);
+
+/// The return along greedy_path (cut after max_steps if it loops).
+double greedy_path_return(const PlanningProblem& problem, std::span<const double> q);
+
+/// problem.greedy_evaluator(q) if set, else greedy_path_return.
+double evaluate_greedy_return(const PlanningProblem& problem, std::span<const double> q);
 
 /// The greedy action of s under q, or -1 if none is available.
 ActionId greedy_action(const TransitionSystem& system, std::span<const double> q, StateId s);

@@ -1,0 +1,181 @@
+#include "strata/planning/abstraction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "strata/planning/value_iteration.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+namespace {
+
+// A 3 m x 2 m room (0.05 m cells) with a 0.4 m box in the middle.
+OccupancyGrid small_room() {
+  OccupancyGrid g(60, 40, 0.05);
+  for (int iy = 16; iy < 24; ++iy) {
+    for (int ix = 26; ix < 34; ++ix) g.set(ix, iy, CellState::kOccupied);
+  }
+  return g;
+}
+
+AbstractionParams small_params() {
+  return {.cell_size_m = 0.25,
+          .heading_bins = 8,
+          .primitive_time_s = 1.0,
+          .speed_factor_m_s = 0.25,
+          .turn_rate_factor_rad_s = std::numbers::pi,
+          .integration_dt_s = 0.1,
+          .position_samples = 3,
+          .heading_samples = 2};
+}
+
+RobotParams small_robot() {
+  RobotParams r;
+  r.radius_m = 0.2;
+  return r;
+}
+
+TEST(Abstraction, StatesAreDrivableCellsTimesHeadings) {
+  const DistanceField df(small_room());
+  const Abstraction ab(df, small_robot(), small_params());
+  EXPECT_EQ(ab.columns(), 12);
+  EXPECT_EQ(ab.rows(), 8);
+  EXPECT_EQ(ab.system().num_states(), ab.num_drivable_cells() * 8);
+  EXPECT_EQ(ab.system().num_actions(), 5);
+  for (StateId s = 0; s < ab.system().num_states(); ++s) {
+    EXPECT_TRUE(df.disc_is_free(ab.state_center(s), 0.2));
+  }
+  // A pose maps to its cell and heading bin; off-map poses to nothing.
+  const StateId s = ab.state_of({1.1, 0.6, std::numbers::pi / 2 + 0.1});
+  ASSERT_NE(s, kNoState);
+  EXPECT_EQ(ab.heading_of_state(s), 2);
+  EXPECT_NEAR(ab.state_center(s).x(), 1.125, 1e-12);
+  EXPECT_NEAR(ab.state_center(s).y(), 0.625, 1e-12);
+  EXPECT_EQ(ab.state_of({-1.0, 0.5, 0.0}), kNoState);
+  EXPECT_EQ(ab.nearest_state({-1.0, 0.625, 0.0}), ab.state_of({0.375, 0.625, 0.0}));
+}
+
+TEST(Abstraction, SuccessorsAgreeWithDirectSimulationOfTheAutomaton) {
+  const DistanceField df(small_room());
+  const Abstraction ab(df, small_robot(), small_params());
+  const TransitionSystem& ts = ab.system();
+  int checked = 0;
+  for (StateId s = 0; s < ts.num_states(); s += 7) {
+    const std::vector<Pose2> samples = ab.sample_poses(s);
+    for (ActionId a = 0; a < ts.num_actions(); ++a) {
+      // Direct simulation: the z1 flow step by step from every sample pose.
+      std::map<std::pair<StateId, double>, int> counts;
+      for (const Pose2& p : samples) {
+        RobotState x(p.x, p.y, p.phi);
+        bool hit = false;
+        for (int i = 0; i < ab.substeps(); ++i) {
+          x = robot_flow(RobotLocation::kZ1, x, ab.input(a), ab.substep_s());
+          hit = hit || df.clearance(Vec2(x[0], x[1]), 0.2) < 0;
+        }
+        const StateId end = ab.state_of({x[0], x[1], x[2]});
+        if (hit || end == kNoState) {
+          ++counts[{s, -10.0}];
+        } else {
+          ++counts[{end, -1.0}];
+        }
+      }
+      std::map<std::pair<StateId, double>, double> expected;
+      for (const auto& [key, n] : counts) {
+        expected[key] = static_cast<double>(n) / samples.size();
+      }
+      std::map<std::pair<StateId, double>, double> actual;
+      for (const Successor& x : ts.successors(s, a)) actual[{x.to, x.reward}] += x.probability;
+      ASSERT_EQ(actual.size(), expected.size()) << "state " << s << " action " << a;
+      for (const auto& [key, p] : expected) {
+        EXPECT_NEAR(actual[key], p, 1e-12) << "state " << s << " action " << a;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Abstraction, ObstacleHitsGiveMinusTenAndNoMovement) {
+  const DistanceField df(small_room());
+  const Abstraction ab(df, small_robot(), small_params());
+  // Just below the top wall, facing it (φ = 0 is +y): every sample of
+  // `forward` ends with the disc in the wall.
+  const StateId s = ab.state_of({1.125, 1.625, 0.0});
+  ASSERT_NE(s, kNoState);
+  const auto succ = ab.system().successors(s, 0);
+  ASSERT_EQ(succ.size(), 1u);
+  EXPECT_EQ(succ[0].to, s);
+  EXPECT_DOUBLE_EQ(succ[0].reward, -10.0);
+  EXPECT_DOUBLE_EQ(succ[0].probability, 1.0);
+  // Turning in place never hits and always costs −1.
+  for (const Successor& x : ab.system().successors(s, 1)) {
+    EXPECT_DOUBLE_EQ(x.reward, -1.0);
+    EXPECT_EQ(ab.cell_of_state(x.to), ab.cell_of_state(s));
+    EXPECT_EQ(ab.heading_of_state(x.to), 1);
+  }
+  // The continuous check agrees.
+  EXPECT_TRUE(ab.simulate({1.125, 1.625, 0.0}, 0).hit);
+}
+
+TEST(Abstraction, ReferenceTrajectoryIntegratesThePrimitives) {
+  const DistanceField df(small_room());
+  const Abstraction ab(df, small_robot(), small_params());
+  const ActionId plan[] = {0, 1, 0};
+  const auto y = reference_trajectory(ab, {0.5, 0.5, 0.0}, plan);
+  ASSERT_EQ(y.size(), 3u * ab.substeps() + 1);
+  EXPECT_NEAR(y[10][1], 0.75, 1e-12);                  // one second forward at 0.25 m/s along +y
+  EXPECT_NEAR(y[20][2], std::numbers::pi / 4, 1e-12);  // then π/4 clockwise
+  EXPECT_NEAR(y[30][0], 0.5 + 0.25 * std::sin(std::numbers::pi / 4), 1e-12);
+}
+
+TEST(Abstraction, GroundedGreedyPlanReachesTheGoal) {
+  const DistanceField df(small_room());
+  const Abstraction ab(df, small_robot(), small_params());
+  const Pose2 start{0.375, 0.375, 0.0};
+  const auto goals = ab.states_near({2.6, 1.6}, 0.2);
+  ASSERT_FALSE(goals.empty());
+  const TransitionSystem ts = ab.system().with_start(ab.state_of(start)).with_goals(goals);
+  const PlanningProblem problem{.system = &ts, .max_steps = 100};
+  const auto vi = value_iteration(problem, 0.99);
+  const GroundedPlan plan = ground_greedy_plan(ab, problem, vi.q, start);
+  ASSERT_TRUE(plan.reached_goal) << plan.message;
+  EXPECT_EQ(plan.poses.size(), plan.actions.size() + 1);
+  EXPECT_TRUE(ts.is_goal(plan.states.back()));
+  EXPECT_DOUBLE_EQ(plan.total_reward, -static_cast<double>(plan.actions.size()));
+}
+
+TEST(Abstraction, KitchenDefaultsGiveThePapersSizes) {
+  const Scenario sc = builtin_kitchen();
+  const Abstraction ab(sc.distance_field, sc.robot, AbstractionParams::from(sc.planning));
+  EXPECT_GE(ab.system().num_states(), 800);
+  EXPECT_LE(ab.system().num_states(), 1500);
+  const Place* from = sc.find_place("kitchenette");
+  const Place* to = sc.find_place("table");
+  ASSERT_TRUE(from && to);
+  const TransitionSystem ts =
+      ab.system()
+          .with_start(ab.nearest_state(from->approach))
+          .with_goals(ab.states_near(to->approach.position(), sc.planning.goal_radius_m));
+  const PlanningProblem problem{.system = &ts, .max_steps = 300};
+  std::vector<ActionId> plan;
+  std::vector<StateId> path;
+  ASSERT_TRUE(greedy_path(problem, value_iteration(problem, 0.99).q, &plan, &path));
+  EXPECT_GE(plan.size(), 15u);
+  EXPECT_LE(plan.size(), 30u);
+}
+
+TEST(Abstraction, RejectsBadParameters) {
+  const DistanceField df(small_room());
+  AbstractionParams p = small_params();
+  p.heading_bins = 0;
+  EXPECT_THROW(Abstraction(df, small_robot(), p), std::invalid_argument);
+  RobotParams huge;
+  huge.radius_m = 5.0;
+  EXPECT_THROW(Abstraction(df, huge, small_params()), InputError);
+}
+
+}  // namespace
+}  // namespace strata

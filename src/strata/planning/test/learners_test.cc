@@ -1,0 +1,100 @@
+#include "strata/planning/learners.h"
+
+#include <gtest/gtest.h>
+
+#include "strata/core/error.h"
+#include "strata/core/rng.h"
+#include "strata/planning/value_iteration.h"
+#include "test_systems.h"
+
+namespace strata {
+namespace {
+
+class EveryPlanner : public ::testing::TestWithParam<std::string> {};
+
+// Conformance: every registered planner finds an optimal greedy policy on a
+// small deterministic grid.
+TEST_P(EveryPlanner, ReachesTheOptimalGreedyPolicyOnASmallGrid) {
+  const TransitionSystem ts = testing::grid_world(5);
+  const PlanningProblem problem{.system = &ts, .max_steps = 200};
+  const auto planner = make_planner(
+      GetParam(), {.alpha = 0.5, .gamma = 0.95, .epsilon = 0.2, .epsilon_decay = 0.99});
+  EXPECT_EQ(planner->name(), GetParam());
+  Rng rng(11);
+  const PlanResult r = planner->solve(problem, {.max_episodes = 400}, rng);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.plan.size(), 8u);
+  EXPECT_DOUBLE_EQ(r.greedy_return, -8.0);
+  EXPECT_DOUBLE_EQ(r.greedy_expected_return, optimal_expected_return(problem));
+  EXPECT_EQ(r.path.front(), 0);
+  EXPECT_EQ(r.path.back(), 24);
+  if (planner->capabilities().learns_from_episodes) {
+    EXPECT_EQ(r.episodes.size(), 400u);
+    EXPECT_GE(r.convergence_episode, 0);
+    EXPECT_GT(r.updates, 0);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Registry, EveryPlanner, ::testing::ValuesIn(planner_names()));
+
+TEST(Learners, SameSeedGivesTheSameCurve) {
+  const TransitionSystem ts = testing::grid_world(6);
+  const PlanningProblem problem{.system = &ts, .max_steps = 300};
+  for (const char* name : {"sarsa", "q-learning", "expected-sarsa"}) {
+    const auto planner = make_planner(name, {.epsilon = 0.2, .lambda = 0.5});
+    Rng a(5), b(5), c(6);
+    const PlanResult ra = planner->solve(problem, {.max_episodes = 50}, a);
+    const PlanResult rb = planner->solve(problem, {.max_episodes = 50}, b);
+    const PlanResult rc = planner->solve(problem, {.max_episodes = 50}, c);
+    ASSERT_EQ(ra.episodes.size(), rb.episodes.size());
+    bool differs = false;
+    for (std::size_t i = 0; i < ra.episodes.size(); ++i) {
+      EXPECT_EQ(ra.episodes[i].total_reward, rb.episodes[i].total_reward) << name;
+      EXPECT_EQ(ra.episodes[i].steps, rb.episodes[i].steps) << name;
+      differs = differs || ra.episodes[i].steps != rc.episodes[i].steps;
+    }
+    EXPECT_EQ(ra.q, rb.q) << name;
+    EXPECT_TRUE(differs) << name << ": another seed should give another curve";
+  }
+}
+
+TEST(Learners, StaticInitialisationConvergesAtOnce) {
+  const TransitionSystem ts = testing::grid_world(6);
+  PlanningProblem problem{.system = &ts, .max_steps = 300};
+  problem.initial_q = value_iteration(problem, 0.99).q;
+  Rng rng(2);
+  const PlanResult r = make_planner("sarsa", {.alpha = 0.1, .epsilon = 0.05})
+                           ->solve(problem, {.max_episodes = 30}, rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.convergence_episode, 0);
+  EXPECT_DOUBLE_EQ(r.initial_greedy_return, -10.0);
+  EXPECT_DOUBLE_EQ(r.greedy_return, -10.0);
+}
+
+TEST(Learners, TimeLayersLetTheLearnerWaitForAPerson) {
+  // A corridor 0-1-2 (goal 2) where entering 1 at step 1 costs 50: the
+  // optimum bumps into the wall once (−10) and then goes (−2): −12.
+  TransitionSystemBuilder b(3, 2);  // 0 = right, 1 = left
+  b.add(0, 0, 1, 1.0, -1.0);
+  b.add(0, 1, 0, 1.0, -10.0);
+  b.add(1, 0, 2, 1.0, -1.0);
+  b.add(1, 1, 0, 1.0, -1.0);
+  b.add_goal(2);
+  const TransitionSystem ts = std::move(b).build();
+  StepPenalties pen(4, 3);
+  pen.add(1, 1, 50.0);
+  const PlanningProblem problem{.system = &ts, .penalties = &pen, .max_steps = 20};
+  EXPECT_DOUBLE_EQ(optimal_expected_return(problem), -12.0);
+  Rng rng(4);
+  const PlanResult r = make_planner("q-learning", {.alpha = 0.5, .gamma = 1.0, .epsilon = 0.3})
+                           ->solve(problem, {.max_episodes = 300}, rng);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.q_layers, 5);
+  EXPECT_EQ(r.q.size(), 5u * 3 * 2);
+  EXPECT_DOUBLE_EQ(r.greedy_return, -12.0);
+  ASSERT_EQ(r.plan.size(), 3u);
+  EXPECT_EQ(r.plan[0], 1);
+}
+
+}  // namespace
+}  // namespace strata
