@@ -447,6 +447,9 @@ class Loader {
 
   void check_free(const YamlField& f, const Vec2& p, double radius, const std::string& what) const {
     if (!on_map(p)) f.fail(what + " at " + point_text(p) + " lies outside the map");
+    if (sc_.grid.state_at(p) == CellState::kUnknown) {
+      f.fail(what + " at " + point_text(p) + " lies in unknown (unexplored) space of the map");
+    }
     const double clearance = sc_.distance_field.clearance(p, radius);
     if (clearance < 0.0) {
       f.fail(fmt::format("{} (radius {} m) at {} overlaps an obstacle (clearance {:.2f} m)", what,

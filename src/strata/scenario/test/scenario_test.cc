@@ -206,7 +206,8 @@ std::filesystem::path write_ros_room(const std::filesystem::path& dir, bool clos
     for (int col = 0; col < 40; ++col) {
       const bool border = row == 0 || row == 29 || col == 0 || col == 39;
       const bool wall = col == 20 && (closed || row < 10 || row > 20);
-      pgm << ((border || wall) ? 0 : 254) << (col == 39 ? "\n" : " ");
+      const bool unexplored = col >= 30 && row >= 25;  // the lower right corner
+      pgm << ((border || wall) ? 0 : unexplored ? 205 : 254) << (col == 39 ? "\n" : " ");
     }
   }
   std::ofstream(dir / "maps" / "room.yaml")
@@ -230,6 +231,27 @@ TEST(Scenario, RosMapIsResolvedRelativeToTheScenarioFile) {
   EXPECT_EQ(s.grid.state_at(Vec2(2.05, 1.5)), CellState::kFree);
   EXPECT_TRUE(s.shapes.empty());
   EXPECT_NE(s.map_yaml_path.find("maps/room.yaml"), std::string::npos);
+
+  EXPECT_EQ(s.grid.state_at(Vec2(3.5, 0.2)), CellState::kUnknown);
+
+  std::string text;
+  {
+    std::ifstream in(open_room);
+    std::getline(in, text, '\0');
+  }
+  const std::string::size_type at = text.find("x: 3.2, y: 1.5");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "x: 3.5, y: 0.2");
+  std::ofstream(open_room) << text;
+  try {
+    load_scenario_file(open_room.string());
+    ADD_FAILURE() << "a place in unknown space was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              open_room.string() +
+                  ":4:8: places.far: the robot at (3.50, 0.20) lies in unknown (unexplored) space "
+                  "of the map");
+  }
 
   const std::filesystem::path closed_room = write_ros_room(dir / "closed", true);
   try {
