@@ -100,9 +100,10 @@ void add_mdp_command(CLI::App& app, int& exit_code) {
       "mdp",
       "Learn on a finite MDP file (YAML or JSON: states, actions, start, goals, transitions).\n"
       "Prints returns (total reward of every episode), greedy_path (most likely states under the\n"
-      "greedy policy, to a goal or --max-steps), greedy_return and optimal_return (expected total\n"
-      "reward within --max-steps of the greedy and of the optimal policy) and, for\n"
-      "value-iteration, state_values (V* discounted by --gamma).");
+      "greedy policy, to a goal or --max-steps), greedy_return (the total reward along\n"
+      "greedy_path), greedy_expected_return and optimal_return (expected total reward within\n"
+      "--max-steps of the greedy and of the optimal policy) and, for value-iteration,\n"
+      "state_values (V* discounted by --gamma).");
   cmd->add_option("FILE", args->file, "MDP file")->required();
   cmd->add_option("--learner", args->learner,
                   "sarsa, q-learning, expected-sarsa or value-iteration")
