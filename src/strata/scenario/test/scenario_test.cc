@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "strata/core/rng.h"
+#include "strata/world/connectivity.h"
 
 namespace strata {
 namespace {
@@ -263,6 +264,28 @@ TEST(Scenario, RosMapIsResolvedRelativeToTheScenarioFile) {
                                          "(0.80, 1.50): no free path for a disc of radius 0.25 m");
   }
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+// The kitchen keeps its passages at least 1.2 m wide: a disc of radius 0.6 m
+// gets from the dock to a point just behind every approach pose (backed off
+// 0.35 m from the furniture the pose faces).
+TEST(Scenario, KitchenPassagesAreAtLeast1_2mWide) {
+  const Scenario s = builtin_kitchen();
+  const PlaceSpec* dock = s.find_place("dock");
+  ASSERT_NE(dock, nullptr);
+  const ReachableSet wide = reachable_cells(s.distance_field, dock->approach.position(), 0.6);
+  ASSERT_TRUE(wide.start_fits());
+  for (const PlaceSpec& p : s.places) {
+    const Vec2 facing(std::sin(p.approach.phi), std::cos(p.approach.phi));
+    const Vec2 behind = p.approach.position() - 0.35 * facing;
+    EXPECT_TRUE(wide.contains(behind)) << p.name << " at " << behind.transpose();
+  }
 }
 
 }  // namespace
