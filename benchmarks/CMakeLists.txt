@@ -4,6 +4,16 @@ add_executable(strata_world_benchmark world_benchmark.cc)
 target_link_libraries(strata_world_benchmark PRIVATE strata_world strata_report
   benchmark::benchmark benchmark::benchmark_main strata_warnings)
 
+add_executable(strata_control_benchmark control_bench.cc)
+target_link_libraries(strata_control_benchmark PRIVATE strata_control strata_planning strata_scenario
+  benchmark::benchmark benchmark::benchmark_main strata_warnings)
+
+add_executable(strata_planning_benchmark planning_bench.cc)
+target_link_libraries(strata_planning_benchmark PRIVATE strata_planning strata_scenario strata_world
+  benchmark::benchmark benchmark::benchmark_main strata_warnings)
+target_compile_definitions(strata_planning_benchmark PRIVATE
+  STRATA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+
 add_executable(strata_scenario_benchmark scenario_benchmark.cc)
 target_link_libraries(strata_scenario_benchmark PRIVATE strata_executive strata_scenario
   benchmark::benchmark benchmark::benchmark_main strata_warnings)

@@ -34,13 +34,21 @@ inline double* layer(const StepModel& m, double* q, int k) {
   return q + (k < m.layers - 1 ? k : m.layers - 1) * m.layer_size;
 }
 
+// An index in [0, n) from one uniform draw: a 64-bit division per call (as in
+// Rng::uniform_index) would cost more than the rest of a TD step; the bias of
+// scaling a 53-bit uniform is below n / 2^53.
+inline int draw_index(Rng& rng, int n) {
+  const int i = static_cast<int>(rng.uniform01() * n);
+  return i < n ? i : n - 1;
+}
+
 // ε-greedy choice among the available actions, ties broken at random.
 inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon, Rng& rng) {
   const ActionId* first = m.avail + m.avail_begin[s];
   const int count = m.avail_begin[s + 1] - m.avail_begin[s];
   if (count == 0) return -1;
   if (epsilon > 0.0 && rng.uniform01() < epsilon) {
-    return first[rng.uniform_index(static_cast<std::uint64_t>(count))];
+    return first[draw_index(rng, count)];
   }
   const double* qs = q + static_cast<std::size_t>(s) * m.num_actions;
   ActionId best = first[0];
@@ -57,7 +65,7 @@ inline ActionId choose(const StepModel& m, const double* q, StateId s, double ep
     }
   }
   if (ties > 1) {
-    std::uint64_t pick = rng.uniform_index(static_cast<std::uint64_t>(ties));
+    int pick = draw_index(rng, ties);
     for (int i = 0; i < count; ++i) {
       if (qs[first[i]] == best_q && pick-- == 0) return first[i];
     }

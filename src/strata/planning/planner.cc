@@ -105,7 +105,9 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
     }
   }
   result.greedy_return = evaluate_greedy_return(problem, result.q);
-  result.greedy_expected_return = greedy_expected_return(problem, result.q);
+  if (budget.evaluate_expected_return) {
+    result.greedy_expected_return = greedy_expected_return(problem, result.q);
+  }
   if (capabilities().learns_from_episodes) {
     if (budget.track_greedy_return) {
       result.convergence_episode =

@@ -101,6 +101,9 @@ struct PlanningBudget {
   /// Evaluate the greedy plan's return after every episode (needed for the
   /// convergence episode; the updates/s benchmark turns it off).
   bool track_greedy_return = true;
+  /// Compute PlanResult::greedy_expected_return at the end (a forward pass
+  /// over Σ; replanning and benchmarks skip it).
+  bool evaluate_expected_return = true;
 };
 
 /// Learner parameters; every learner reads the ones it uses.

@@ -40,7 +40,8 @@ class Replanner {
   PlanResult replan(const ReplanRequest& request, Rng& rng,
                     const PlanningBudget& budget = {.max_episodes = 100,
                                                     .max_wall_time_s = 0.05,
-                                                    .track_greedy_return = false});
+                                                    .track_greedy_return = false,
+                                                    .evaluate_expected_return = false});
 
   const std::vector<double>& q() const { return q_; }
   const std::vector<StateId>& blocked() const { return blocked_; }

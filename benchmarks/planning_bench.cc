@@ -1,0 +1,147 @@
+// Planning layer speed (issue 3): TD updates per second and value iteration
+// on the kitchen Σ, abstraction builds for the kitchen and a real ROS map.
+
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <string>
+
+#include "strata/core/rng.h"
+#include "strata/planning/abstraction.h"
+#include "strata/planning/planner.h"
+#include "strata/planning/value_iteration.h"
+#include "strata/scenario/scenario.h"
+#include "strata/world/ros_map.h"
+
+namespace strata {
+namespace {
+
+struct Kitchen {
+  Scenario scenario = builtin_kitchen();
+  Abstraction abstraction{scenario.distance_field, scenario.robot,
+                          AbstractionParams::from(scenario.planning)};
+  TransitionSystem system;
+
+  Kitchen() {
+    const Place* from = scenario.find_place("kitchenette");
+    const Place* to = scenario.find_place("table");
+    system = abstraction.system()
+                 .with_start(abstraction.nearest_state(from->approach))
+                 .with_goals(abstraction.states_near(to->approach.position(),
+                                                     scenario.planning.goal_radius_m));
+  }
+};
+
+const Kitchen& kitchen() {
+  static const Kitchen k;  // built once: the benchmarks measure the learners, not the setup
+  return k;
+}
+
+// One solve = 20 episodes from a zero Q (long, exploring episodes) or 1000
+// episodes from the static solution (short ones); the counter is Q updates
+// (environment steps) per second.
+void BM_TdUpdatesKitchen(benchmark::State& state, const char* learner, double lambda,
+                         bool static_init) {
+  const Kitchen& k = kitchen();
+  PlanningProblem problem{.system = &k.system, .max_steps = 5000};
+  if (static_init) problem.initial_q = value_iteration(problem, 0.99).q;
+  const auto planner = make_planner(learner, {.alpha = 0.1, .epsilon = 0.1, .lambda = lambda});
+  const PlanningBudget budget{.max_episodes = static_init ? 1000 : 20,
+                              .track_greedy_return = false,
+                              .evaluate_expected_return = false};
+  Rng rng(1);
+  std::int64_t updates = 0;
+  for (auto _ : state) {
+    const PlanResult r = planner->solve(problem, budget, rng);
+    updates += r.updates;
+    benchmark::DoNotOptimize(r.q.data());
+  }
+  state.SetItemsProcessed(updates);
+  state.counters["states"] = k.system.num_states();
+  state.counters["updates_per_solve"] =
+      static_cast<double>(updates) / static_cast<double>(state.iterations());
+}
+BENCHMARK_CAPTURE(BM_TdUpdatesKitchen, sarsa_zero, "sarsa", 0.0, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TdUpdatesKitchen, sarsa_static, "sarsa", 0.0, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TdUpdatesKitchen, q_learning_zero, "q-learning", 0.0, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TdUpdatesKitchen, expected_sarsa_zero, "expected-sarsa", 0.0, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TdUpdatesKitchen, sarsa_lambda_0_9_zero, "sarsa", 0.9, false)
+    ->Unit(benchmark::kMillisecond);
+
+void BM_ValueIterationKitchen(benchmark::State& state) {
+  const Kitchen& k = kitchen();
+  const PlanningProblem problem{.system = &k.system, .max_steps = 300};
+  int sweeps = 0;
+  for (auto _ : state) {
+    const ValueIterationResult vi = value_iteration(problem, 0.99);
+    sweeps = vi.iterations;
+    benchmark::DoNotOptimize(vi.values.data());
+  }
+  state.counters["states"] = k.system.num_states();
+  state.counters["sweeps"] = sweeps;
+}
+BENCHMARK(BM_ValueIterationKitchen)->Unit(benchmark::kMicrosecond);
+
+// The reference optimum over the time-expanded Σ (300 steps), for comparison.
+void BM_TimeExpandedOptimumKitchen(benchmark::State& state) {
+  const Kitchen& k = kitchen();
+  const PlanningProblem problem{.system = &k.system, .max_steps = 300};
+  for (auto _ : state) benchmark::DoNotOptimize(optimal_expected_return(problem));
+}
+BENCHMARK(BM_TimeExpandedOptimumKitchen)->Unit(benchmark::kMillisecond);
+
+void BM_AbstractionBuildKitchen(benchmark::State& state) {
+  const Kitchen& k = kitchen();
+  const AbstractionParams params = AbstractionParams::from(k.scenario.planning);
+  for (auto _ : state) {
+    const Abstraction ab(k.scenario.distance_field, k.scenario.robot, params);
+    benchmark::DoNotOptimize(ab.system().num_transitions());
+  }
+  state.counters["states"] = k.system.num_states();
+  state.counters["transitions"] = static_cast<double>(k.system.num_transitions());
+}
+BENCHMARK(BM_AbstractionBuildKitchen)->Unit(benchmark::kMillisecond);
+
+std::string shared_dir() {
+  if (const char* env = std::getenv("STRATA_SHARED_DIR"); env && *env) return env;
+  return STRATA_SHARED_DIR;
+}
+
+// ROS depot map at 0.25 m cells x 16 headings (T = 1 s, u1 = 0.25 m/s: one
+// cell; u2 turns one bin).
+void BM_AbstractionBuildDepot(benchmark::State& state) {
+  const std::string path = shared_dir() + "/maps/depot.yaml";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("depot map not found at " + path + " (set STRATA_SHARED_DIR)").c_str());
+    return;
+  }
+  const RosMap map = load_ros_map(path);
+  const DistanceField field(map.grid);
+  RobotParams robot;
+  const AbstractionParams params{.cell_size_m = 0.25,
+                                 .heading_bins = 16,
+                                 .primitive_time_s = 1.0,
+                                 .speed_factor_m_s = 0.25,
+                                 .turn_rate_factor_rad_s = std::numbers::pi / 2};
+  std::size_t states = 0, transitions = 0;
+  for (auto _ : state) {
+    const Abstraction ab(field, robot, params);
+    states = static_cast<std::size_t>(ab.system().num_states());
+    transitions = ab.system().num_transitions();
+    benchmark::DoNotOptimize(transitions);
+  }
+  state.counters["states"] = static_cast<double>(states);
+  state.counters["transitions"] = static_cast<double>(transitions);
+}
+BENCHMARK(BM_AbstractionBuildDepot)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace strata
