@@ -5,7 +5,8 @@
 # Frame: metres, origin at the lower-left (south-west) corner, x east, y north.
 # Headings: phi is the paper's heading, measured from +y towards +x
 # (phi = 0 faces north, phi = pi/2 east); `yaw` (REP-103) may be used instead.
-# Free passages are at least 1.6 m wide; the room is 8 m x 6 m.
+# The room is 8 m x 6 m; every passage is at least 1.6 m wide (the 1.1 m gap
+# between kitchenette and fridge is a dead-end niche, not a passage).
 name: kitchen
 duration_s: 60
 seed: 1
