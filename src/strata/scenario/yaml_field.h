@@ -83,8 +83,6 @@ class YamlField {
   void check_keys(const std::vector<std::string>& allowed) const;
   /// The keys of a map in document order (require_map first).
   std::vector<std::string> keys() const;
-  /// The child under key (for a map iterated by keys()).
-  YamlField child_at_key(const std::string& key) const { return (*this)[key]; }
 
   /// A finite number within [range.min, range.max].
   double as_double(ParamRange range = {}) const;
