@@ -5,7 +5,8 @@ add_executable(strata
   run_command.cc
   validate_command.cc
   map_command.cc
-  bench_command.cc kb_command.cc)
+  bench_command.cc kb_command.cc
+  campaign_command.cc mission_output.cc)
 target_link_libraries(strata PRIVATE strata_control strata_knowledge strata_planning)
 target_link_libraries(strata PRIVATE
   strata_core strata_world

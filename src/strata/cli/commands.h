@@ -16,5 +16,6 @@ void add_plan_command(CLI::App& app, int& exit_code);
 void add_mdp_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_kb_command(CLI::App& app, int& exit_code);
+void add_campaign_command(CLI::App& app, int& exit_code);
 
 }  // namespace strata::cli

@@ -1,21 +1,23 @@
+// `strata run`: the mission of a scenario (default: the built-in kitchen)
+// through the executive's nested feedback loop, with run.json,
+// trajectory.csv and the figures in the run folder.
+
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "strata/cli/commands.h"
+#include "strata/cli/mission_output.h"
 #include "strata/core/error.h"
-#include "strata/executive/simulator.h"
-#include "strata/executive/trajectory_csv.h"
+#include "strata/executive/mission.h"
+#include "strata/executive/run_json.h"
 #include "strata/scenario/scenario.h"
 
 namespace strata::cli {
@@ -25,63 +27,74 @@ struct RunOptions {
   std::string scenario;  // empty: the built-in kitchen
   std::optional<std::uint64_t> seed;
   std::string out_dir;  // empty: runs/<scenario>-<seed>
+  std::vector<std::string> settings;
+  bool json = false;
+  bool no_figures = false;
 };
 
 int run(const RunOptions& opt) {
-  const Scenario scenario =
-      opt.scenario.empty() ? builtin_kitchen() : load_scenario_file(opt.scenario);
+  MissionOptions mo;
+  const Scenario scenario = load_with_settings(opt.scenario, opt.settings, mo.executive);
   const std::uint64_t seed = opt.seed.value_or(scenario.seed);
+  mo.seed = seed;
   const std::filesystem::path out_dir =
       opt.out_dir.empty()
           ? std::filesystem::path("runs") / fmt::format("{}-{}", scenario.name, seed)
           : std::filesystem::path(opt.out_dir);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
-  if (ec)
+  if (ec) {
     throw InputError({out_dir.string(), 0, 0}, "--out", "cannot create folder: " + ec.message());
+  }
   const std::filesystem::path csv_path = out_dir / "trajectory.csv";
   std::ofstream file(csv_path, std::ios::binary | std::ios::trunc);
   if (!file) throw InputError({csv_path.string(), 0, 0}, "--out", "cannot write file");
+  mo.trajectory_csv = &file;
 
-  // The layers above the world are not wired in yet: the robot stands still
-  // at its start while the persons walk.
-  WorldSimulator sim(scenario, seed);
-  TrajectoryCsvWriter csv(file, sim);
-  const auto steps = static_cast<std::int64_t>(std::llround(scenario.duration_s / sim.dt_s()));
-  std::vector<double> walked(sim.persons().size(), 0.0);
-  double closest = std::numeric_limits<double>::infinity();
-  std::int64_t z2_steps = 0;
-  csv.write_row(sim);
-  for (std::int64_t k = 0; k < steps; ++k) {
-    const std::vector<Vec2> before = sim.person_positions();
-    sim.step(RobotInput::Zero());
-    csv.write_row(sim);
-    const std::vector<Vec2> after = sim.person_positions();
-    for (std::size_t i = 0; i < after.size(); ++i) {
-      walked[i] += (after[i] - before[i]).norm();
-      const double gap = (after[i] - sim.robot_pose().position()).norm() -
-                         scenario.persons[i].radius_m - scenario.robot.radius_m;
-      closest = std::min(closest, gap);
-    }
-    z2_steps += sim.robot_location() == RobotLocation::kZ2;
-  }
+  const MissionResult r = run_mission(scenario, mo);
   file.close();
   if (!file) throw InputError({csv_path.string(), 0, 0}, "--out", "write failed");
+  std::vector<std::string> files = {csv_path.string()};
+  if (!opt.no_figures) {
+    for (std::string& f : write_run_folder(scenario, r, out_dir.string()))
+      files.push_back(std::move(f));
+  }
 
-  std::cout << fmt::format("{} (seed {}): simulated {} s in {} steps of {} s\n", scenario.name,
-                           seed, scenario.duration_s, steps, sim.dt_s());
-  std::cout << fmt::format(
-      "  robot: stands at ({:.2f}, {:.2f}), in z2 (a person within {} m) for "
-      "{} of {} steps\n",
-      sim.robot_pose().x, sim.robot_pose().y, scenario.robot.slow_radius_m, z2_steps, steps);
-  for (std::size_t i = 0; i < walked.size(); ++i) {
-    std::cout << fmt::format("  person {}: walked {:.1f} m\n", scenario.persons[i].name, walked[i]);
+  const MissionSummary& s = r.summary;
+  if (opt.json) {
+    nlohmann::json j = summary_json(s);
+    j["run_folder"] = out_dir.string();
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << fmt::format(
+        "{} (seed {}): {} of {} deliveries in {:.1f} s simulated, {:.3f} s wall ({:.0f}x real "
+        "time)\n",
+        scenario.name, seed, s.deliveries_done, s.deliveries_total, s.sim_time_s, s.wall_time_s,
+        s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0);
+    const auto row = [](const std::string& k, const std::string& v) {
+      std::cout << fmt::format("  {:<26} {}\n", k, v);
+    };
+    row("distance", fmt::format("{:.2f} m", s.distance_m));
+    row("mode switches", std::to_string(s.mode_switches));
+    row("replans", std::to_string(s.replans));
+    row("collisions static/person",
+        fmt::format("{} / {} ({} with the robot moving)", s.collisions_static, s.collisions_person,
+                    s.collisions_person_moving));
+    row("min person clearance", fmt::format("{:.3f} m", s.min_person_clearance_m));
+    row("MPC solves",
+        fmt::format("{} (median {:.1f} us, p99 {:.1f} us, {} infeasible)", s.mpc_solves,
+                    s.mpc_median_us, s.mpc_p99_us, s.infeasible_solves));
+    row("knowledge base", fmt::format("{} hits of {} lookups", s.kb_hits, s.kb_lookups));
+    row("final mode", s.final_mode);
+    for (const DeliveryRecord& d : r.trace.deliveries) {
+      row("  " + d.object, d.placed_s >= 0
+                               ? fmt::format("{} -> {}: picked {:.1f} s, placed {:.1f} s", d.from,
+                                             d.to, d.picked_s, d.placed_s)
+                               : fmt::format("{} -> {}: not delivered", d.from, d.to));
+    }
+    for (const std::string& f : files) std::cout << "  wrote " << f << "\n";
   }
-  if (!walked.empty()) {
-    std::cout << fmt::format("  smallest robot-person gap: {:.2f} m\n", closest);
-  }
-  std::cout << fmt::format("  wrote {}\n", csv_path.string());
-  return 0;
+  return s.deliveries_done == s.deliveries_total ? 0 : 1;
 }
 
 }  // namespace
@@ -89,11 +102,24 @@ int run(const RunOptions& opt) {
 void add_run_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Simulate a scenario (default: the built-in kitchen) and write trajectory.csv");
+      "run",
+      "Run a scenario's mission (default: the built-in kitchen) through the executive: sense,\n"
+      "identify, mode switch diagram, plan/replan, knowledge base + MPC, act. Writes run.json\n"
+      "(the trace of every layer), trajectory.csv and the figures to the run folder and prints\n"
+      "a summary (--json: deliveries_done, deliveries_total, sim_time_s, wall_time_s, distance_m,\n"
+      "mode_switches, replans, collisions_static, collisions_person, min_person_clearance_m,\n"
+      "mpc_median_us, mpc_p99_us, kb_hits, kb_lookups, ...). Exit 1 when a delivery was not done.");
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file (default: the built-in kitchen)");
   cmd->add_option_function<std::uint64_t>(
       "--seed", [opt](std::uint64_t s) { opt->seed = s; }, "override the scenario's seed");
   cmd->add_option("--out", opt->out_dir, "output folder (default: runs/<scenario>-<seed>/)");
+  cmd->add_option(
+         "--set", opt->settings,
+         "key=value for any scenario parameter (planning.*, control.*, knowledge_base.*,\n"
+         "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--json", opt->json, "print the summary as JSON");
+  cmd->add_flag("--no-figures", opt->no_figures, "write run.json and trajectory.csv only");
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
 }
 

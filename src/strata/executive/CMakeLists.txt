@@ -1,8 +1,14 @@
 strata_add_library(executive
-  SOURCES simulator.cc trajectory_csv.cc
-  PUBLIC_DEPS strata_scenario strata_hybrid strata_core
-  PRIVATE_DEPS fmt::fmt)
+  SOURCES simulator.cc trajectory_csv.cc task_list.cc world_components.cc
+          control_components.cc planner_component.cc mission.cc run_json.cc settings.cc
+  PUBLIC_DEPS strata_scenario strata_hybrid strata_core strata_adaptation
+              nlohmann_json::nlohmann_json
+  PRIVATE_DEPS strata_planning strata_control strata_knowledge fmt::fmt yaml-cpp)
 
 strata_add_test(strata_executive_test
   SOURCES test/simulator_test.cc
   DEPS strata_executive)
+
+strata_add_test(strata_mission_test
+  SOURCES test/mission_test.cc
+  DEPS strata_executive nlohmann_json::nlohmann_json)

@@ -1,6 +1,8 @@
 strata_add_library(report
   SOURCES map_image.cc
-  PUBLIC_DEPS strata_world strata_core PkgConfig::CAIRO)
+          figures.cc
+  PUBLIC_DEPS strata_world strata_core PkgConfig::CAIRO
+  PRIVATE_DEPS fmt::fmt)
 
 strata_add_test(strata_report_test
   SOURCES test/map_image_test.cc

@@ -1,0 +1,143 @@
+// `strata campaign`: N seeded missions of a scenario with randomised persons
+// (routes, speeds, dwell), and the safety numbers over all of them.
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <iostream>
+#include <limits>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "strata/cli/commands.h"
+#include "strata/cli/mission_output.h"
+#include "strata/core/rng.h"
+#include "strata/executive/mission.h"
+#include "strata/executive/planning_layer.h"
+
+namespace strata::cli {
+namespace {
+
+struct CampaignOptions {
+  std::string scenario;
+  int seeds = 10;
+  std::uint64_t first_seed = 1;
+  std::vector<std::string> settings;
+  bool json = false;
+};
+
+// The scenario of one episode: every waypoint moved by up to 0.3 m in each
+// axis (kept where the person's disc stays clear of obstacles), the route
+// started at a random waypoint, walking speeds and dwell ranges scaled by
+// factors in [0.8, 1.25].
+Scenario randomise(const Scenario& base, Rng rng) {
+  Scenario sc = base;
+  for (PersonSpec& p : sc.persons) {
+    for (Vec2& w : p.route) {
+      const Vec2 moved = w + Vec2(rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3));
+      if (sc.distance_field.distance(moved) > p.radius_m + 0.05 &&
+          sc.distance_field.distance(w) > p.radius_m) {
+        w = moved;
+      }
+    }
+    if (p.loop && p.route.size() > 1) {
+      const auto k = rng.uniform_index(p.route.size());
+      std::rotate(p.route.begin(), p.route.begin() + static_cast<std::ptrdiff_t>(k), p.route.end());
+    }
+    const double speed = rng.uniform(0.8, 1.25);
+    p.speed_min_m_s *= speed;
+    p.speed_max_m_s *= speed;
+    const double dwell = rng.uniform(0.8, 1.25);
+    p.dwell_min_s *= dwell;
+    p.dwell_max_s *= dwell;
+  }
+  return sc;
+}
+
+int run_campaign(const CampaignOptions& opt) {
+  ExecutiveConfig exec;
+  const Scenario base = load_with_settings(opt.scenario, opt.settings, exec);
+  PlanningLayer planning(base);  // map, robot and planning block are the same for every episode
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  int successes = 0;
+  std::int64_t collisions = 0, moving = 0, replans = 0, infeasible = 0;
+  double min_clearance = std::numeric_limits<double>::infinity();
+  std::vector<double> clearances;
+  double mission_time = 0.0;
+  const Rng root(base.seed);
+  for (int e = 0; e < opt.seeds; ++e) {
+    const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(e);
+    const Scenario sc = randomise(base, root.derive(1000 + seed));
+    MissionOptions mo{
+        .seed = seed, .executive = exec, .planning = &planning, .record_samples = false};
+    const MissionResult r = run_mission(sc, mo);
+    const MissionSummary& s = r.summary;
+    successes += s.success ? 1 : 0;
+    collisions += s.collisions_person + s.collisions_static;
+    moving += s.collisions_person_moving;
+    replans += s.replans;
+    infeasible += s.infeasible_solves;
+    min_clearance = std::min(min_clearance, s.min_person_clearance_m);
+    clearances.push_back(s.min_person_clearance_m);
+    mission_time += s.sim_time_s;
+    if (tty) {
+      const int width = 30;
+      const int done = (e + 1) * width / opt.seeds;
+      std::cerr << fmt::format("\r[{}{}] {}/{} episodes, {} successes", std::string(done, '#'),
+                               std::string(width - done, ' '), e + 1, opt.seeds, successes)
+                << std::flush;
+    }
+  }
+  if (tty) std::cerr << "\n";
+  std::sort(clearances.begin(), clearances.end());
+  const double p5 = clearances.empty() ? 0.0
+                                       : clearances[static_cast<std::size_t>(std::floor(
+                                             0.05 * static_cast<double>(clearances.size() - 1)))];
+  nlohmann::json j;
+  j["episodes"] = opt.seeds;
+  j["success_rate"] = opt.seeds > 0 ? static_cast<double>(successes) / opt.seeds : 0.0;
+  j["collisions"] = collisions;
+  j["collisions_robot_moving"] = moving;
+  j["min_clearance_m"] =
+      std::isfinite(min_clearance) ? nlohmann::json(min_clearance) : nlohmann::json();
+  j["p5_clearance_m"] = p5;
+  j["mean_mission_time_s"] = opt.seeds > 0 ? mission_time / opt.seeds : 0.0;
+  j["replans"] = replans;
+  j["infeasible_solves"] = infeasible;
+  if (opt.json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      std::cout << fmt::format("{:<24} {}\n", it.key(), it.value().dump());
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_campaign_command(CLI::App& app, int& exit_code) {
+  auto opt = std::make_shared<CampaignOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "campaign",
+      "Run N seeded missions of a scenario (default: the built-in kitchen) with the persons'\n"
+      "routes, speeds and dwell randomised per seed, and print episodes, success_rate (every\n"
+      "delivery done without a contact), collisions (every contact, including persons walking\n"
+      "into a stopped robot), collisions_robot_moving (contacts while the robot moved faster\n"
+      "than 0.05 m/s), min_clearance_m, p5_clearance_m (5th percentile of the episodes' smallest\n"
+      "clearance), mean_mission_time_s, replans and infeasible_solves.");
+  cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file, or `kitchen` (default)");
+  cmd->add_option("--seeds", opt->seeds, "number of episodes")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--first-seed", opt->first_seed, "seed of the first episode");
+  cmd->add_option("--set", opt->settings, "key=value for any scenario parameter (see `run`)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--json", opt->json, "print JSON");
+  cmd->callback([opt, &exit_code] { exit_code = run_campaign(*opt); });
+}
+
+}  // namespace strata::cli

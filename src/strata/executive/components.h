@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// The executive's component types for the adaptation layer's registry
+/// (adaptation/component_registry.h). Each wraps the real object of its layer:
+///
+///   robot_sensor    the world simulator's robot pose and noisy person positions
+///   person_tracker  one Kalman PersonTracker per person (control/person_prediction.h)
+///   task_list       the deliveries (task_list.h): goal, goal_reached, tasks_left
+///   rl_planner      the planning layer (planning_layer.h) with a Planner-registry algorithm
+///   mpc             ExperienceGuidedMpc with an MpcSolver-registry algorithm
+///   hold_position   holds a safe pose: MPC towards the pose where it was activated
+///   knowledge_base  the control layer's knowledge base (its size)
+///
+/// Ports (inputs ← outputs), with the predicate variables they expose:
+///
+///   robot_sensor:   → pose (pose), persons (person_tracks, raw measurements)
+///   person_tracker: pose, persons → tracks, min_person_distance (clearance, m), way_clear (flag)
+///   task_list:      pose → goal (pose), goal_reached (flag), tasks_left (number)
+///   rl_planner:     pose, goal, tracks?, mpc? → plan (plan), reference (y over H+1 steps)
+///   mpc:            pose, reference, tracks? → command (mpc_result)
+///   hold_position:  pose, tracks? → command (mpc_result), holding (flag)
+///   knowledge_base: → kb_size (number)
+///
+/// The executive applies the `command` of the active component that has one
+/// (at most one may be active: the mode switch diagram rejects the variable
+/// `command_feasible` exposed twice).
+
+#include <cstdint>
+#include <memory>
+
+#include "strata/adaptation/component_registry.h"
+#include "strata/executive/executive_config.h"
+#include "strata/executive/run_trace.h"
+#include "strata/executive/simulator.h"
+#include "strata/executive/task_list.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+
+class KnowledgeBase;
+class PlanningLayer;
+
+/// What the components share during one mission (all borrowed).
+struct MissionContext {
+  const Scenario* scenario = nullptr;
+  const ExecutiveConfig* config = nullptr;
+  WorldSimulator* world = nullptr;
+  TaskList* tasks = nullptr;
+  KnowledgeBase* kb = nullptr;  ///< nullptr: no knowledge base
+  PlanningLayer* planning = nullptr;
+  RunTrace* trace = nullptr;
+  std::uint64_t seed = 1;
+  bool record_mpc = true;  ///< keep every MPC solve in the trace
+};
+
+/// Registers robot_sensor, task_list and knowledge_base.
+void register_world_components(ComponentRegistry& registry, MissionContext& context);
+/// Registers person_tracker, mpc and hold_position.
+void register_control_components(ComponentRegistry& registry, MissionContext& context);
+/// Registers rl_planner.
+void register_planner_component(ComponentRegistry& registry, MissionContext& context);
+
+/// All of the above. `context` must outlive the registry and every component
+/// it creates.
+ComponentRegistry make_executive_registry(MissionContext& context);
+
+}  // namespace strata

@@ -1,0 +1,388 @@
+// The control layer's components: person_tracker (identification), mpc
+// (ExperienceGuidedMpc with a solver from the registry) and hold_position.
+// This file includes the control headers only (the planning layer's stay in
+// planner_component.cc).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "strata/control/experience_policy.h"
+#include "strata/control/mpc_problem.h"
+#include "strata/control/mpc_solver.h"
+#include "strata/control/person_prediction.h"
+#include "strata/executive/components.h"
+#include "strata/knowledge/knowledge_base.h"
+
+namespace strata {
+namespace {
+
+PortSpec in(std::string name, PortType type, bool required, std::string description) {
+  return {.name = std::move(name),
+          .type = type,
+          .required = required,
+          .description = std::move(description)};
+}
+PortSpec out(std::string name, PortType type, std::string description) {
+  return {.name = std::move(name),
+          .type = type,
+          .required = true,
+          .description = std::move(description)};
+}
+
+// The registry's names with `first` moved to the front (the default algorithm).
+std::vector<std::string> with_default(std::vector<std::string> names, const std::string& first) {
+  auto it = std::find(names.begin(), names.end(), first);
+  if (it != names.end()) std::rotate(names.begin(), it, it + 1);
+  return names;
+}
+
+PortSpecs tracker_ports() {
+  return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
+                     in("persons", PortType::kPersonTracks, true, "measured person positions")},
+          .outputs = {out("tracks", PortType::kPersonTracks, "fitted positions and velocities"),
+                      out("min_person_distance", PortType::kNumber,
+                          "smallest clearance to a person beyond both radii, m"),
+                      out("way_clear", PortType::kFlag,
+                          "every person farther than executive.way_clear_distance_m")}};
+}
+
+// The smallest clearance (beyond both radii) between a robot standing at `c`
+// and the persons over the next lookahead_s, by constant-velocity prediction.
+double predicted_clearance(const MissionContext& ctx, const Vec2& c, const PersonTracks& tracks) {
+  const double rr = ctx.scenario->robot.radius_m;
+  const double lookahead = ctx.config->lookahead_s;
+  const int steps = std::max(0, static_cast<int>(std::ceil(lookahead / 0.1)));
+  double best = std::numeric_limits<double>::infinity();
+  for (const PersonTrack& p : tracks) {
+    for (int k = 0; k <= steps; ++k) {
+      const Vec2 q = p.position + p.velocity * (std::min(k * 0.1, lookahead));
+      best = std::min(best, (q - c).norm() - p.radius_m - rr);
+    }
+  }
+  return best;
+}
+
+// One Kalman tracker per person name (identification, SPEC §1.3).
+class TrackerComponent final : public Component {
+ public:
+  explicit TrackerComponent(MissionContext& ctx) : Component(tracker_ports()), ctx_(ctx) {}
+
+ private:
+  void do_step(ComponentContext& c) override {
+    const Pose2* pose = c.input_as<Pose2>("pose");
+    const PersonTracks* measured = c.input_as<PersonTracks>("persons");
+    if (pose == nullptr || measured == nullptr) return;
+    const double t = c.time_s();
+    const double dt = last_s_ < 0 ? ctx_.scenario->control.dt_s : t - last_s_;
+    last_s_ = t;
+    PersonTracks tracks;
+    tracks.reserve(measured->size());
+    double min_clearance = std::numeric_limits<double>::infinity();
+    for (const PersonTrack& m : *measured) {
+      auto it = trackers_.find(m.name);
+      if (it == trackers_.end()) {
+        it = trackers_
+                 .emplace(m.name, PersonTracker(ctx_.scenario->control.prediction,
+                                                std::max(ctx_.scenario->measurement_noise_m, 1e-4),
+                                                m.radius_m))
+                 .first;
+      }
+      it->second.update(m.position, dt > 0 ? dt : ctx_.scenario->control.dt_s);
+      PersonTrack tr{.name = m.name,
+                     .position = it->second.position(),
+                     .velocity = it->second.velocity(),
+                     .radius_m = m.radius_m};
+      min_clearance = std::min(min_clearance, (tr.position - pose->position()).norm() -
+                                                  tr.radius_m - ctx_.scenario->robot.radius_m);
+      tracks.push_back(std::move(tr));
+    }
+    if (!std::isfinite(min_clearance)) min_clearance = 1e6;
+    tracks_ = tracks;
+    c.send("tracks", std::move(tracks));
+    c.send("min_person_distance", min_clearance);
+    c.send("way_clear", predicted_clearance(ctx_, pose->position(), tracks_) >
+                            ctx_.config->way_clear_distance_m);
+  }
+
+  MissionContext& ctx_;
+  std::map<std::string, PersonTracker, std::less<>> trackers_;
+  PersonTracks tracks_;
+  double last_s_ = -1.0;
+};
+
+// The MPC problem at the current tick from the component's inputs.
+void fill_problem(const MissionContext& ctx, const Pose2& pose, const PersonTracks* tracks,
+                  MpcProblem& p) {
+  const Scenario& sc = *ctx.scenario;
+  p.robot = sc.robot;
+  p.config = sc.control;
+  p.x0 = RobotState(pose.x, pose.y, pose.phi);
+  p.map = &sc.distance_field;
+  const int h = sc.control.horizon;
+  const double dt = sc.control.dt_s;
+  p.persons.resize(tracks ? tracks->size() : 0);
+  bool near = false;
+  for (std::size_t i = 0; i < p.persons.size(); ++i) {
+    const PersonTrack& tr = (*tracks)[i];
+    PersonForecast& f = p.persons[i];
+    f.radius_m = tr.radius_m;
+    f.positions.resize(static_cast<std::size_t>(h) + 1);
+    for (int j = 0; j <= h; ++j)
+      f.positions[static_cast<std::size_t>(j)] = tr.position + tr.velocity * (j * dt);
+    near = near || (tr.position - pose.position()).norm() < sc.robot.slow_radius_m;
+  }
+  p.z0 = near ? RobotLocation::kZ2 : RobotLocation::kZ1;
+}
+
+void record(MissionContext& ctx, double t, const char* component, const std::string& solver,
+            const MpcResult& r, const char* kb) {
+  RunTrace& trace = *ctx.trace;
+  if (r.status == MpcStatus::kInfeasible) {
+    ++trace.infeasible_solves;
+  }
+  MpcSolveRecord rec{.time_s = t,
+                     .component = component,
+                     .solver = solver,
+                     .status = to_string(r.status),
+                     .cause = r.ok() ? "" : to_string(r.cause.kind),
+                     .cause_person = r.ok() ? -1 : r.cause.person,
+                     .solve_time_us = r.solve_time_us,
+                     .iterations = r.iterations,
+                     .cost = r.cost,
+                     .kb = kb,
+                     .used_fallback = r.used_fallback};
+  trace.mpc.push_back(std::move(rec));
+}
+
+MpcResultMessage command_of(const MpcResult& r, bool feasible) {
+  return {.feasible = feasible,
+          .speed_m_s = r.inputs.empty() ? 0.0 : r.inputs.front()[0],
+          .turn_rate_rad_s = r.inputs.empty() ? 0.0 : r.inputs.front()[1],
+          .cost = r.cost,
+          .solve_time_us = r.solve_time_us,
+          .iterations = r.iterations};
+}
+
+PortSpecs mpc_ports() {
+  return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
+                     in("reference", PortType::kReferenceTrajectory, true,
+                        "y(t_k) .. y(t_k+H) from the planning layer"),
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons")},
+          .outputs = {out("command", PortType::kMpcResult,
+                          "the first input of the solve and whether it was feasible")}};
+}
+
+// MPC with the knowledge base; the terminal region around y(t_k+H) makes
+// "cannot follow the plan" an infeasible problem that the planner answers.
+class MpcComponent final : public Component {
+ public:
+  explicit MpcComponent(MissionContext& ctx) : Component(mpc_ports()), ctx_(ctx) {}
+
+ private:
+  void do_activate(std::string_view algorithm) override {
+    const std::string name =
+        algorithm.empty() ? ctx_.scenario->control.solver : std::string(algorithm);
+    if (name == solver_name_) return;
+    solver_name_ = name;
+    guided_.reset();
+    solver_ = make_mpc_solver(name, ctx_.scenario->control);
+    if (ctx_.kb != nullptr) guided_ = std::make_unique<ExperienceGuidedMpc>(*solver_, *ctx_.kb);
+    previous_.clear();
+  }
+  void do_deactivate() override { previous_.clear(); }
+
+  void do_step(ComponentContext& c) override {
+    const Pose2* pose = c.input_as<Pose2>("pose");
+    const ReferenceTrajectory* ref = c.input_as<ReferenceTrajectory>("reference");
+    if (pose == nullptr || ref == nullptr || ref->poses.empty() || !solver_) return;
+    fill_problem(ctx_, *pose, c.input_as<PersonTracks>("tracks"), problem_);
+    const int h = problem_.horizon();
+    problem_.reference.resize(static_cast<std::size_t>(h));
+    for (int j = 1; j <= h; ++j) {
+      const Pose2& y =
+          ref->poses[std::min<std::size_t>(static_cast<std::size_t>(j), ref->poses.size() - 1)];
+      problem_.reference[static_cast<std::size_t>(j - 1)] = RobotState(y.x, y.y, y.phi);
+    }
+    problem_.has_goal = true;
+    problem_.goal = {.center = problem_.reference.back().head<2>(),
+                     .radius_m = ctx_.config->terminal_radius_m};
+    problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
+    const char* kb = "";
+    if (guided_) {
+      if (ctx_.kb->config().enabled && ctx_.kb->size() > 0) ++ctx_.trace->kb_lookups;
+      const KbStepResult k = guided_->solve(problem_, previous_, result_);
+      kb = to_string(k.outcome);
+      if (k.outcome == KbOutcome::kHit) ++ctx_.trace->kb_hits;
+      if (k.outcome == KbOutcome::kWarm) ++ctx_.trace->kb_warm;
+    } else {
+      solver_->solve_into(problem_, previous_, workspace_, result_);
+    }
+    record(ctx_, c.time_s(), "mpc", solver_name_, result_, kb);
+    const bool feasible = result_.ok();
+    if (!feasible) {
+      ctx_.trace->event(
+          c.time_s(), "mpc_infeasible",
+          std::string(to_string(result_.cause.kind)) +
+              (result_.cause.person >= 0 ? " (person " + std::to_string(result_.cause.person) + ")"
+                                         : ""));
+      // The plan cannot be followed; until the planner answers, move only
+      // for safety: the same problem without the terminal region.
+      problem_.has_goal = false;
+      solver_->solve_into(problem_, {}, workspace_, safe_);
+      record(ctx_, c.time_s(), "mpc_safety", solver_name_, safe_, "");
+      const MpcResult& applied = safe_.ok() ? safe_ : result_;
+      previous_ = applied.inputs;
+      c.send("command", command_of(applied, false));
+      return;
+    }
+    previous_ = result_.inputs;
+    c.send("command", command_of(result_, true));
+  }
+
+  MissionContext& ctx_;
+  std::string solver_name_;
+  std::unique_ptr<MpcSolver> solver_;
+  std::unique_ptr<ExperienceGuidedMpc> guided_;
+  std::unique_ptr<MpcWorkspace> workspace_;
+  MpcProblem problem_;
+  MpcResult result_;
+  MpcResult safe_;
+  std::vector<RobotInput> previous_;
+};
+
+PortSpecs holder_ports() {
+  return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons")},
+          .outputs = {out("command", PortType::kMpcResult, "the input that holds the pose"),
+                      out("holding", PortType::kFlag, "a pose is being held")}};
+}
+
+// Holds a safe pose: where it was activated while no person is predicted to
+// come near it; otherwise the nearest spot (rings up to 1.5 m around the
+// robot, reachable in a straight line) that the persons' predictions keep
+// clear of, or the best one there is. Persons do not yield, so a robot that
+// only stood still would be walked into. The robot drives there by MPC with
+// the persons' forbidden regions.
+class HoldComponent final : public Component {
+ public:
+  explicit HoldComponent(MissionContext& ctx) : Component(holder_ports()), ctx_(ctx) {
+    solver_ = make_mpc_solver("native", ctx.scenario->control);
+  }
+
+ private:
+  void do_activate(std::string_view) override { has_hold_ = false; }
+
+  Pose2 safe_spot(const Pose2& pose, const PersonTracks& tracks) const {
+    const Scenario& sc = *ctx_.scenario;
+    const double need = ctx_.config->way_clear_distance_m;
+    const double rr = sc.robot.radius_m + sc.control.static_margin_m + 0.05;
+    auto free_line = [&](const Vec2& a, const Vec2& b) {
+      const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
+      for (int i = 0; i <= n; ++i) {
+        if (sc.distance_field.distance(a + (b - a) * (static_cast<double>(i) / n)) < rr)
+          return false;
+      }
+      return true;
+    };
+    const Vec2 here = pose.position();
+    const double here_clearance = predicted_clearance(ctx_, here, tracks);
+    if (here_clearance > need) return pose;
+    Vec2 best = here;
+    double best_score = here_clearance;
+    for (int ring = 1; ring <= 5; ++ring) {
+      const double r = 0.3 * ring;
+      for (int k = 0; k < 16; ++k) {
+        const double a = k * (std::numbers::pi / 8.0);
+        const Vec2 cand = here + r * Vec2(std::sin(a), std::cos(a));
+        if (!free_line(here, cand)) continue;
+        const double c = predicted_clearance(ctx_, cand, tracks);
+        // Safe spots: the nearest wins; otherwise the clearest.
+        const double score = c > need ? 100.0 - r : c;
+        if (score > best_score) {
+          best_score = score;
+          best = cand;
+        }
+      }
+      if (best_score > 50.0) break;
+    }
+    const Vec2 d = best - here;
+    const double phi = d.norm() > 0.05 ? std::atan2(d.x(), d.y()) : pose.phi;
+    return {best.x(), best.y(), phi};
+  }
+
+  void do_step(ComponentContext& c) override {
+    const Pose2* pose = c.input_as<Pose2>("pose");
+    if (pose == nullptr) return;
+    const PersonTracks* tracks = c.input_as<PersonTracks>("tracks");
+    if (!has_hold_) {
+      hold_ = *pose;
+      anchor_ = *pose;
+      has_hold_ = true;
+      previous_.clear();
+      chosen_s_ = -1e9;
+    }
+    if (tracks != nullptr && c.time_s() - chosen_s_ >= 0.5 - 1e-9) {
+      // Back to the anchor (where the hold began) once it is safe again.
+      hold_ =
+          predicted_clearance(ctx_, anchor_.position(), *tracks) > ctx_.config->way_clear_distance_m
+              ? anchor_
+              : safe_spot(*pose, *tracks);
+      chosen_s_ = c.time_s();
+    }
+    fill_problem(ctx_, *pose, tracks, problem_);
+    problem_.reference.assign(static_cast<std::size_t>(problem_.horizon()),
+                              RobotState(hold_.x, hold_.y, hold_.phi));
+    problem_.has_goal = false;
+    problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
+    solver_->solve_into(problem_, previous_, workspace_, result_);
+    record(ctx_, c.time_s(), "holder", "native", result_, "");
+    previous_ = result_.inputs;
+    c.send("command", command_of(result_, result_.ok()));
+    c.send("holding", true);
+  }
+
+  MissionContext& ctx_;
+  std::unique_ptr<MpcSolver> solver_;
+  std::unique_ptr<MpcWorkspace> workspace_;
+  MpcProblem problem_;
+  MpcResult result_;
+  std::vector<RobotInput> previous_;
+  Pose2 hold_{};
+  Pose2 anchor_{};
+  double chosen_s_ = -1e9;
+  bool has_hold_ = false;
+};
+
+}  // namespace
+
+void register_control_components(ComponentRegistry& registry, MissionContext& context) {
+  registry.add({.type = "person_tracker",
+                .description = "identifies each person's motion model (Kalman, constant velocity)",
+                .ports = tracker_ports(),
+                .algorithms = {},
+                .factory = [&context](const ComponentDecl&) {
+                  return std::make_unique<TrackerComponent>(context);
+                }});
+  registry.add({.type = "mpc",
+                .description = "model predictive control with the knowledge base",
+                .ports = mpc_ports(),
+                .algorithms = with_default(mpc_solver_names(), context.scenario->control.solver),
+                .factory = [&context](const ComponentDecl&) {
+                  return std::make_unique<MpcComponent>(context);
+                }});
+  registry.add({.type = "hold_position",
+                .description = "stands still at a safe pose, stepping aside for persons",
+                .ports = holder_ports(),
+                .algorithms = {},
+                .factory = [&context](const ComponentDecl&) {
+                  return std::make_unique<HoldComponent>(context);
+                }});
+}
+
+}  // namespace strata

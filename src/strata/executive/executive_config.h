@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// Parameters of the executive's nested feedback loop (SPEC §3) that belong
+/// to no single layer: when a goal counts as reached, how long a pick or a
+/// place takes, what triggers a replan, when the way counts as clear again,
+/// and the learning budgets of a leg's plan and of a replan. Settable with
+/// `strata run --set executive.<name>=<value>`.
+
+#include "strata/core/params.h"
+
+namespace strata {
+
+struct ExecutiveConfig {
+  double goal_tolerance_m = 0.4;  ///< a place is reached within this distance of its pose
+  double handle_dwell_s = 1.0;    ///< standing time of a pick or a place
+  /// Radius of the MPC's terminal goal region around y(t_{k+H}): the robot
+  /// must stay this close to the plan, or control reports it infeasible.
+  double terminal_radius_m = 0.35;
+  double deviation_m = 0.6;        ///< |pos − y| beyond this triggers a replan
+  double replan_interval_s = 1.0;  ///< at most one replan per this much simulated time
+  double block_radius_m = 2.0;     ///< persons this close to the robot block cells on infeasibility
+  double stall_s = 3.0;            ///< y ended but goal not reached for this long: replan
+  /// way_clear / safe spot: no person predicted (constant velocity over
+  /// lookahead_s) closer than this clearance beyond both radii.
+  double way_clear_distance_m = 0.5;
+  double lookahead_s = 3.0;        ///< how far the hold and way_clear predictions look ahead
+  int leg_episodes = -1;           ///< learning episodes of a leg (−1: planning.episodes)
+  int replan_episodes = 40;        ///< episodes of a replan (continued learning)
+  double person_forecast_s = 3.0;  ///< planning: persons extrapolated this long, then held
+  double max_mission_s = 900.0;    ///< the mission gives up after this simulated time
+
+  void visit_params(ParamVisitor& v) {
+    v.field("goal_tolerance_m", goal_tolerance_m, "a place is reached within this distance, m",
+            {.min = 0.01, .max = 10.0});
+    v.field("handle_dwell_s", handle_dwell_s, "standing time of a pick or a place, s",
+            {.min = 0.0, .max = 600.0});
+    v.field("terminal_radius_m", terminal_radius_m, "MPC terminal region radius around y(t_k+H), m",
+            {.min = 0.01, .max = 100.0});
+    v.field("deviation_m", deviation_m, "deviation from y that triggers a replan, m",
+            {.min = 0.01, .max = 100.0});
+    v.field("replan_interval_s", replan_interval_s, "smallest time between replans, s",
+            {.min = 0.0, .max = 600.0});
+    v.field("block_radius_m", block_radius_m,
+            "persons this close block cells when control is infeasible, m",
+            {.min = 0.0, .max = 100.0});
+    v.field("stall_s", stall_s, "replan when y ended without reaching the goal for this long, s",
+            {.min = 0.1, .max = 600.0});
+    v.field("way_clear_distance_m", way_clear_distance_m,
+            "way_clear: predicted clearance of every person beyond this, m",
+            {.min = 0.0, .max = 100.0});
+    v.field("lookahead_s", lookahead_s, "look-ahead of way_clear and of the safe spot, s",
+            {.min = 0.0, .max = 60.0});
+    v.field("leg_episodes", leg_episodes, "learning episodes per leg (-1: planning.episodes)",
+            {.min = -1, .max = 10000000});
+    v.field("replan_episodes", replan_episodes, "learning episodes per replan",
+            {.min = 0, .max = 10000000});
+    v.field("person_forecast_s", person_forecast_s,
+            "planning extrapolates tracked persons this long, s", {.min = 0.0, .max = 600.0});
+    v.field("max_mission_s", max_mission_s, "simulated time limit of a mission, s",
+            {.min = 0.1, .max = 86400.0});
+  }
+};
+
+}  // namespace strata

@@ -1,0 +1,256 @@
+#include "strata/executive/mission.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "strata/adaptation/mode_controller.h"
+#include "strata/adaptation/mode_switch_diagram.h"
+#include "strata/core/geometry.h"
+#include "strata/executive/components.h"
+#include "strata/executive/planning_layer.h"
+#include "strata/executive/simulator.h"
+#include "strata/executive/task_list.h"
+#include "strata/executive/trajectory_csv.h"
+#include "strata/knowledge/knowledge_base.h"
+
+namespace strata {
+
+namespace {
+
+constexpr const char* kDefaultAdaptation = R"(adaptation:
+  components:
+    sensor: robot_sensor
+    tracker: person_tracker
+    tasks: task_list
+    planner: rl_planner
+    mpc: mpc
+    holder: hold_position
+    kb: knowledge_base
+  channels:
+    - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
+    - {id: persons, from: sensor.persons, to: tracker.persons}
+    - {id: pose_tasks, from: sensor.pose, to: tasks.pose}
+    - {id: pose_planner, from: sensor.pose, to: planner.pose}
+    - {id: goal, from: tasks.goal, to: planner.goal}
+    - {id: tracks_planner, from: tracker.tracks, to: planner.tracks}
+    - {id: pose_mpc, from: sensor.pose, to: mpc.pose}
+    - {id: tracks_mpc, from: tracker.tracks, to: mpc.tracks}
+    - {id: reference, from: planner.reference, to: mpc.reference}
+    - {id: feasibility, from: mpc.command, to: planner.mpc, delayed: true}
+    - {id: pose_holder, from: sensor.pose, to: holder.pose}
+    - {id: tracks_holder, from: tracker.tracks, to: holder.tracks}
+  initial: deliver
+  modes:
+    deliver:
+      components: [sensor, tracker, tasks, kb]
+      transitions:
+        - {to: done, when: "tasks_left == 0", priority: 100}
+      modes:
+        drive:
+          components: [planner, mpc]
+          transitions:
+            - {to: wait, when: "!plan_feasible", priority: 10}
+            - {to: handle, when: "goal_reached"}
+        handle:
+          components: [holder]
+          transitions:
+            - {to: drive, when: "!goal_reached"}
+        wait:
+          components: [holder]
+          transitions:
+            - {to: drive, when: "time_in_mode_s >= 1 && way_clear"}
+    done:
+      components: [sensor, tasks]
+)";
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+// Smallest clearance of the robot's disc to static obstacles along its
+// straight motion from a to b, from the distance field at points no farther
+// apart than a quarter of the map resolution.
+double swept_static_clearance(const DistanceField& field, const Vec2& a, const Vec2& b,
+                              double radius_m, double resolution_m) {
+  const double len = (b - a).norm();
+  const int n = std::max(1, static_cast<int>(std::ceil(len / (0.25 * resolution_m))));
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= n; ++i) {
+    const Vec2 p = a + (b - a) * (static_cast<double>(i) / n);
+    best = std::min(best, field.distance(p) - radius_m);
+  }
+  return best;
+}
+
+}  // namespace
+
+std::string_view default_adaptation_yaml() {
+  return kDefaultAdaptation;
+}
+
+MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  MissionResult result;
+  result.scenario = sc.name;
+  result.seed = opt.seed.value_or(sc.seed);
+  result.robot_radius_m = sc.robot.radius_m;
+  for (const PersonSpec& p : sc.persons) {
+    result.person_names.push_back(p.name);
+    result.person_radii.push_back(p.radius_m);
+  }
+  RunTrace& trace = result.trace;
+
+  WorldSimulator world(sc, result.seed);
+  TaskList tasks(sc.tasks, sc.places);
+  std::unique_ptr<PlanningLayer> own_planning;
+  PlanningLayer* planning = opt.planning;
+  if (planning == nullptr) {
+    own_planning = std::make_unique<PlanningLayer>(sc);
+    planning = own_planning.get();
+  }
+  std::unique_ptr<KnowledgeBase> kb;
+  if (sc.knowledge_base.enabled) kb = std::make_unique<KnowledgeBase>(sc.knowledge_base);
+
+  MissionContext ctx{.scenario = &sc,
+                     .config = &opt.executive,
+                     .world = &world,
+                     .tasks = &tasks,
+                     .kb = kb.get(),
+                     .planning = planning,
+                     .trace = &trace,
+                     .seed = result.seed,
+                     .record_mpc = true};
+  const ComponentRegistry registry = make_executive_registry(ctx);
+  const bool has_block = sc.adaptation.IsDefined() && !sc.adaptation.IsNull();
+  const ModeSwitchDiagram diagram =
+      has_block ? ModeSwitchDiagram::parse(sc.adaptation, sc.source, registry)
+                : parse_mode_switch_diagram_text(std::string(kDefaultAdaptation),
+                                                 "<default adaptation>", registry);
+  result.modes = diagram.leaf_modes();
+  System system = build_system(diagram.system_spec(), registry);
+  ModeController controller(diagram, system, 0.0);
+
+  // The actuators: components with a `command` output of MPC results.
+  std::vector<std::string> actuators;
+  for (const std::string& name : system.step_order()) {
+    const PortSpecs& ports = system.component(name)->ports();
+    const int i = ports.output_index("command");
+    if (i >= 0 && ports.outputs[static_cast<std::size_t>(i)].type == PortType::kMpcResult) {
+      actuators.push_back(name);
+    }
+  }
+
+  std::unique_ptr<TrajectoryCsvWriter> csv;
+  if (opt.trajectory_csv != nullptr) {
+    csv = std::make_unique<TrajectoryCsvWriter>(*opt.trajectory_csv, world);
+    csv->write_row(world);
+  }
+
+  const double limit_s = sc.tasks.empty() ? sc.duration_s : opt.executive.max_mission_s;
+  const auto max_steps = static_cast<std::int64_t>(std::ceil(limit_s / world.dt_s() - 1e-9));
+  const double dt = world.dt_s();
+  const double rr = sc.robot.radius_m;
+  const double resolution = sc.grid.resolution();
+  std::vector<bool> person_contact(sc.persons.size(), false);
+  bool static_contact = false;
+  MissionSummary& s = result.summary;
+  s.min_person_clearance_m = std::numeric_limits<double>::infinity();
+
+  std::vector<Vec2> before = world.person_positions();
+  for (std::int64_t k = 0; k < max_steps && !tasks.done(); ++k) {
+    const double t = world.time_s();
+    std::vector<std::int64_t> steps_before;
+    for (const std::string& a : actuators)
+      steps_before.push_back(system.component(a)->step_count());
+    system.step(t);
+    RobotInput u = RobotInput::Zero();
+    for (std::size_t i = 0; i < actuators.size(); ++i) {
+      if (system.component(actuators[i])->step_count() == steps_before[i]) continue;
+      if (const Message* m = system.output(actuators[i], "command")) {
+        const auto& cmd = std::get<MpcResultMessage>(*m);
+        u = RobotInput(cmd.speed_m_s, cmd.turn_rate_rad_s);
+      }
+    }
+    if (auto sw = controller.update(t)) {
+      if (opt.on_switch) opt.on_switch(*sw, system);
+    }
+    if (opt.record_samples) {
+      result.samples.push_back({.time_s = t,
+                                .robot = world.robot_pose(),
+                                .persons = before,
+                                .mode = controller.current_mode()});
+    }
+
+    const Vec2 r0 = world.robot_pose().position();
+    world.step(u);
+    const Vec2 r1 = world.robot_pose().position();
+    const std::vector<Vec2> after = world.person_positions();
+    if (csv) csv->write_row(world);
+
+    const double moved = (r1 - r0).norm();
+    s.distance_m += moved;
+    const bool robot_moving = moved / dt > 0.05;
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      const double d = min_distance_linear_motion(r0, r1, before[i], after[i]);
+      const double clearance = d - rr - sc.persons[i].radius_m;
+      s.min_person_clearance_m = std::min(s.min_person_clearance_m, clearance);
+      const bool contact = clearance < 0.0;
+      if (contact && !person_contact[i]) {
+        ++s.collisions_person;
+        if (robot_moving) ++s.collisions_person_moving;
+        trace.event(world.time_s(), "collision_person",
+                    sc.persons[i].name + (robot_moving ? " (robot moving)" : " (robot stopped)"));
+      }
+      person_contact[i] = contact;
+    }
+    const bool contact = swept_static_clearance(sc.distance_field, r0, r1, rr, resolution) < 0.0;
+    if (contact && !static_contact) {
+      ++s.collisions_static;
+      trace.event(world.time_s(), "collision_static", "");
+    }
+    static_contact = contact;
+    before = after;
+  }
+  if (opt.record_samples) {
+    result.samples.push_back({.time_s = world.time_s(),
+                              .robot = world.robot_pose(),
+                              .persons = before,
+                              .mode = controller.current_mode()});
+  }
+
+  trace.mode_switches = controller.log();
+  trace.deliveries = tasks.records();
+  s.deliveries_done = tasks.delivered();
+  s.deliveries_total = tasks.total();
+  s.deliveries_unreachable = tasks.unreachable();
+  s.sim_time_s = world.time_s();
+  s.mode_switches = static_cast<int>(trace.mode_switches.size());
+  s.replans = trace.replans;
+  std::vector<double> times;
+  times.reserve(trace.mpc.size());
+  for (const MpcSolveRecord& m : trace.mpc) times.push_back(m.solve_time_us);
+  s.mpc_solves = static_cast<std::int64_t>(times.size());
+  s.mpc_median_us = percentile(times, 0.5);
+  s.mpc_p99_us = percentile(times, 0.99);
+  s.infeasible_solves = trace.infeasible_solves;
+  s.kb_hits = trace.kb_hits;
+  s.kb_lookups = trace.kb_lookups;
+  if (!std::isfinite(s.min_person_clearance_m)) s.min_person_clearance_m = 0.0;
+  s.final_mode = controller.current_mode();
+  s.success = s.deliveries_done == s.deliveries_total && s.collisions_static == 0 &&
+              s.collisions_person == 0;
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return result;
+}
+
+}  // namespace strata

@@ -1,0 +1,102 @@
+#pragma once
+/// @file
+/// The executive: the nested feedback loop of SPEC §3 run as a mission.
+/// One tick every Δt:
+///
+///   1. the System of the current mode steps (adaptation/system.h): sense
+///      (robot_sensor, noisy persons) → identify (person_tracker) → tasks →
+///      plan or replan when triggered (rl_planner) → knowledge base + MPC
+///      (mpc) or hold (hold_position);
+///   2. the command of the active actuator is read (the first MPC input);
+///   3. the mode switch diagram is evaluated (ModeController) — a switch
+///      re-wires the system for the next tick;
+///   4. the world steps (WorldSimulator) with the command, and the step is
+///      checked for contacts: the robot's and each person's motion between the
+///      ticks as linear segments (min_distance_linear_motion), the static map
+///      through the distance field at points along the robot's segment.
+///
+/// The components, the channels and the modes come from the scenario's
+/// `adaptation:` block (default_adaptation_yaml() when it has none). The
+/// mission ends when every delivery is done or unreachable, or at the time
+/// limit (executive.max_mission_s; scenario.duration_s for a scenario without tasks).
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "strata/adaptation/system.h"
+#include "strata/executive/executive_config.h"
+#include "strata/executive/run_trace.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+
+class PlanningLayer;
+
+struct MissionOptions {
+  std::optional<std::uint64_t> seed{};  ///< default: the scenario's seed
+  ExecutiveConfig executive{};
+  /// Borrowed; built from the scenario when null. Must be built from a
+  /// scenario with the same map, robot and planning block.
+  PlanningLayer* planning = nullptr;
+  std::ostream* trajectory_csv = nullptr;  ///< trajectory.csv rows (trajectory_csv.h)
+  bool record_samples = true;              ///< keep the poses of every tick (figures)
+  /// Called after every mode switch with the re-configured system.
+  std::function<void(const ModeSwitchRecord&, const System&)> on_switch{};
+};
+
+/// The numbers of `strata run --json`.
+struct MissionSummary {
+  int deliveries_done = 0;
+  int deliveries_total = 0;
+  int deliveries_unreachable = 0;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;
+  double distance_m = 0.0;
+  int mode_switches = 0;
+  std::int64_t replans = 0;
+  int collisions_static = 0;
+  int collisions_person = 0;         ///< contacts (entering contact) with persons
+  int collisions_person_moving = 0;  ///< ... while the robot moved faster than 0.05 m/s
+  double min_person_clearance_m = 0.0;
+  double mpc_median_us = 0.0;
+  double mpc_p99_us = 0.0;
+  std::int64_t mpc_solves = 0;
+  std::int64_t infeasible_solves = 0;
+  std::int64_t kb_hits = 0;
+  std::int64_t kb_lookups = 0;
+  bool success = false;  ///< every delivery done without a collision
+  std::string final_mode{};
+};
+
+/// The robot and the persons at one tick.
+struct TickSample {
+  double time_s = 0.0;
+  Pose2 robot{};
+  std::vector<Vec2> persons{};
+  std::string mode{};
+};
+
+struct MissionResult {
+  std::string scenario{};
+  std::uint64_t seed = 0;
+  std::vector<std::string> person_names{};
+  std::vector<double> person_radii{};
+  double robot_radius_m = 0.0;
+  MissionSummary summary{};
+  RunTrace trace{};
+  std::vector<TickSample> samples{};  ///< every tick (when record_samples)
+  std::vector<std::string> modes{};   ///< the diagram's leaf modes
+};
+
+/// Runs the mission. Throws InputError for a bad adaptation block or tasks.
+MissionResult run_mission(const Scenario& scenario, const MissionOptions& options = {});
+
+/// The mode switch diagram used when a scenario has no `adaptation:` block.
+std::string_view default_adaptation_yaml();
+
+}  // namespace strata

@@ -1,0 +1,420 @@
+// The planning layer in the executive: PlanningLayer (Σ and the static
+// solutions per goal) and the rl_planner component that plans every leg,
+// replans on the triggers of SPEC §3 and feeds the control layer its
+// reference window. This file includes the planning headers only (the
+// control layer's headers stay in control_components.cc).
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "strata/core/error.h"
+#include "strata/core/rng.h"
+#include "strata/executive/components.h"
+#include "strata/executive/planning_layer.h"
+#include "strata/planning/abstraction.h"
+#include "strata/planning/learners.h"
+#include "strata/planning/person_penalty.h"
+#include "strata/planning/planner.h"
+#include "strata/planning/replanner.h"
+#include "strata/planning/value_iteration.h"
+
+namespace strata {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The goal set of a place: the cells near its approach pose (every heading),
+// else the cell nearest to it.
+std::vector<StateId> goal_states(const Abstraction& a, const Pose2& place, double radius_m) {
+  std::vector<StateId> goals = a.states_near(place.position(), radius_m);
+  if (goals.empty()) {
+    const StateId s = a.nearest_state(place);
+    if (s != kNoState) goals = a.states_of_cell(a.cell_of_state(s));
+  }
+  std::sort(goals.begin(), goals.end());
+  return goals;
+}
+
+}  // namespace
+
+// Per goal: Σ with that goal set and the static solution.
+struct GoalModel {
+  TransitionSystem system;
+  ValueIterationResult static_solution;
+};
+
+struct PlanningLayer::Impl {
+  const Scenario* scenario;
+  PlanningConfig config;
+  AbstractionParams params;
+  std::unique_ptr<Abstraction> abstraction;
+  double build_s = 0.0;
+  std::map<std::vector<StateId>, std::unique_ptr<GoalModel>> goals;
+
+  GoalModel& goal_model(const Pose2& place) {
+    std::vector<StateId> g = goal_states(*abstraction, place, config.goal_radius_m);
+    auto it = goals.find(g);
+    if (it != goals.end()) return *it->second;
+    auto model = std::make_unique<GoalModel>();
+    model->system = abstraction->system().with_goals(g);
+    const PlanningProblem problem{.system = &model->system,
+                                  .start = kNoState,
+                                  .blocked = {},
+                                  .penalties = nullptr,
+                                  .blocked_reward = params.obstacle_reward,
+                                  .max_steps = config.max_steps,
+                                  .initial_q = {},
+                                  .greedy_evaluator = {}};
+    model->static_solution = value_iteration(problem, config.gamma);
+    GoalModel& ref = *model;
+    goals.emplace(std::move(g), std::move(model));
+    return ref;
+  }
+};
+
+PlanningLayer::PlanningLayer(const Scenario& scenario) : impl_(std::make_unique<Impl>()) {
+  const auto t0 = std::chrono::steady_clock::now();
+  impl_->scenario = &scenario;
+  impl_->config = scenario.planning;
+  impl_->params = AbstractionParams::from(scenario.planning);
+  try {
+    impl_->params.check();
+  } catch (const std::invalid_argument& e) {
+    throw InputError({scenario.source, 0, 0}, "planning", e.what());
+  }
+  impl_->abstraction =
+      std::make_unique<Abstraction>(scenario.distance_field, scenario.robot, impl_->params);
+  impl_->build_s = seconds_since(t0);
+}
+
+PlanningLayer::~PlanningLayer() = default;
+
+double PlanningLayer::path_cost(const Pose2& from, const Pose2& to) {
+  GoalModel& g = impl_->goal_model(to);
+  const StateId s = impl_->abstraction->nearest_state(from);
+  if (s == kNoState || !goal_reachable(g.system, s, {})) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return -g.static_solution.values[static_cast<std::size_t>(s)];
+}
+
+int PlanningLayer::num_states() const {
+  return impl_->abstraction->system().num_states();
+}
+int PlanningLayer::num_actions() const {
+  return impl_->abstraction->system().num_actions();
+}
+std::size_t PlanningLayer::num_transitions() const {
+  return impl_->abstraction->system().num_transitions();
+}
+double PlanningLayer::build_time_s() const {
+  return impl_->build_s;
+}
+
+namespace {
+
+PortSpec in(std::string name, PortType type, bool required, std::string description) {
+  return {.name = std::move(name),
+          .type = type,
+          .required = required,
+          .description = std::move(description)};
+}
+PortSpec out(std::string name, PortType type, std::string description) {
+  return {.name = std::move(name),
+          .type = type,
+          .required = true,
+          .description = std::move(description)};
+}
+
+// The registry's names with `first` moved to the front (the default algorithm).
+std::vector<std::string> with_default(std::vector<std::string> names, const std::string& first) {
+  auto it = std::find(names.begin(), names.end(), first);
+  if (it != names.end()) std::rotate(names.begin(), it, it + 1);
+  return names;
+}
+
+PortSpecs planner_ports() {
+  return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
+                     in("goal", PortType::kPose, true, "the place driven to"),
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons"),
+                     in("mpc", PortType::kMpcResult, false, "the control layer's last solve")},
+          .outputs = {out("plan", PortType::kPlan, "the action plan (feasible or why not)"),
+                      out("reference", PortType::kReferenceTrajectory,
+                          "y(t_k) .. y(t_k+H), the window the MPC tracks")}};
+}
+
+// The rl_planner component (see components.h).
+class PlannerComponent final : public Component {
+ public:
+  explicit PlannerComponent(MissionContext& ctx) : Component(planner_ports()), ctx_(ctx) {
+    rng_ = Rng(ctx.seed).derive(101);
+  }
+
+ private:
+  void do_activate(std::string_view algorithm) override {
+    learner_ = algorithm.empty() ? ctx_.scenario->planning.learner : std::string(algorithm);
+    if (has_leg_) resume_ = true;
+  }
+
+  void do_step(ComponentContext& c) override {
+    const Pose2* pose = c.input_as<Pose2>("pose");
+    const Pose2* goal = c.input_as<Pose2>("goal");
+    if (pose == nullptr || goal == nullptr) return;
+    const double t = c.time_s();
+    const PersonTracks* tracks = c.input_as<PersonTracks>("tracks");
+    const MpcResultMessage* mpc =
+        c.input_updated("mpc") ? c.input_as<MpcResultMessage>("mpc") : nullptr;
+    const ExecutiveConfig& cfg = *ctx_.config;
+
+    std::string trigger;
+    const bool new_goal =
+        !has_leg_ || goal->x != goal_.x || goal->y != goal_.y || goal->phi != goal_.phi;
+    const bool may_replan = t - last_plan_s_ >= cfg.replan_interval_s - 1e-9;
+    if (new_goal) {
+      trigger = "new_goal";
+    } else if (resume_) {
+      trigger = "resume";
+    } else if (mpc != nullptr && !mpc->feasible && may_replan) {
+      trigger = "mpc_infeasible";
+    } else if (!reference_.empty() && may_replan) {
+      const Pose2& y = reference_[std::min(index(), reference_.size() - 1)];
+      if ((pose->position() - y.position()).norm() > cfg.deviation_m) {
+        trigger = "deviation";
+      } else if (index() + 1 >= reference_.size() &&
+                 (pose->position() - goal_.position()).norm() > cfg.goal_tolerance_m) {
+        if (ended_s_ < 0) ended_s_ = t;
+        if (t - ended_s_ >= cfg.stall_s) trigger = "stalled";
+      }
+    } else if (reference_.empty() && plan_feasible_ && may_replan) {
+      trigger = "stalled";
+    }
+    resume_ = false;
+    if (!trigger.empty()) plan(*pose, *goal, tracks, trigger, t);
+
+    PlanMessage msg{.feasible = plan_feasible_,
+                    .goal = goal_name_,
+                    .actions = actions_,
+                    .waypoints = {},
+                    .reason = reason_};
+    c.send("plan", std::move(msg));
+    if (!plan_feasible_ || reference_.empty()) return;
+    // The window y(t_k) .. y(t_k+H). Time along y runs at the robot's speed
+    // factor (half in z2), so slowing down near a person is no deviation.
+    const int h = ctx_.scenario->control.horizon;
+    ReferenceTrajectory window{.dt_s = ctx_.scenario->control.dt_s, .poses = {}};
+    window.poses.reserve(static_cast<std::size_t>(h) + 1);
+    const std::size_t i0 = index();
+    for (int j = 0; j <= h; ++j) {
+      window.poses.push_back(
+          reference_[std::min(i0 + static_cast<std::size_t>(j), reference_.size() - 1)]);
+    }
+    c.send("reference", std::move(window));
+    double factor = 1.0;
+    if (tracks != nullptr) {
+      for (const PersonTrack& p : *tracks) {
+        if ((p.position - pose->position()).norm() < ctx_.scenario->robot.slow_radius_m) {
+          factor = 0.5;
+        }
+      }
+    }
+    progress_ += factor;
+  }
+
+  std::size_t index() const { return static_cast<std::size_t>(std::floor(progress_ + 1e-9)); }
+
+  StepPenalties penalties_now(const PersonTracks* tracks) const {
+    const Abstraction& a = *layer().abstraction;
+    if (tracks == nullptr || tracks->empty()) return {};
+    const PlanningConfig& pc = ctx_.scenario->planning;
+    const double step = a.params().primitive_time_s;
+    const int steps = std::max(1, static_cast<int>(std::ceil(pc.person_forecast_s / step)));
+    std::vector<PersonForecast> forecasts;
+    for (const PersonTrack& p : *tracks) {
+      PersonForecast f{.positions = {}, .step_s = step, .radius_m = p.radius_m};
+      for (int k = 0; k <= steps; ++k) {
+        const double tk = std::min(k * step, ctx_.config->person_forecast_s);
+        f.positions.push_back(p.position + p.velocity * tk);
+      }
+      forecasts.push_back(std::move(f));
+    }
+    return person_penalties(a, forecasts, pc.person_penalty, pc.person_margin_m);
+  }
+
+  PlanningLayer::Impl& layer() const { return ctx_.planning->impl(); }
+
+  // Plans (new goal) or replans (the other triggers) from `pose`.
+  void plan(const Pose2& pose, const Pose2& goal, const PersonTracks* tracks,
+            const std::string& trigger, double t) {
+    const auto t0 = std::chrono::steady_clock::now();
+    PlanningLayer::Impl& L = layer();
+    const Abstraction& a = *L.abstraction;
+    const PlanningConfig& pc = ctx_.scenario->planning;
+    const ExecutiveConfig& cfg = *ctx_.config;
+    RunTrace& trace = *ctx_.trace;
+    const bool fresh = trigger == "new_goal";
+    if (fresh) {
+      goal_ = goal;
+      goal_name_ = place_name(goal);
+      has_leg_ = true;
+      model_ = &L.goal_model(goal);
+    } else {
+      ++trace.replans;
+      trace.event(t, "replan", trigger);
+    }
+    const StateId start = a.nearest_state(pose);
+    const StepPenalties penalties = penalties_now(tracks);
+    PlanningProblem problem{.system = &model_->system,
+                            .start = start,
+                            .blocked = {},
+                            .penalties = penalties.empty() ? nullptr : &penalties,
+                            .blocked_reward = L.params.obstacle_reward,
+                            .max_steps = pc.max_steps,
+                            .initial_q = {},
+                            .greedy_evaluator = {}};
+    const LearnerOptions lo{.alpha = pc.alpha,
+                            .gamma = pc.gamma,
+                            .epsilon = pc.epsilon,
+                            .epsilon_decay = pc.epsilon_decay,
+                            .epsilon_min = pc.epsilon_min,
+                            .lambda = pc.lambda};
+    PlanRecord rec{.time_s = t,
+                   .leg = ctx_.tasks->leg(),
+                   .trigger = trigger,
+                   .goal = goal_name_,
+                   .learner = learner_};
+    PlanResult result;
+    std::vector<StateId> blocked;
+    if (fresh) {
+      if (pc.init == "static") problem.initial_q = model_->static_solution.q;
+      const int episodes = cfg.leg_episodes >= 0 ? cfg.leg_episodes : pc.episodes;
+      result = make_planner(learner_, lo)
+                   ->solve(problem, {.max_episodes = episodes, .track_greedy_return = false}, rng_);
+      replanner_ = std::make_unique<Replanner>(model_->system, make_planner(learner_, lo), result.q,
+                                               pc.max_steps, L.params.obstacle_reward);
+    } else {
+      // Cells are blocked only where persons stand now: earlier reports are stale.
+      replanner_->clear_blocked();
+      ReplanRequest req{.current = start, .newly_blocked = {}, .penalties = problem.penalties};
+      if (trigger == "mpc_infeasible" && tracks != nullptr) {
+        for (const PersonTrack& p : *tracks) {
+          if ((p.position - pose.position()).norm() > cfg.block_radius_m) continue;
+          const double r = ctx_.scenario->robot.radius_m + p.radius_m + pc.person_margin_m;
+          for (StateId s : a.states_near(p.position, r)) req.newly_blocked.push_back(s);
+        }
+      }
+      if (!req.newly_blocked.empty() && start != kNoState &&
+          goal_reachable(model_->system, start, req.newly_blocked)) {
+        // The leg's Q knows nothing of the blocked cells; learning restarts
+        // from the exact static solution around them, which a short budget
+        // then adapts to the persons' penalties.
+        PlanningProblem around = problem;
+        around.penalties = nullptr;
+        for (StateId b : req.newly_blocked) {
+          if (b != start) around.blocked.push_back(b);
+        }
+        replanner_ = std::make_unique<Replanner>(model_->system, make_planner(learner_, lo),
+                                                 value_iteration(around, pc.gamma).q, pc.max_steps,
+                                                 L.params.obstacle_reward);
+      }
+      result = replanner_->replan(
+          req, rng_, {.max_episodes = cfg.replan_episodes, .track_greedy_return = false});
+      for (StateId b : replanner_->blocked()) {
+        if (b != start) blocked.push_back(b);
+      }
+      problem.blocked = blocked;
+    }
+    rec.episodes = static_cast<int>(result.episodes.size());
+    rec.blocked_states = static_cast<int>(blocked.size());
+    for (const EpisodeStats& e : result.episodes) rec.episode_returns.push_back(e.total_reward);
+
+    reference_.clear();
+    actions_.clear();
+    ended_s_ = -1.0;
+    progress_ = 0.0;
+    last_plan_s_ = t;
+    plan_feasible_ = false;
+    if (result.status == PlanStatus::kInvalidProblem) {
+      reason_ = "invalid planning problem: " + result.message;
+    } else if (result.status == PlanStatus::kNoPlan && !fresh) {
+      reason_ = result.message;
+    } else {
+      GroundedPlan g = ground_greedy_plan(a, problem, result.q, pose);
+      if (!g.reached_goal && fresh) {
+        // The static solution never loops; ground it when learning with the
+        // persons' penalties did not reach the goal in the continuous dynamics.
+        PlanningProblem static_problem = problem;
+        static_problem.penalties = nullptr;
+        g = ground_greedy_plan(a, static_problem, model_->static_solution.q, pose);
+      }
+      if (g.reached_goal) {
+        plan_feasible_ = true;
+        reason_.clear();
+        actions_.assign(g.actions.begin(), g.actions.end());
+        for (const RobotState& y : reference_trajectory(a, pose, g.actions)) {
+          reference_.push_back({y[0], y[1], y[2]});
+        }
+      } else {
+        reason_ = "the greedy plan does not reach the goal: " + g.message;
+      }
+    }
+    rec.status = plan_feasible_ ? "ok" : "no_plan";
+    rec.message = reason_;
+    rec.actions = static_cast<int>(actions_.size());
+    rec.reference = reference_;
+    rec.wall_time_s = seconds_since(t0);
+    if (!plan_feasible_) trace.event(t, "no_plan", reason_);
+    if (trigger == "resume") trace.event(t, "resume", plan_feasible_ ? "plan" : "no plan");
+    trace.plans.push_back(std::move(rec));
+  }
+
+  std::string place_name(const Pose2& p) const {
+    for (const PlaceSpec& place : ctx_.scenario->places) {
+      if (place.approach.x == p.x && place.approach.y == p.y) return place.name;
+    }
+    return fmt::format("({:.2f}, {:.2f})", p.x, p.y);
+  }
+
+  MissionContext& ctx_;
+  Rng rng_;
+  std::string learner_;
+  bool has_leg_ = false;
+  bool resume_ = false;
+  Pose2 goal_{};
+  std::string goal_name_;
+  GoalModel* model_ = nullptr;
+  std::unique_ptr<Replanner> replanner_;
+  std::vector<Pose2> reference_;
+  std::vector<int> actions_;
+  bool plan_feasible_ = false;
+  std::string reason_;
+  double progress_ = 0.0;
+  double last_plan_s_ = -1e9;
+  double ended_s_ = -1.0;
+};
+
+}  // namespace
+
+void register_planner_component(ComponentRegistry& registry, MissionContext& context) {
+  registry.add({.type = "rl_planner",
+                .description = "reinforcement-learning planner on the abstraction Σ (plans, "
+                               "replans, reference y)",
+                .ports = planner_ports(),
+                .algorithms = with_default(planner_names(), context.scenario->planning.learner),
+                .factory = [&context](const ComponentDecl&) {
+                  return std::make_unique<PlannerComponent>(context);
+                }});
+}
+
+}  // namespace strata

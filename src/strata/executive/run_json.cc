@@ -1,0 +1,124 @@
+#include "strata/executive/run_json.h"
+
+#include <cmath>
+
+namespace strata {
+
+namespace {
+
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
+
+nlohmann::json pose_json(const Pose2& p) {
+  return nlohmann::json::array({p.x, p.y, p.phi});
+}
+
+}  // namespace
+
+nlohmann::json summary_json(const MissionSummary& s) {
+  nlohmann::json j;
+  j["deliveries_done"] = s.deliveries_done;
+  j["deliveries_total"] = s.deliveries_total;
+  j["deliveries_unreachable"] = s.deliveries_unreachable;
+  j["sim_time_s"] = s.sim_time_s;
+  j["wall_time_s"] = s.wall_time_s;
+  j["realtime_factor"] =
+      s.wall_time_s > 0 ? number(s.sim_time_s / s.wall_time_s) : nlohmann::json();
+  j["distance_m"] = s.distance_m;
+  j["mode_switches"] = s.mode_switches;
+  j["replans"] = s.replans;
+  j["collisions_static"] = s.collisions_static;
+  j["collisions_person"] = s.collisions_person;
+  j["collisions_person_robot_moving"] = s.collisions_person_moving;
+  j["min_person_clearance_m"] = number(s.min_person_clearance_m);
+  j["mpc_median_us"] = s.mpc_median_us;
+  j["mpc_p99_us"] = s.mpc_p99_us;
+  j["mpc_solves"] = s.mpc_solves;
+  j["infeasible_solves"] = s.infeasible_solves;
+  j["kb_hits"] = s.kb_hits;
+  j["kb_lookups"] = s.kb_lookups;
+  j["success"] = s.success;
+  j["final_mode"] = s.final_mode;
+  return j;
+}
+
+nlohmann::json run_json(const MissionResult& r) {
+  nlohmann::json j;
+  j["scenario"] = r.scenario;
+  j["seed"] = r.seed;
+  j["summary"] = summary_json(r.summary);
+  j["modes"] = r.modes;
+
+  nlohmann::json switches = nlohmann::json::array();
+  for (const ModeSwitchRecord& m : r.trace.mode_switches) {
+    nlohmann::json values = nlohmann::json::object();
+    for (const auto& [k, v] : m.values) values[k] = number(v);
+    switches.push_back({{"time_s", m.time_s},
+                        {"from", m.from},
+                        {"to", m.to},
+                        {"predicate", m.predicate},
+                        {"declared_in", m.declared_in},
+                        {"priority", m.priority},
+                        {"values", values}});
+  }
+  j["mode_switches"] = switches;
+
+  nlohmann::json plans = nlohmann::json::array();
+  for (const PlanRecord& p : r.trace.plans) {
+    nlohmann::json ref = nlohmann::json::array();
+    for (const Pose2& y : p.reference) ref.push_back(pose_json(y));
+    plans.push_back({{"time_s", p.time_s},
+                     {"leg", p.leg},
+                     {"trigger", p.trigger},
+                     {"goal", p.goal},
+                     {"learner", p.learner},
+                     {"status", p.status},
+                     {"message", p.message},
+                     {"actions", p.actions},
+                     {"episodes", p.episodes},
+                     {"blocked_states", p.blocked_states},
+                     {"wall_time_s", p.wall_time_s},
+                     {"episode_returns", p.episode_returns},
+                     {"reference", ref}});
+  }
+  j["plans"] = plans;
+
+  nlohmann::json mpc = nlohmann::json::array();
+  for (const MpcSolveRecord& m : r.trace.mpc) {
+    mpc.push_back({{"time_s", m.time_s},
+                   {"component", m.component},
+                   {"solver", m.solver},
+                   {"status", m.status},
+                   {"cause", m.cause},
+                   {"cause_person", m.cause_person},
+                   {"solve_time_us", m.solve_time_us},
+                   {"iterations", m.iterations},
+                   {"cost", number(m.cost)},
+                   {"kb", m.kb},
+                   {"used_fallback", m.used_fallback}});
+  }
+  j["mpc_solves"] = mpc;
+  j["knowledge_base"] = {
+      {"lookups", r.trace.kb_lookups}, {"hits", r.trace.kb_hits}, {"warm_starts", r.trace.kb_warm}};
+
+  nlohmann::json events = nlohmann::json::array();
+  for (const TraceEvent& e : r.trace.events) {
+    events.push_back({{"time_s", e.time_s}, {"kind", e.kind}, {"detail", e.detail}});
+  }
+  j["events"] = events;
+
+  nlohmann::json deliveries = nlohmann::json::array();
+  for (const DeliveryRecord& d : r.trace.deliveries) {
+    deliveries.push_back(
+        {{"object", d.object},
+         {"from", d.from},
+         {"to", d.to},
+         {"picked_s", d.picked_s >= 0 ? nlohmann::json(d.picked_s) : nlohmann::json()},
+         {"placed_s", d.placed_s >= 0 ? nlohmann::json(d.placed_s) : nlohmann::json()}});
+  }
+  j["deliveries"] = deliveries;
+  return j;
+}
+
+}  // namespace strata

@@ -1,0 +1,86 @@
+#pragma once
+/// @file
+/// The trace of one mission, recorded by the executive and its components
+/// (SPEC §3): every mode switch with the predicate that fired, every plan and
+/// replan with its trigger and outcome, every MPC solve with its status,
+/// cause, time and knowledge-base outcome, and the mission's events (pick,
+/// place, control infeasible, no plan, resume, ...). run.json is this trace.
+///
+/// Plain values only, so the trace can be written, compared and drawn without
+/// the layers that produced it.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "strata/adaptation/mode_controller.h"
+#include "strata/core/geometry.h"
+
+namespace strata {
+
+/// One MPC solve (the `mpc` or `hold_position` component).
+struct MpcSolveRecord {
+  double time_s = 0.0;
+  std::string component{};
+  std::string solver{};
+  std::string status{};  ///< to_string(MpcStatus)
+  std::string cause{};   ///< the worst violated constraint when infeasible ("" otherwise)
+  int cause_person = -1;
+  double solve_time_us = 0.0;  ///< wall time (not deterministic)
+  int iterations = 0;
+  double cost = 0.0;
+  std::string kb{};  ///< hit, warm, cold, or "" without knowledge base
+  bool used_fallback = false;
+};
+
+/// One planning call of the planning layer.
+struct PlanRecord {
+  double time_s = 0.0;
+  int leg = 0;                            ///< 0-based leg index (two legs per delivery)
+  std::string trigger{};                  ///< new_goal, mpc_infeasible, deviation, resume, stalled
+  std::string goal{};                     ///< place name
+  std::string learner{};                  ///< planner registry name
+  std::string status{};                   ///< ok or no_plan
+  std::string message{};                  ///< the reason when no plan
+  int actions = 0;                        ///< primitives of the grounded plan
+  int episodes = 0;                       ///< learning episodes run
+  int blocked_states = 0;                 ///< states blocked by the control layer's reports
+  double wall_time_s = 0.0;               ///< not deterministic
+  std::vector<double> episode_returns{};  ///< total reward per run (the paper's Fig. 4)
+  std::vector<Pose2> reference{};         ///< y(t), every Δt (empty when no plan)
+};
+
+/// A mission event: kind is one of pick, place, delivery_done, mpc_infeasible,
+/// replan, no_plan, resume, task_order, unreachable.
+struct TraceEvent {
+  double time_s = 0.0;
+  std::string kind{};
+  std::string detail{};
+};
+
+struct DeliveryRecord {
+  std::string object{};
+  std::string from{};
+  std::string to{};
+  double picked_s = -1.0;
+  double placed_s = -1.0;
+};
+
+struct RunTrace {
+  std::vector<ModeSwitchRecord> mode_switches{};
+  std::vector<PlanRecord> plans{};
+  std::vector<MpcSolveRecord> mpc{};
+  std::vector<TraceEvent> events{};
+  std::vector<DeliveryRecord> deliveries{};
+  std::int64_t kb_lookups = 0;
+  std::int64_t kb_hits = 0;
+  std::int64_t kb_warm = 0;
+  std::int64_t infeasible_solves = 0;
+  std::int64_t replans = 0;  ///< plan calls after the first of a leg
+
+  void event(double time_s, std::string kind, std::string detail = {}) {
+    events.push_back({time_s, std::move(kind), std::move(detail)});
+  }
+};
+
+}  // namespace strata

@@ -1,0 +1,166 @@
+// The executive's closed loop (issue 5): the scripted passage, re-wiring on
+// mode switches, determinism, and the kitchen mission's summary.
+
+#include "strata/executive/mission.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "strata/adaptation/mode_switch_diagram.h"
+#include "strata/core/error.h"
+#include "strata/executive/components.h"
+#include "strata/executive/run_json.h"
+#include "strata/executive/settings.h"
+
+namespace strata {
+namespace {
+
+const std::string kPassage = std::string(STRATA_SOURCE_DIR) + "/tests/data/passage/passage.yaml";
+
+MissionOptions passage_options() {
+  MissionOptions o;
+  o.executive.max_mission_s = 120.0;
+  return o;
+}
+
+// Index of the first event of `kind` at or after `from`, or -1.
+int find_event(const RunTrace& t, const std::string& kind, int from = 0) {
+  for (int i = from; i < static_cast<int>(t.events.size()); ++i) {
+    if (t.events[static_cast<std::size_t>(i)].kind == kind) return i;
+  }
+  return -1;
+}
+
+TEST(PassageIssue5, InfeasibleReplanNoPlanWaitResumeDelivered) {
+  const Scenario sc = load_scenario_file(kPassage);
+  const MissionResult r = run_mission(sc, passage_options());
+  const RunTrace& t = r.trace;
+  const int infeasible = find_event(t, "mpc_infeasible");
+  ASSERT_GE(infeasible, 0) << "the person in the passage never made control infeasible";
+  const int replan = find_event(t, "replan", infeasible);
+  ASSERT_GE(replan, 0);
+  EXPECT_EQ(t.events[static_cast<std::size_t>(replan)].detail, "mpc_infeasible");
+  const int no_plan = find_event(t, "no_plan", replan);
+  ASSERT_GE(no_plan, 0);
+  const double no_plan_s = t.events[static_cast<std::size_t>(no_plan)].time_s;
+  // The adaptation layer answers "no plan" by switching to wait ...
+  auto wait = std::find_if(t.mode_switches.begin(), t.mode_switches.end(),
+                           [&](const auto& m) { return m.to == "wait" && m.time_s >= no_plan_s; });
+  ASSERT_NE(wait, t.mode_switches.end());
+  EXPECT_EQ(wait->predicate, "!plan_feasible");
+  EXPECT_EQ(wait->values.at("plan_feasible"), 0.0);
+  // ... and leaves it when the way is clear: resume with a plan ...
+  auto back =
+      std::find_if(wait + 1, t.mode_switches.end(), [](const auto& m) { return m.from == "wait"; });
+  ASSERT_NE(back, t.mode_switches.end());
+  EXPECT_EQ(back->to, "drive");
+  EXPECT_EQ(back->values.at("way_clear"), 1.0);
+  const int resume = find_event(t, "resume", no_plan);
+  ASSERT_GE(resume, 0);
+  EXPECT_EQ(t.events[static_cast<std::size_t>(resume)].detail, "plan");
+  // ... and the delivery is done after that.
+  const int done = find_event(t, "delivery_done", resume);
+  ASSERT_GE(done, 0);
+  EXPECT_EQ(r.summary.deliveries_done, 1);
+  EXPECT_EQ(r.summary.collisions_person, 0);
+  EXPECT_EQ(r.summary.collisions_static, 0);
+  EXPECT_EQ(r.summary.final_mode, "done");
+}
+
+TEST(Mission, ModeSwitchRewiresActiveComponentsAndChannels) {
+  const Scenario sc = load_scenario_file(kPassage);
+  // The same diagram the mission parses, for the expected sets.
+  ExecutiveConfig cfg;
+  MissionContext ctx{.scenario = &sc, .config = &cfg};
+  const ComponentRegistry registry = make_executive_registry(ctx);
+  const ModeSwitchDiagram diagram = ModeSwitchDiagram::parse(sc.adaptation, sc.source, registry);
+
+  MissionOptions o = passage_options();
+  std::vector<std::string> visited;
+  o.on_switch = [&](const ModeSwitchRecord& sw, const System& system) {
+    visited.push_back(sw.to);
+    std::vector<std::string> expected;
+    for (const auto& [name, algorithm] : diagram.configuration(sw.to).components) {
+      expected.push_back(name);
+    }
+    std::vector<std::string> active = system.active_components();
+    std::sort(active.begin(), active.end());
+    EXPECT_EQ(active, expected) << "after the switch to " << sw.to;
+    EXPECT_EQ(system.active_channels(), diagram.channels(sw.to)) << "after the switch to " << sw.to;
+    const bool driving = sw.to == "drive";
+    EXPECT_EQ(system.is_active("planner"), driving);
+    EXPECT_EQ(system.is_active("mpc"), driving);
+    EXPECT_EQ(system.is_active("holder"), sw.to == "wait" || sw.to == "handle");
+    const auto& channels = system.active_channels();
+    EXPECT_EQ(std::count(channels.begin(), channels.end(), "reference"), driving ? 1 : 0);
+  };
+  const MissionResult r = run_mission(sc, o);
+  for (const char* mode : {"wait", "drive", "handle", "done"}) {
+    EXPECT_NE(std::find(visited.begin(), visited.end(), mode), visited.end()) << mode;
+  }
+  EXPECT_EQ(static_cast<int>(visited.size()), r.summary.mode_switches);
+}
+
+// Removes wall-clock fields (named *_us or wall_time_s, and the real-time factor).
+void strip_wall_times(nlohmann::json& j) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& k = it.key();
+      if (k == "wall_time_s" || k == "realtime_factor" ||
+          (k.size() > 3 && k.compare(k.size() - 3, 3, "_us") == 0)) {
+        it = j.erase(it);
+      } else {
+        strip_wall_times(*it);
+        ++it;
+      }
+    }
+  } else if (j.is_array()) {
+    for (auto& e : j) strip_wall_times(e);
+  }
+}
+
+TEST(Mission, SameSeedSameRunJson) {
+  const Scenario sc = load_scenario_file(kPassage);
+  nlohmann::json a = run_json(run_mission(sc, passage_options()));
+  nlohmann::json b = run_json(run_mission(sc, passage_options()));
+  strip_wall_times(a);
+  strip_wall_times(b);
+  EXPECT_EQ(a.dump(), b.dump());
+  MissionOptions other = passage_options();
+  other.seed = 8;
+  nlohmann::json c = run_json(run_mission(sc, other));
+  strip_wall_times(c);
+  EXPECT_NE(a.dump(), c.dump());
+}
+
+TEST(Settings, SetAssignsThroughTheParamVisitor) {
+  Scenario sc = load_scenario_file(kPassage);
+  ExecutiveConfig cfg;
+  apply_setting("control.horizon=12", sc, cfg);
+  apply_setting("control.native.max_iterations=7", sc, cfg);
+  apply_setting("planning.learner=q-learning", sc, cfg);
+  apply_setting("executive.goal_tolerance_m=0.3", sc, cfg);
+  apply_setting("robot.radius=0.25", sc, cfg);
+  apply_setting("duration_s=30", sc, cfg);
+  EXPECT_EQ(sc.control.horizon, 12);
+  EXPECT_EQ(sc.control.native.max_iterations, 7);
+  EXPECT_EQ(sc.planning.learner, "q-learning");
+  EXPECT_DOUBLE_EQ(cfg.goal_tolerance_m, 0.3);
+  EXPECT_DOUBLE_EQ(sc.robot.radius_m, 0.25);
+  EXPECT_DOUBLE_EQ(sc.duration_s, 30.0);
+  for (const char* bad : {"control.horizon=0", "control.horizon=1.5", "planning.learner=dqn",
+                          "nothing.here=1", "control.horizon", "control.dt_s=nan"}) {
+    try {
+      apply_setting(bad, sc, cfg);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("--set"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace strata
