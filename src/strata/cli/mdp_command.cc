@@ -72,7 +72,7 @@ int run_mdp(const MdpArgs& args) {
   out["greedy_path"] = path;
   out["greedy_reaches_goal"] = result.ok();
   out["greedy_return"] = number_or_null(result.greedy_return);
-  out["greedy_expected_return"] = number_or_null(result.greedy_expected_return);
+  out["greedy_path_return"] = number_or_null(result.plan_return);
   out["optimal_return"] = optimal;
   if (!planner->capabilities().learns_from_episodes) {
     const ValueIterationResult vi =
@@ -100,9 +100,9 @@ void add_mdp_command(CLI::App& app, int& exit_code) {
       "mdp",
       "Learn on a finite MDP file (YAML or JSON: states, actions, start, goals, transitions).\n"
       "Prints returns (total reward of every episode), greedy_path (most likely states under the\n"
-      "greedy policy, to a goal or --max-steps), greedy_return (the total reward along\n"
-      "greedy_path), greedy_expected_return and optimal_return (expected total reward within\n"
-      "--max-steps of the greedy and of the optimal policy) and, for value-iteration,\n"
+      "greedy policy, to a goal or --max-steps), greedy_return and optimal_return (expected total\n"
+      "reward within --max-steps of the greedy and of the optimal policy; greedy_path_return is\n"
+      "the total reward along greedy_path) and, for value-iteration,\n"
       "state_values (V* discounted by --gamma).");
   cmd->add_option("FILE", args->file, "MDP file")->required();
   cmd->add_option("--learner", args->learner,

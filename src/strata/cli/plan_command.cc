@@ -205,7 +205,7 @@ int run_plan(const PlanArgs& args) {
   out["plan"] = names;
   out["greedy_return"] = number_or_null(result.greedy_return);
   out["initial_greedy_return"] = number_or_null(result.initial_greedy_return);
-  out["greedy_expected_return"] = number_or_null(result.greedy_expected_return);
+  out["plan_return"] = number_or_null(result.plan_return);
   out["optimal_return"] = optimal;
   out["static_optimal_return"] = static_optimal;
   out["updates"] = result.updates;
@@ -224,8 +224,7 @@ int run_plan(const PlanArgs& args) {
     for (const char* k :
          {"scenario", "from", "to", "learner", "init", "persons", "states", "actions", "episodes",
           "episodes_to_converge", "plan_actions", "plan_reached_goal", "greedy_return",
-          "optimal_return", "static_optimal_return", "greedy_expected_return", "wall_time_s",
-          "curve_csv"}) {
+          "optimal_return", "static_optimal_return", "plan_return", "wall_time_s", "curve_csv"}) {
       const nlohmann::json& v = out[k];
       std::cout << k << ": "
                 << (v.is_string() ? v.get<std::string>()
@@ -248,9 +247,9 @@ void add_plan_command(CLI::App& app, int& exit_code) {
       "plan",
       "Plan one leg of a scenario with reinforcement learning on the abstraction Σ.\n"
       "SCENARIO is a scenario file or the word `kitchen` (the built-in kitchen). Prints states,\n"
-      "actions, episodes_to_converge (the first episode from which the greedy policy's expected\n"
-      "return stays within 2 % of the final one for at least 10 episodes; 0: the initial Q is\n"
-      "already converged), plan_actions, greedy_return, optimal_return (optimum by value\n"
+      "actions, episodes_to_converge (the first episode from which the 10-episode moving mean of\n"
+      "the greedy policy's expected return stays within 2 % of the final one, for at least 10\n"
+      "episodes; 0: the initial Q is already converged), plan_actions, greedy_return, optimal_return (optimum by value\n"
       "iteration over the time-expanded Σ, persons' penalties included), static_optimal_return\n"
       "(persons absent) and wall_time_s; returns are expected total rewards within max_steps.\n"
       "Writes the learning curve as CSV. Learned Q-tables are stored in the experience store\n"

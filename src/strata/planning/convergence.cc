@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ostream>
+#include <vector>
 
 namespace strata {
 
@@ -13,12 +14,18 @@ int convergence_episode(double initial_greedy_return, std::span<const EpisodeSta
   const double final_g = g(n);
   if (!std::isfinite(final_g)) return -1;
   const double band = tolerance * std::max(std::abs(final_g), 1.0);
-  int e = n;
-  while (e > 0) {
-    const double prev = g(e - 1);
-    if (!std::isfinite(prev) || std::abs(prev - final_g) > band) break;
-    --e;
+  const int w = std::max(window, 1);
+  // Moving means m_e over g_{max(0, e-w+1)} .. g_e.
+  std::vector<double> mean(n + 1);
+  double sum = 0.0;
+  for (int e = 0; e <= n; ++e) {
+    sum += g(e);
+    if (e >= w) sum -= g(e - w);
+    mean[e] = sum / std::min(e + 1, w);
   }
+  int e = n + 1;
+  while (e > 0 && std::isfinite(mean[e - 1]) && std::abs(mean[e - 1] - final_g) <= band) --e;
+  if (e > n) return -1;
   if (e == 0) return 0;
   return n - e >= window ? e : -1;
 }

@@ -4,13 +4,14 @@
 /// the paper's Fig. 4).
 ///
 /// Definition: let g_e be the expected return of the greedy policy after
-/// episode e (g_0 before the first episode) and g_N the final one. The
-/// convergence episode is the smallest e in [0, N] such that
-/// |g_j − g_N| ≤ tolerance·max(|g_N|, 1) for every j ≥ e, and it counts only
-/// if the greedy return has stayed there for at least `window` episodes
-/// (N − e ≥ window, or e = 0: the initial policy is already the final one);
-/// otherwise the learner has not converged within its budget (−1). It is
-/// reported, never assumed.
+/// episode e (g_0 before the first episode), g_N the final one, and m_e the
+/// mean of g over the last `window` episodes up to e (fewer at the start,
+/// g_0 included). The convergence episode is the smallest e in [0, N] such
+/// that |m_j − g_N| ≤ tolerance·max(|g_N|, 1) for every j ≥ e; it counts only
+/// if the learner kept that for at least `window` episodes (N − e ≥ window, or
+/// e = 0: the initial policy is already as good as the final one); otherwise
+/// the learner has not converged within its budget (−1). It is reported,
+/// never assumed.
 
 #include <iosfwd>
 #include <span>

@@ -104,10 +104,8 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
       std::copy(result.q.begin(), result.q.begin() + layer, result.q.begin() + l * layer);
     }
   }
-  result.greedy_return = evaluate_greedy_return(problem, result.q);
-  if (budget.evaluate_expected_return) {
-    result.greedy_expected_return = greedy_expected_return(problem, result.q);
-  }
+  if (budget.evaluate_final_return)
+    result.greedy_return = evaluate_greedy_return(problem, result.q);
   if (capabilities().learns_from_episodes) {
     if (budget.track_greedy_return) {
       result.convergence_episode =
@@ -117,7 +115,8 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
   } else {
     result.convergence_episode = 0;
   }
-  const bool reached = greedy_path(problem, result.q, &result.plan, &result.path);
+  const bool reached =
+      greedy_path(problem, result.q, &result.plan, &result.path, &result.plan_return);
   if (reached) {
     result.status = PlanStatus::kOk;
   } else {

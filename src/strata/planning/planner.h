@@ -82,10 +82,9 @@ struct PlanningProblem {
   /// Q-table to start learning from, s-major: |S|·|A| entries (copied into
   /// every time layer) or q_layers·|S|·|A|; empty = all zero.
   std::vector<double> initial_q{};
-  /// The return of the greedy plan of a Q-table, used for the per-episode
-  /// curve and the convergence episode. Empty: the return along the greedy
-  /// policy's most likely path in Σ (greedy_path_return in value_iteration.h).
-  /// The abstraction sets it to the plan grounded in the continuous dynamics.
+  /// The return of the greedy policy of a Q-table, used for the per-episode
+  /// curve and the convergence episode. Empty: its expected return over Σ's
+  /// outcomes (greedy_expected_return in value_iteration.h).
   std::function<double(std::span<const double> q)> greedy_evaluator{};
 
   StateId start_state() const { return start == kNoState && system ? system->start() : start; }
@@ -98,12 +97,12 @@ struct PlanningBudget {
   /// Convergence: see convergence_episode() in convergence.h.
   int convergence_window = 10;
   double convergence_tolerance = 0.02;
-  /// Evaluate the greedy plan's return after every episode (needed for the
+  /// Evaluate the greedy policy's return after every episode (needed for the
   /// convergence episode; the updates/s benchmark turns it off).
   bool track_greedy_return = true;
-  /// Compute PlanResult::greedy_expected_return at the end (a forward pass
-  /// over Σ; replanning and benchmarks skip it).
-  bool evaluate_expected_return = true;
+  /// Compute PlanResult::greedy_return at the end (a forward pass over Σ;
+  /// replanning and benchmarks skip it).
+  bool evaluate_final_return = true;
 };
 
 /// Learner parameters; every learner reads the ones it uses.
@@ -125,7 +124,7 @@ struct EpisodeStats {
   int steps = 0;
   bool reached_goal = false;
   double epsilon = 0.0;  ///< ε used in this episode
-  /// Return of the greedy plan after this episode (NaN when not tracked).
+  /// Expected return of the greedy policy after this episode (NaN when not tracked).
   double greedy_return = std::numeric_limits<double>::quiet_NaN();
 };
 
@@ -141,12 +140,12 @@ struct PlanResult {
   int q_layers = 1;
   std::vector<EpisodeStats> episodes;
   int convergence_episode = -1;  ///< 1-based; -1 = not converged within the budget
-  /// Return of the greedy plan of the final Q (see PlanningProblem::greedy_evaluator).
+  /// Expected return of the final greedy policy (see PlanningProblem::greedy_evaluator).
   double greedy_return = std::numeric_limits<double>::quiet_NaN();
   /// The same for the initial Q (before learning).
   double initial_greedy_return = std::numeric_limits<double>::quiet_NaN();
-  /// Expected return of the final greedy policy over all of Σ's outcomes.
-  double greedy_expected_return = std::numeric_limits<double>::quiet_NaN();
+  /// The return along `path` (the plan's most likely outcome).
+  double plan_return = std::numeric_limits<double>::quiet_NaN();
   std::int64_t updates = 0;  ///< Q updates (steps) done
   int value_iterations = 0;  ///< sweeps, for value iteration
   double wall_time_s = 0.0;

@@ -41,7 +41,7 @@ class Replanner {
                     const PlanningBudget& budget = {.max_episodes = 100,
                                                     .max_wall_time_s = 0.05,
                                                     .track_greedy_return = false,
-                                                    .evaluate_expected_return = false});
+                                                    .evaluate_final_return = false});
 
   const std::vector<double>& q() const { return q_; }
   const std::vector<StateId>& blocked() const { return blocked_; }

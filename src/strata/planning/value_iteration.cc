@@ -277,7 +277,8 @@ double greedy_path_return(const PlanningProblem& problem, std::span<const double
 }
 
 double evaluate_greedy_return(const PlanningProblem& problem, std::span<const double> q) {
-  return problem.greedy_evaluator ? problem.greedy_evaluator(q) : greedy_path_return(problem, q);
+  return problem.greedy_evaluator ? problem.greedy_evaluator(q)
+                                  : greedy_expected_return(problem, q);
 }
 
 }  // namespace strata

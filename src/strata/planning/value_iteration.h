@@ -48,7 +48,7 @@ bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
 /// The return along greedy_path (cut after max_steps if it loops).
 double greedy_path_return(const PlanningProblem& problem, std::span<const double> q);
 
-/// problem.greedy_evaluator(q) if set, else greedy_path_return.
+/// problem.greedy_evaluator(q) if set, else greedy_expected_return.
 double evaluate_greedy_return(const PlanningProblem& problem, std::span<const double> q);
 
 /// The greedy action of s under q, or -1 if none is available.

@@ -13,12 +13,18 @@ std::vector<EpisodeStats> curve(std::initializer_list<double> greedy) {
   return out;
 }
 
-TEST(Convergence, FirstEpisodeFromWhichTheGreedyReturnStaysInTheBand) {
-  const auto c = curve({-90, -40, -21, -20, -20, -20.3, -20, -20, -20, -20, -20, -20, -20, -20});
-  // Band: 2 % of 20 = 0.4; from episode 3 on (−21 is outside, −20.3 inside).
-  EXPECT_EQ(convergence_episode(-100, c, 10, 0.02), 4);
-  // With a 12-episode window the 11 remaining episodes are not enough.
-  EXPECT_EQ(convergence_episode(-100, c, 12, 0.02), -1);
+TEST(Convergence, FirstEpisodeFromWhichTheMovingMeanStaysInTheBand) {
+  const auto c = curve({-90, -40, -21, -20, -20, -20, -20, -20, -20, -20, -20, -20, -20, -20, -20,
+                        -20, -20, -20, -20});
+  // Window 3, band 2 % of 20 = 0.4: the mean of (−21, −20, −20) is −20.33,
+  // inside; of (−40, −21, −20) it is outside: converged at episode 5.
+  EXPECT_EQ(convergence_episode(-100, c, 3, 0.02), 5);
+  // A one-episode spike late in the run does not undo it.
+  auto spiky = c;
+  spiky[15].greedy_return = -20.9;
+  EXPECT_EQ(convergence_episode(-100, spiky, 3, 0.02), 5);
+  // Too few episodes after the convergence point for the window.
+  EXPECT_EQ(convergence_episode(-100, c, 16, 0.02), -1);
   // Already converged before learning.
   EXPECT_EQ(convergence_episode(-20, curve({-20, -20}), 10, 0.02), 0);
   EXPECT_EQ(convergence_episode(-20, {}, 10, 0.02), 0);

@@ -25,7 +25,8 @@ TEST_P(EveryPlanner, ReachesTheOptimalGreedyPolicyOnASmallGrid) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.plan.size(), 8u);
   EXPECT_DOUBLE_EQ(r.greedy_return, -8.0);
-  EXPECT_DOUBLE_EQ(r.greedy_expected_return, optimal_expected_return(problem));
+  EXPECT_DOUBLE_EQ(r.plan_return, -8.0);
+  EXPECT_DOUBLE_EQ(r.greedy_return, optimal_expected_return(problem));
   EXPECT_EQ(r.path.front(), 0);
   EXPECT_EQ(r.path.back(), 24);
   if (planner->capabilities().learns_from_episodes) {
