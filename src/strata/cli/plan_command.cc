@@ -114,8 +114,8 @@ int run_plan(const PlanArgs& args) {
                           .lambda = cfg.lambda};
   const std::unique_ptr<Planner> planner = make_planner(cfg.learner, lo);
 
-  // Initialisation: stored experience for this (map, robot, goal), else the
-  // static solution (the paper), else zero.
+  // Initialisation (--init static): stored experience for this (map, robot,
+  // goal) or the static solution (the paper); --init zero: zero.
   std::string init_source = cfg.init;
   std::unique_ptr<ExperienceStore> store;
   const std::string key = q_table_key(sc.grid, sc.robot, ap, goals);
@@ -131,12 +131,14 @@ int run_plan(const PlanArgs& args) {
   if (cfg.init == "static") {
     std::optional<std::vector<double>> stored;
     if (store) stored = load_q_table(*store, key, system.num_states(), system.num_actions());
-    if (stored) {
+    problem.initial_q =
+        value_iteration(static_problem, cfg.gamma, lo.vi_tolerance, lo.vi_max_iterations).q;
+    // Stored experience replaces the static solution unless its greedy policy
+    // is worse on this problem (a table stored by an unconverged run).
+    if (stored && greedy_expected_return(problem, *stored) >=
+                      greedy_expected_return(problem, problem.initial_q)) {
       problem.initial_q = std::move(*stored);
       init_source = "experience";
-    } else {
-      problem.initial_q =
-          value_iteration(static_problem, cfg.gamma, lo.vi_tolerance, lo.vi_max_iterations).q;
     }
   } else if (cfg.init != "zero") {
     throw InputError({}, "--init", "unknown initialisation '" + cfg.init + "' (static or zero)");
@@ -249,7 +251,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
       "SCENARIO is a scenario file or the word `kitchen` (the built-in kitchen). Prints states,\n"
       "actions, episodes_to_converge (the first episode from which the 10-episode moving mean of\n"
       "the greedy policy's expected return stays within 2 % of the final one, for at least 10\n"
-      "episodes; 0: the initial Q is already converged), plan_actions, greedy_return, optimal_return (optimum by value\n"
+      "episodes; 0: the initial Q is already converged), plan_actions, greedy_return, "
+      "optimal_return (optimum by value\n"
       "iteration over the time-expanded Σ, persons' penalties included), static_optimal_return\n"
       "(persons absent) and wall_time_s; returns are expected total rewards within max_steps.\n"
       "Writes the learning curve as CSV. Learned Q-tables are stored in the experience store\n"
