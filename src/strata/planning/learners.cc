@@ -137,8 +137,7 @@ inline void visit(Traces& tr, std::size_t pair, const LearnerOptions& o) {
 
 template <TdRule kRule>
 EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_steps,
-                         const LearnerOptions& o, double epsilon, Rng& rng, Traces& tr,
-                         std::int64_t& updates) {
+                         const LearnerOptions& o, double epsilon, Rng& rng, Traces& tr) {
   tr.reset();
   EpisodeStats st;
   st.epsilon = epsilon;
@@ -169,7 +168,6 @@ EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_s
     if (k + 1 < m.penalty_steps) r -= m.penalties->row(k + 1)[next];
     st.total_reward += r;
     ++st.steps;
-    ++updates;
     visit(tr, pair, o);
     if (m.goal[next]) {
       apply_td(q, pair, r - q[pair], o, tr);
@@ -246,7 +244,8 @@ class TdPlanner final : public Planner {
         if (elapsed >= budget.max_wall_time_s) break;
       }
       EpisodeStats st = run_episode<kRule>(m, result.q.data(), start, problem.max_steps, options_,
-                                           epsilon, rng, traces, result.updates);
+                                           epsilon, rng, traces);
+      result.updates += st.steps;
       if (budget.track_greedy_return) st.greedy_return = evaluate_greedy_return(problem, result.q);
       result.episodes.push_back(st);
       epsilon = std::max(epsilon * options_.epsilon_decay, options_.epsilon_min);
