@@ -81,3 +81,56 @@ control:
 
 knowledge_base:
   enabled: true
+
+# The adaptation layer (SPEC §1.1): the components of the nested feedback
+# loop (types from the executive's registry, src/strata/executive/components.h),
+# the channels between their ports, and the mode switch diagram. `drive` plans
+# and tracks the plan by MPC; when the planning layer finds no plan (control
+# reported the way blocked and the replan failed) the robot waits at a safe
+# spot until the way is clear; `handle` stands for a pick or a place. The
+# planner's and the MPC's algorithms default to planning.learner and
+# control.solver (write `planner: q-learning` in a mode to pin one).
+adaptation:
+  components:
+    sensor: robot_sensor
+    tracker: person_tracker
+    tasks: task_list
+    planner: rl_planner
+    mpc: mpc
+    holder: hold_position
+    kb: knowledge_base
+  channels:
+    - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
+    - {id: persons, from: sensor.persons, to: tracker.persons}
+    - {id: pose_tasks, from: sensor.pose, to: tasks.pose}
+    - {id: pose_planner, from: sensor.pose, to: planner.pose}
+    - {id: goal, from: tasks.goal, to: planner.goal}
+    - {id: tracks_planner, from: tracker.tracks, to: planner.tracks}
+    - {id: pose_mpc, from: sensor.pose, to: mpc.pose}
+    - {id: tracks_mpc, from: tracker.tracks, to: mpc.tracks}
+    - {id: reference, from: planner.reference, to: mpc.reference}
+    - {id: feasibility, from: mpc.command, to: planner.mpc, delayed: true}
+    - {id: pose_holder, from: sensor.pose, to: holder.pose}
+    - {id: tracks_holder, from: tracker.tracks, to: holder.tracks}
+  initial: deliver
+  modes:
+    deliver:
+      components: [sensor, tracker, tasks, kb]
+      transitions:
+        - {to: done, when: "tasks_left == 0", priority: 100}
+      modes:
+        drive:
+          components: [planner, mpc]
+          transitions:
+            - {to: wait, when: "!plan_feasible", priority: 10}
+            - {to: handle, when: "goal_reached"}
+        handle:
+          components: [holder]
+          transitions:
+            - {to: drive, when: "!goal_reached"}
+        wait:
+          components: [holder]
+          transitions:
+            - {to: drive, when: "time_in_mode_s >= 1 && way_clear"}
+    done:
+      components: [sensor, tasks]

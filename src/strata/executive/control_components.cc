@@ -342,8 +342,9 @@ class HoldComponent final : public Component {
     problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
     solver_->solve_into(problem_, previous_, workspace_, result_);
     record(ctx_, c.time_s(), "holder", "native", result_, "");
+    const bool ok = result_.ok();
     previous_ = result_.inputs;
-    c.send("command", command_of(result_, result_.ok()));
+    c.send("command", command_of(result_, ok));
     c.send("holding", true);
   }
 

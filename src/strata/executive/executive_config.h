@@ -18,7 +18,7 @@ struct ExecutiveConfig {
   double terminal_radius_m = 0.35;
   double deviation_m = 0.6;        ///< |pos − y| beyond this triggers a replan
   double replan_interval_s = 1.0;  ///< at most one replan per this much simulated time
-  double block_radius_m = 2.0;     ///< persons this close to the robot block cells on infeasibility
+  double block_radius_m = 1.0;     ///< persons this close to the robot block cells on infeasibility
   double stall_s = 3.0;            ///< y ended but goal not reached for this long: replan
   /// way_clear / safe spot: no person predicted (constant velocity over
   /// lookahead_s) closer than this clearance beyond both radii.

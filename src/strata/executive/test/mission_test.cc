@@ -136,6 +136,30 @@ TEST(Mission, SameSeedSameRunJson) {
   EXPECT_NE(a.dump(), c.dump());
 }
 
+// The built-in kitchen's mission. Its persons walk through the kitchenette
+// and fridge approach poses and do not yield, so contacts with the robot
+// standing there still happen (see the campaign); the robot itself must
+// never move into a person or an obstacle.
+TEST(Mission, KitchenSummaryRobotNeverMovesIntoAnyone) {
+  const Scenario sc = builtin_kitchen();
+  MissionOptions o;
+  o.record_samples = false;
+  const MissionResult r = run_mission(sc, o);
+  const MissionSummary& s = r.summary;
+  EXPECT_EQ(s.deliveries_total, static_cast<int>(sc.tasks.size()));
+  EXPECT_GE(s.deliveries_done, 1);
+  EXPECT_EQ(s.collisions_static, 0);
+  EXPECT_EQ(s.collisions_person_moving, 0);
+  int picks = 0;
+  for (const TraceEvent& e : r.trace.events) picks += e.kind == "pick" ? 1 : 0;
+  EXPECT_GE(picks, s.deliveries_done);
+  for (const ModeSwitchRecord& m : r.trace.mode_switches) EXPECT_FALSE(m.predicate.empty());
+  EXPECT_GE(static_cast<int>(r.trace.plans.size()), 2 * s.deliveries_done);
+  EXPECT_GT(s.kb_lookups, 0);
+  EXPECT_GT(s.kb_hits, 0);
+  EXPECT_GT(s.mpc_solves, 0);
+}
+
 TEST(Settings, SetAssignsThroughTheParamVisitor) {
   Scenario sc = load_scenario_file(kPassage);
   ExecutiveConfig cfg;
