@@ -13,6 +13,8 @@
 #include "strata/control/mpc_bench.h"
 #include "strata/control/mpc_solver.h"
 #include "strata/core/error.h"
+#include "strata/knowledge/experience_store.h"
+#include "strata/knowledge/knowledge_store.h"
 #include "strata/planning/abstraction.h"
 #include "strata/planning/value_iteration.h"
 #include "strata/scenario/scenario.h"
@@ -26,6 +28,7 @@ struct BenchMpcArgs {
   bool json = false;
   std::string scenario = "kitchen";
   std::vector<std::string> solvers;
+  std::string kb_store;
 };
 
 // Reference trajectories of the planning layer between the scenario's
@@ -95,7 +98,21 @@ int run_bench_mpc(const BenchMpcArgs& args) {
     throw InputError({sc.source, 0, 0}, "places",
                      "no reference path between the scenario's places");
   }
-  const MpcBenchReport rep = run_mpc_bench(setup, args.problems, args.seed, solvers);
+  // With --kb-store the mission replay starts from the stored experience and
+  // saves what it learned (one transaction), so a second run starts with it.
+  std::unique_ptr<ExperienceStore> store;
+  std::unique_ptr<KnowledgeBase> experience;
+  std::size_t loaded = 0;
+  if (!args.kb_store.empty()) {
+    store = std::make_unique<ExperienceStore>(args.kb_store);
+    KnowledgeConfig kcfg = setup.knowledge;
+    kcfg.enabled = true;
+    experience = std::make_unique<KnowledgeBase>(kcfg);
+    loaded = KnowledgeStore(*store).load(*experience);
+  }
+  const MpcBenchReport rep =
+      run_mpc_bench(setup, args.problems, args.seed, solvers, experience.get());
+  if (store) KnowledgeStore(*store).save(*experience);
 
   nlohmann::json out;
   out["problems"] = rep.problems;
@@ -107,6 +124,8 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   for (const SolverBenchStats& s : rep.solvers) {
     out["solvers"][s.name] = {{"median_us", s.median_us},
                               {"p99_us", s.p99_us},
+                              {"median_wall_us", s.median_wall_us},
+                              {"p99_wall_us", s.p99_wall_us},
                               {"feasible_rate", s.feasible_rate},
                               {"violations", s.violations},
                               {"cost_gap_median", s.cost_gap_median},
@@ -116,6 +135,7 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                               {"mean_iterations", s.mean_iterations}};
   }
   out["native_over_ipopt_median_time"] = rep.native_over_ipopt_median;
+  out["timing"] = "median_us/p99_us: thread CPU time of each solve; *_wall_us: wall clock";
   out["kb"] = {{"lookup_us",
                 {{"1000", rep.kb.lookup_1000.revisit_us},
                  {"10000", rep.kb.lookup_10000.revisit_us},
@@ -140,6 +160,11 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                {"feasible_rate_kb", rep.kb.feasible_rate_kb},
                {"mean_cost_kb", rep.kb.cost_kb},
                {"mean_cost_shift", rep.kb.cost_shift}};
+  if (experience) {
+    out["kb"]["store"] = args.kb_store;
+    out["kb"]["loaded"] = loaded;
+    out["kb"]["saved"] = experience->size();
+  }
   if (args.json) {
     std::cout << out.dump(2) << "\n";
     return 0;
@@ -184,6 +209,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   mpc->add_flag("--json", args->json, "print the results as JSON");
   mpc->add_option("--scenario", args->scenario, "scenario file, or 'kitchen' (built in)")
       ->capture_default_str();
+  mpc->add_option("--kb-store", args->kb_store,
+                  "experience store: the mission replay starts from its situations and saves them");
   mpc->add_option("--solvers", args->solvers, "solver names (default: all registered)")
       ->delimiter(',');
   mpc->callback([args, &exit_code] { exit_code = run_bench_mpc(*args); });

@@ -18,6 +18,8 @@ struct NativeSolverConfig {
   double cost_tolerance = 1e-5;  ///< ... or when an iteration gains less than this share of J
   double feasibility_tolerance = 1e-7;  ///< internal target; feasible results are checked at 1e-6
   double relevance_distance_m = 1.5;    ///< constraints with more slack are left out of the QP
+  int stall_window =
+      4;  ///< give up when infeasible and the violation fell < 10 % in this many iterations
 
   void visit_params(ParamVisitor& v) {
     v.field("max_iterations", max_iterations, "SQP iterations", {.min = 1, .max = 10000});
@@ -27,6 +29,8 @@ struct NativeSolverConfig {
             {.min = 0.0, .max = 1.0});
     v.field("feasibility_tolerance", feasibility_tolerance, "internal constraint tolerance",
             {.min = 1e-12, .max = 1e-6});
+    v.field("stall_window", stall_window, "iterations of the infeasibility stagnation test",
+            {.min = 1, .max = 10000});
     v.field("relevance_distance_m", relevance_distance_m,
             "constraints with more slack are not linearised into the QP", {.min = 0.0, .max = 1e3});
   }

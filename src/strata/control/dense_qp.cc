@@ -6,7 +6,8 @@
 namespace strata {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-}
+constexpr int kMaxRestarts = 2;
+}  // namespace
 
 DenseQp::DenseQp(int n, int max_constraints)
     : G(n, n),
@@ -90,6 +91,14 @@ void DenseQp::drop_constraint(int l) {
   }
 }
 
+DenseQp::Status DenseQp::finish(Status st) {
+  for (int i = 0; i < num_constraints; ++i) lambda_[static_cast<std::size_t>(i)] = 0.0;
+  for (int k = 0; k < q_; ++k) {
+    lambda_[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])] = u_[k];
+  }
+  return st;
+}
+
 DenseQp::Status DenseQp::solve() {
   iterations_ = 0;
   num_skipped_ = 0;
@@ -127,12 +136,7 @@ DenseQp::Status DenseQp::solve() {
           }
         }
       }
-      if (p < 0) {
-        for (int i = 0; i < num_constraints; ++i) lambda_[static_cast<std::size_t>(i)] = 0.0;
-        for (int k = 0; k < q_; ++k)
-          lambda_[static_cast<std::size_t>(active_[static_cast<std::size_t>(k)])] = u_[k];
-        return num_skipped_ > 0 ? Status::kPartial : Status::kOptimal;
-      }
+      if (p < 0) return finish(num_skipped_ > 0 ? Status::kPartial : Status::kOptimal);
       double u_p = 0.0;
       // Step 2: move until p is active or an active constraint must go.
       for (;;) {
@@ -166,6 +170,9 @@ DenseQp::Status DenseQp::solve() {
         if (t == kInf) {
           excluded_[static_cast<std::size_t>(p)] = 1;
           ++num_skipped_;
+          // Restart without p; after kMaxRestarts skips keep the current
+          // point (it satisfies the active set) to bound the work.
+          if (num_skipped_ > kMaxRestarts) return finish(Status::kPartial);
           restart = true;
           break;
         }

@@ -10,7 +10,9 @@
 /// variables non-negative, with the factorisation J = L⁻ᵀ Q, R updated by
 /// Givens rotations. G must be symmetric positive definite. A constraint that
 /// cannot be added (the QP restricted to it is infeasible) is skipped and the
-/// solve restarts without it; such constraints are reported. All memory is
+/// solve restarts without it (at most twice; after that the current point,
+/// which satisfies the active constraints, is returned); skipped constraints
+/// are reported. All memory is
 /// reserved in the constructor; solve() does not allocate.
 
 #include <Eigen/Cholesky>
@@ -49,6 +51,7 @@ class DenseQp {
 
  private:
   bool factor();
+  Status finish(Status st);
   void start();
   void add_constraint(int p);
   void drop_constraint(int l);

@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <memory>
 #include <numbers>
 
@@ -14,6 +15,12 @@
 
 namespace strata {
 namespace {
+
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -137,10 +144,10 @@ KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int 
   auto time_us = [&](const std::vector<SituationKey>& keys, double* found) {
     std::array<Neighbor, 1> nn{};
     std::size_t n = 0;
-    const auto t0 = std::chrono::steady_clock::now();
+    // Thread CPU time: the machine the bench runs on may be shared.
+    const double t0 = thread_cpu_us();
     for (const SituationKey& k : keys) n += kb.lookup(k, cfg.max_distance, nn);
-    const double us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    const double us = thread_cpu_us() - t0;
     *found = static_cast<double>(n) / std::max<double>(1.0, static_cast<double>(keys.size()));
     return us / std::max<double>(1.0, static_cast<double>(keys.size()));
   };
@@ -258,7 +265,7 @@ std::vector<MpcProblem> mission_problems(const MpcBenchSetup& s, const MissionRe
 }  // namespace
 
 MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint64_t seed,
-                             std::span<const std::string> solvers) {
+                             std::span<const std::string> solvers, KnowledgeBase* experience) {
   MpcBenchReport rep;
   rep.problems = problems;
   Rng rng(seed);
@@ -285,12 +292,13 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
   for (std::size_t si = 0; si < names.size(); ++si) {
     SolverBenchStats st;
     st.name = names[si];
-    std::vector<double> times, gaps;
+    std::vector<double> times, wall, gaps;
     int feasible = 0;
     double iterations = 0.0;
     for (std::size_t i = 0; i < probs.size(); ++i) {
       const MpcResult& r = results[si][i];
-      times.push_back(r.solve_time_us);
+      times.push_back(r.solve_cpu_us);
+      wall.push_back(r.solve_time_us);
       iterations += r.iterations;
       if (r.claim_rejected) ++st.violations;
       if (r.ok()) {
@@ -305,6 +313,8 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
     const double n = std::max<double>(1.0, static_cast<double>(probs.size()));
     st.median_us = quantile(times, 0.5);
     st.p99_us = quantile(times, 0.99);
+    st.median_wall_us = quantile(wall, 0.5);
+    st.p99_wall_us = quantile(wall, 0.99);
     st.feasible_rate = feasible / n;
     st.mean_iterations = iterations / n;
     st.both_solved = static_cast<int>(gaps.size());
@@ -337,7 +347,8 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
   auto native = make_mpc_solver("native", setup.control);
   KnowledgeConfig kcfg = setup.knowledge;
   kcfg.enabled = true;
-  KnowledgeBase kb(kcfg);
+  KnowledgeBase local_kb(kcfg);
+  KnowledgeBase& kb = experience ? *experience : local_kb;
   ExperienceGuidedMpc guided(*native, kb);
   MpcResult r;
   std::vector<RobotInput> previous;

@@ -14,6 +14,7 @@
 
 #include "strata/control/mpc_problem.h"
 #include "strata/core/rng.h"
+#include "strata/knowledge/knowledge_base.h"
 #include "strata/knowledge/knowledge_config.h"
 
 namespace strata {
@@ -39,8 +40,10 @@ std::vector<MpcProblem> random_mpc_problems(const MpcBenchSetup& setup, int n, R
 
 struct SolverBenchStats {
   std::string name;
-  double median_us = 0.0;
+  double median_us = 0.0;  ///< of the solve's thread CPU time (robust to a shared machine)
   double p99_us = 0.0;
+  double median_wall_us = 0.0;  ///< of the wall-clock time
+  double p99_wall_us = 0.0;
   double feasible_rate = 0.0;
   int violations = 0;  ///< reported feasible yet violating on exact simulation, plus refuted claims
   double cost_gap_median = 0.0;  ///< (J − J_ipopt)/max(J_ipopt, 1e-6), problems both solved
@@ -50,7 +53,7 @@ struct SolverBenchStats {
   double mean_iterations = 0.0;
 };
 
-/// Mean lookup time of the k-d tree for two kinds of query: a stored
+/// Mean lookup time (thread CPU time) of the k-d tree for two kinds of query: a stored
 /// situation seen again with measurement noise (the regime of a knowledge base
 /// that is reused: a similar situation exists), and a fresh random situation
 /// (often nothing within max_distance, the worst case of an exact search).
@@ -83,9 +86,12 @@ struct MpcBenchReport {
 };
 
 /// Runs `solvers` (registry names; "ipopt" is added as the reference if
-/// missing) on `problems` random problems and the knowledge-base replay.
+/// missing) on `problems` random problems and the knowledge-base replay. If
+/// `experience` is given, the replay uses it (with whatever it holds, e.g.
+/// loaded from the experience store) and leaves what it learned in it.
 MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint64_t seed,
-                             std::span<const std::string> solvers);
+                             std::span<const std::string> solvers,
+                             KnowledgeBase* experience = nullptr);
 
 /// k-d tree lookup times (µs) in a base of `entries` situations drawn like
 /// the bench problems, over `queries` queries of each kind.

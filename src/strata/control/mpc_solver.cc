@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
 #include "strata/control/ipopt_solver.h"
 #include "strata/control/mppi_solver.h"
@@ -12,6 +13,12 @@ namespace strata {
 namespace {
 
 constexpr double kFeasibleTolerance = 1e-6;
+
+double thread_cpu_us() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
+}
 
 bool same_dims(const MpcDims& a, const MpcDims& b) {
   return a.horizon == b.horizon && a.persons == b.persons && a.has_map == b.has_map &&
@@ -57,6 +64,7 @@ MpcResult MpcSolver::solve(const MpcProblem& problem, std::span<const RobotInput
 void MpcSolver::solve_into(const MpcProblem& problem, std::span<const RobotInput> warm_start,
                            std::unique_ptr<MpcWorkspace>& workspace, MpcResult& out) const {
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = thread_cpu_us();
   out.iterations = 0;
   out.used_fallback = false;
   out.claim_rejected = false;
@@ -69,6 +77,7 @@ void MpcSolver::solve_into(const MpcProblem& problem, std::span<const RobotInput
   auto finish = [&] {
     out.solve_time_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    out.solve_cpu_us = thread_cpu_us() - cpu0;
   };
   auto use_fallback = [&] {
     braking_fallback(problem, out.inputs);

@@ -42,9 +42,10 @@ struct MpcResult {
   std::vector<RobotState> states;  ///< H + 1 states by exact simulation of `inputs`
   double cost = 0.0;               ///< J of `inputs` by exact simulation
   int iterations = 0;
-  double max_violation = 0.0;  ///< of the solver's answer, on exact simulation
-  ConstraintViolation cause;   ///< the worst violated constraint when infeasible
-  double solve_time_us = 0.0;
+  double max_violation = 0.0;   ///< of the solver's answer, on exact simulation
+  ConstraintViolation cause;    ///< the worst violated constraint when infeasible
+  double solve_time_us = 0.0;   ///< wall-clock time of solve()
+  double solve_cpu_us = 0.0;    ///< CPU time of the calling thread in solve() (not preempted time)
   bool used_fallback = false;   ///< `inputs` is the braking fallback
   bool claim_rejected = false;  ///< the hook claimed feasibility that exact simulation refuted
   std::string message;          ///< why the problem was invalid (empty otherwise)

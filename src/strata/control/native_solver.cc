@@ -98,6 +98,12 @@ class NativeSolver final : public MpcSolver {
       // current state is and no person walks into the robot.
       const int first_iterations = r.iterations;
       braking_fallback(p, w.u);
+      // Only worth it if standing still is feasible itself.
+      if (simulate(p, w.u, w.trial_states, w.trial_locations, nullptr).violation_max >
+          cfg_.feasibility_tolerance) {
+        std::copy(w.best.begin(), w.best.end(), inputs.begin());
+        return r;
+      }
       MpcHookResult r2 = run(p, w);
       r2.iterations += first_iterations;
       if (r2.claims_feasible) {
@@ -122,6 +128,7 @@ class NativeSolver final : public MpcSolver {
     const double sqrt_wh = std::sqrt(wh);
     double mu = 10.0;
     Merit cur = simulate(p, w.u, w.states, w.locations, &w.slack);
+    double violation_mark = cur.violation_max;  // for the stagnation test
     for (int it = 0; it < cfg_.max_iterations; ++it) {
       out.iterations = it + 1;
       // Sensitivities S = ∂x_{1..H}/∂u with the current location sequence.
@@ -209,6 +216,15 @@ class NativeSolver final : public MpcSolver {
       std::swap(w.u, w.trial);
       cur = simulate(p, w.u, w.states, w.locations, &w.slack);
       const double phi_new = cur.cost + mu * cur.violation_sum;
+      // Still infeasible and the violation shrank by less than a tenth over
+      // the last stall_window iterations: a local infeasibility; give up early.
+      if ((it + 1) % cfg_.stall_window == 0) {
+        if (cur.violation_max > cfg_.feasibility_tolerance &&
+            cur.violation_max > 0.9 * violation_mark) {
+          break;
+        }
+        violation_mark = cur.violation_max;
+      }
       // Gauss-Newton converges linearly on these residuals: stop when a full
       // iteration gains less than cost_tolerance of the merit.
       const bool small_gain = phi - phi_new <= cfg_.cost_tolerance * std::max(phi, 1e-9);

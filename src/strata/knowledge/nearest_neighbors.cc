@@ -5,6 +5,7 @@
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <nanoflann.hpp>
@@ -15,10 +16,24 @@
 namespace strata {
 namespace {
 
-double squared_distance(const SituationKey& a, const double* b) {
-  double d = 0.0;
-  for (int i = 0; i < kKeyDim; ++i) {
-    const double e = a[static_cast<std::size_t>(i)] - b[i];
+// Keys are stored in single precision: half the memory traffic of a search
+// (positions of a few metres keep micrometre resolution). Both backends
+// compute the same float distance in the same order (nanoflann's
+// L2_Simple_Adaptor sums dimension by dimension), so they agree exactly.
+using StoredKey = std::array<float, kKeyDim>;
+// Leaf size of the bulk tree; its leaves are contiguous (see rebuild_bulk).
+constexpr std::size_t kBulkLeaf = 16;
+
+StoredKey to_stored(const SituationKey& k) {
+  StoredKey s{};
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = static_cast<float>(k[i]);
+  return s;
+}
+
+float squared_distance(const StoredKey& a, const StoredKey& b) {
+  float d = 0.0f;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const float e = a[i] - b[i];
     d += e * e;
   }
   return d;
@@ -27,23 +42,23 @@ double squared_distance(const SituationKey& a, const double* b) {
 // Bounded sorted insertion: keeps the best `out.size()` by (distance², id).
 class BoundedResult {
  public:
-  using DistanceType = double;
+  using DistanceType = float;
   using IndexType = std::uint32_t;
-  BoundedResult(std::span<Neighbor> out, double max_sq) : out_(out), max_sq_(max_sq) {}
+  BoundedResult(std::span<Neighbor> out, float max_sq) : out_(out), max_sq_(max_sq) {}
 
   std::size_t size() const { return count_; }
   bool full() const { return count_ == out_.size(); }
-  double worstDist() const {
+  float worstDist() const {
     // Strictly beyond the radius is rejected; a tiny widening keeps the
     // boundary point that the linear scan keeps.
-    return full() ? out_[count_ - 1].distance : std::nextafter(max_sq_, kInf);
+    return full() ? static_cast<float>(out_[count_ - 1].distance) : std::nextafter(max_sq_, kInf);
   }
-  bool addPoint(double dist_sq, std::uint32_t index) {
+  bool addPoint(float dist_sq, std::uint32_t index) {
     if (alive_ && !(*alive_)[index]) return true;
     insert(dist_sq, (*ids_)[index]);
     return true;
   }
-  void insert(double dist_sq, std::uint64_t id) {
+  void insert(float dist_sq, std::uint64_t id) {
     if (dist_sq > max_sq_ || out_.empty()) return;
     std::size_t i = count_ < out_.size() ? count_ : out_.size() - 1;
     if (count_ == out_.size()) {
@@ -65,9 +80,9 @@ class BoundedResult {
   const std::vector<char>* alive_ = nullptr;
 
  private:
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  static constexpr float kInf = std::numeric_limits<float>::infinity();
   std::span<Neighbor> out_;
-  double max_sq_;
+  float max_sq_;
   std::size_t count_ = 0;
 };
 
@@ -78,11 +93,11 @@ class LinearIndex final : public NearestNeighbors {
  private:
   void do_add(std::uint64_t id, const SituationKey& key) override {
     if (auto it = slot_.find(id); it != slot_.end()) {
-      keys_[it->second] = key;
+      keys_[it->second] = to_stored(key);
       return;
     }
     slot_[id] = keys_.size();
-    keys_.push_back(key);
+    keys_.push_back(to_stored(key));
     ids_.push_back(id);
   }
   bool do_remove(std::uint64_t id) override {
@@ -101,10 +116,10 @@ class LinearIndex final : public NearestNeighbors {
   }
   std::size_t do_nearest(const SituationKey& q, double max_sq,
                          std::span<Neighbor> out) const override {
-    BoundedResult r(out, max_sq);
-    for (std::size_t i = 0; i < keys_.size(); ++i) {
-      r.insert(squared_distance(q, keys_[i].data()), ids_[i]);
-    }
+    BoundedResult r(out, static_cast<float>(max_sq));
+    const StoredKey qs = to_stored(q);
+    for (std::size_t i = 0; i < keys_.size(); ++i)
+      r.insert(squared_distance(qs, keys_[i]), ids_[i]);
     r.finish();
     return r.size();
   }
@@ -115,16 +130,16 @@ class LinearIndex final : public NearestNeighbors {
     slot_.clear();
   }
 
-  std::vector<SituationKey> keys_;
+  std::vector<StoredKey> keys_;
   std::vector<std::uint64_t> ids_;
   std::unordered_map<std::uint64_t, std::size_t> slot_;
 };
 
 // A point set seen by nanoflann through its dataset-adaptor interface.
 struct KeySet {
-  std::vector<SituationKey> points;
+  std::vector<StoredKey> points;
   std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::uint32_t idx, std::size_t dim) const { return points[idx][dim]; }
+  float kdtree_get_pt(std::uint32_t idx, std::size_t dim) const { return points[idx][dim]; }
   template <class Bbox>
   bool kdtree_get_bbox(Bbox&) const {
     return false;
@@ -142,10 +157,10 @@ class KdTreeIndex final : public NearestNeighbors {
   KdTreeIndex() : NearestNeighbors("kdtree") { reset_recent(); }
 
  private:
-  using Bulk = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, KeySet>,
+  using Bulk = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, KeySet>,
                                                    KeySet, kKeyDim, std::uint32_t>;
   using Recent =
-      nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<double, KeySet>,
+      nanoflann::KDTreeSingleIndexDynamicAdaptor<nanoflann::L2_Simple_Adaptor<float, KeySet>,
                                                  KeySet, kKeyDim, std::uint32_t>;
   struct Slot {
     bool recent;
@@ -183,26 +198,39 @@ class KdTreeIndex final : public NearestNeighbors {
     bulk_ids_ = std::move(ids);
     bulk_alive_.assign(bulk_ids_.size(), 1);
     bulk_dead_ = 0;
+    if (!bulk_.points.empty()) {
+      bulk_tree_ = std::make_unique<Bulk>(kKeyDim, bulk_,
+                                          nanoflann::KDTreeSingleIndexAdaptorParams(kBulkLeaf));
+      bulk_tree_->buildIndex();
+      // Store the points in the tree's leaf order, so a leaf's points are
+      // contiguous in memory (one sequential read instead of a cache miss per
+      // point); the tree only refers to positions in vAcc, which become the
+      // identity.
+      std::vector<StoredKey> ordered(bulk_.points.size());
+      std::vector<std::uint64_t> ordered_ids(bulk_ids_.size());
+      for (std::size_t i = 0; i < ordered.size(); ++i) {
+        ordered[i] = bulk_.points[bulk_tree_->vAcc[i]];
+        ordered_ids[i] = bulk_ids_[bulk_tree_->vAcc[i]];
+        bulk_tree_->vAcc[i] = static_cast<std::uint32_t>(i);
+      }
+      bulk_.points.swap(ordered);
+      bulk_ids_.swap(ordered_ids);
+    }
     slot_.clear();
     for (std::size_t i = 0; i < bulk_ids_.size(); ++i) slot_[bulk_ids_[i]] = {false, i};
-    if (!bulk_.points.empty()) {
-      bulk_tree_ =
-          std::make_unique<Bulk>(kKeyDim, bulk_, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-      bulk_tree_->buildIndex();
-    }
     reset_recent();
   }
 
   void do_add(std::uint64_t id, const SituationKey& key) override {
     do_remove(id);
     const std::size_t idx = recent_.points.size();
-    recent_.points.push_back(key);
+    recent_.points.push_back(to_stored(key));
     recent_ids_.push_back(id);
     recent_alive_.push_back(1);
     slot_[id] = {true, idx};
     ++live_;
     recent_tree_->addPoints(static_cast<std::uint32_t>(idx), static_cast<std::uint32_t>(idx));
-    if (recent_.points.size() > std::max<std::size_t>(512, bulk_.points.size() / 16))
+    if (recent_.points.size() > std::max<std::size_t>(256, bulk_.points.size() / 32))
       rebuild_bulk();
   }
 
@@ -224,17 +252,18 @@ class KdTreeIndex final : public NearestNeighbors {
 
   std::size_t do_nearest(const SituationKey& q, double max_sq,
                          std::span<Neighbor> out) const override {
-    BoundedResult r(out, max_sq);
+    BoundedResult r(out, static_cast<float>(max_sq));
+    const StoredKey qs = to_stored(q);
     const nanoflann::SearchParams params(32, 0.0f, false);
     if (bulk_tree_) {
       r.ids_ = &bulk_ids_;
       r.alive_ = &bulk_alive_;
-      bulk_tree_->findNeighbors(r, q.data(), params);
+      bulk_tree_->findNeighbors(r, qs.data(), params);
     }
     if (!recent_.points.empty()) {
       r.ids_ = &recent_ids_;
       r.alive_ = &recent_alive_;
-      recent_tree_->findNeighbors(r, q.data(), params);
+      recent_tree_->findNeighbors(r, qs.data(), params);
     }
     r.finish();
     return r.size();
@@ -274,8 +303,9 @@ std::size_t NearestNeighbors::nearest(const SituationKey& query, double max_dist
   for (double v : query) {
     if (!std::isfinite(v)) return 0;
   }
-  const double max_sq = std::isfinite(max_distance) ? max_distance * max_distance
-                                                    : std::numeric_limits<double>::max();
+  const double max_sq = std::isfinite(max_distance) && max_distance < 1e18
+                            ? max_distance * max_distance
+                            : static_cast<double>(std::numeric_limits<float>::max());
   return do_nearest(query, max_sq, out);
 }
 

@@ -4,12 +4,12 @@
 /// with interchangeable backends (after OMPL Lightning's experience database):
 /// `kdtree` — nanoflann k-d trees on two levels: the bulk in one static tree,
 /// recent insertions in nanoflann's dynamic tree (a logarithmic forest),
-/// merged into a new static tree when the recent part exceeds 1/16 of the
-/// bulk (1/16: a rebuild costs O(16 log n) per insertion, amortised); lazy deletion, rebuilt when
+/// merged into a new static tree when the recent part exceeds 1/32 of the
+/// bulk (1/32: a rebuild costs O(32 log n) per insertion, amortised); lazy deletion, rebuilt when
 /// half the bulk is deleted. (The dynamic forest alone checks a deletion flag per visited point,
 /// which costs a cache miss each: several times slower at 10⁵ keys.) `linear` — a scan, the test
-/// oracle. Both return the same answer: the k nearest keys
-/// within `max_distance`, ascending by distance, ties by id.
+/// oracle. Keys are kept in single precision by both (see the .cc). Both return the same answer:
+/// the k nearest keys within `max_distance`, ascending by distance, ties by id.
 
 #include <cstdint>
 #include <memory>

@@ -1,0 +1,82 @@
+#include "strata/control/experience_policy.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "strata/knowledge/knowledge_store.h"
+#include "test_problems.h"
+
+namespace strata {
+namespace {
+
+TEST(ExperienceGuidedMpc, SecondPassHitsWithoutOptimising) {
+  auto native = make_mpc_solver("native", ControlConfig{});
+  KnowledgeBase kb(KnowledgeConfig{});
+  ExperienceGuidedMpc mpc(*native, kb);
+  MpcResult r;
+  for (std::uint64_t s = 1; s <= 6; ++s) {
+    EXPECT_EQ(mpc.solve(test::random_problem(s), {}, r).outcome, KbOutcome::kCold);
+  }
+  const std::size_t stored = kb.size();
+  EXPECT_GE(stored, 5u);
+  int hits = 0;
+  for (std::uint64_t s = 1; s <= 6; ++s) {
+    const MpcProblem p = test::random_problem(s);
+    const KbStepResult k = mpc.solve(p, {}, r);
+    if (k.outcome == KbOutcome::kHit) {
+      ++hits;
+      EXPECT_EQ(r.iterations, 0);
+      EXPECT_TRUE(r.ok());
+      // A hit is verified by exact simulation like any solver's answer.
+      EXPECT_LE(evaluate(p, r.inputs, {}, {}).max_violation, 1e-6);
+      EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+    }
+  }
+  EXPECT_EQ(hits, static_cast<int>(stored));
+}
+
+TEST(ExperienceGuidedMpc, InvalidatedExperienceIsOnlyAWarmStart) {
+  auto native = make_mpc_solver("native", ControlConfig{});
+  KnowledgeBase kb(KnowledgeConfig{});
+  ExperienceGuidedMpc mpc(*native, kb);
+  MpcResult r;
+  MpcProblem p = test::straight_problem(0.8);
+  p.persons.push_back(test::standing_person(Vec2(3.0, 3.0), p.horizon()));
+  p.persons.push_back(test::standing_person(Vec2(0.7, 1.0), p.horizon()));
+  mpc.solve(p, {}, r);
+  ASSERT_TRUE(r.ok());
+  // The person has stepped 0.45 m towards the path: similar (within
+  // max_distance), but the stored inputs now drive too close.
+  MpcProblem q = p;
+  q.persons[1] = test::standing_person(Vec2(0.25, 1.0), q.horizon());
+  const KbStepResult k = mpc.solve(q, {}, r);
+  EXPECT_EQ(k.outcome, KbOutcome::kWarm);
+  if (r.ok()) {
+    EXPECT_LE(evaluate(q, r.inputs, {}, {}).max_violation, 1e-6);
+  }
+}
+
+TEST(ExperienceGuidedMpc, ASecondRunStartsWithTheFirstRunsExperience) {
+  const auto path = std::filesystem::temp_directory_path() / "strata-test" / "kb-runs.sqlite";
+  std::filesystem::remove(path);
+  std::filesystem::remove(path.string() + "-wal");
+  std::filesystem::remove(path.string() + "-shm");
+  auto native = make_mpc_solver("native", ControlConfig{});
+  MpcResult r;
+  {  // first run
+    KnowledgeBase kb(KnowledgeConfig{});
+    ExperienceGuidedMpc mpc(*native, kb);
+    for (std::uint64_t s = 1; s <= 4; ++s) mpc.solve(test::random_problem(s), {}, r);
+    ExperienceStore store(path.string());
+    KnowledgeStore(store).save(kb);
+  }
+  ExperienceStore store(path.string());
+  KnowledgeBase kb(KnowledgeConfig{});
+  EXPECT_GE(KnowledgeStore(store).load(kb), 3u);
+  ExperienceGuidedMpc mpc(*native, kb);
+  EXPECT_EQ(mpc.solve(test::random_problem(2), {}, r).outcome, KbOutcome::kHit);
+}
+
+}  // namespace
+}  // namespace strata
