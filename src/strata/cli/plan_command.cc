@@ -86,7 +86,7 @@ int run_plan(const PlanArgs& args) {
 
   StepPenalties penalties;
   if (args.persons == "predicted" && !sc.persons.empty()) {
-    std::vector<PersonForecast> forecasts;
+    std::vector<RouteForecast> forecasts;
     const int steps = static_cast<int>(std::ceil(cfg.person_forecast_s / ap.primitive_time_s));
     for (const PersonSpec& p : sc.persons) {
       forecasts.push_back(forecast_route(p.route, p.loop, 0.5 * (p.speed_min_m_s + p.speed_max_m_s),

@@ -6,12 +6,12 @@
 
 namespace strata {
 
-PersonForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
+RouteForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
                               double dwell_s, double radius_m, double step_s, int steps) {
   if (route.empty() || !(speed_m_s > 0) || !(step_s > 0) || steps < 0) {
     throw std::invalid_argument("forecast_route: empty route or non-positive speed or step");
   }
-  PersonForecast f;
+  RouteForecast f;
   f.step_s = step_s;
   f.radius_m = radius_m;
   // Walk the timeline of stand/walk phases while sampling every step_s.
@@ -58,12 +58,12 @@ PersonForecast forecast_route(std::span<const Vec2> route, bool loop, double spe
 }
 
 StepPenalties person_penalties(const Abstraction& abstraction,
-                               std::span<const PersonForecast> forecasts, double cost,
+                               std::span<const RouteForecast> forecasts, double cost,
                                double margin_m) {
   const TransitionSystem& ts = abstraction.system();
   if (forecasts.empty() || cost == 0.0) return {};
   int steps = static_cast<int>(forecasts[0].positions.size());
-  for (const PersonForecast& f : forecasts)
+  for (const RouteForecast& f : forecasts)
     steps = std::min(steps, static_cast<int>(f.positions.size()));
   const double step_ratio = abstraction.params().primitive_time_s;
   StepPenalties pen(steps, ts.num_states());
@@ -73,7 +73,7 @@ StepPenalties person_penalties(const Abstraction& abstraction,
     for (int rank = 0; rank < abstraction.num_drivable_cells(); ++rank) {
       const Vec2 c = abstraction.state_center(rank * bins);
       bool occupied = false;
-      for (const PersonForecast& f : forecasts) {
+      for (const RouteForecast& f : forecasts) {
         const double reach = f.radius_m + abstraction.robot().radius_m + margin_m;
         for (int j = 1; j <= kInstants && !occupied; ++j) {
           // Time of instant j in forecast steps (forecasts may use another step than T).

@@ -14,7 +14,7 @@
 namespace strata {
 
 /// A person's predicted positions: positions[k] at time k·step_s.
-struct PersonForecast {
+struct RouteForecast {
   std::vector<Vec2> positions;
   double step_s = 1.0;
   double radius_m = 0.25;
@@ -25,7 +25,7 @@ struct PersonForecast {
 /// dwell_s, walk to the next waypoint at speed_m_s, stand dwell_s, ... (cyclic
 /// with loop, else stay at the last waypoint). `steps` + 1 positions.
 /// Precondition: a non-empty route, speed_m_s > 0.
-PersonForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
+RouteForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
                               double dwell_s, double radius_m, double step_s, int steps);
 
 /// Penalties for Σ of `abstraction`: entering a state at step k costs `cost`
@@ -33,7 +33,7 @@ PersonForecast forecast_route(std::span<const Vec2> route, bool loop, double spe
 /// a predicted person anywhere in the step's interval ((k−1)·T, k·T], sampled
 /// at four instants. The table has as many steps as the shortest forecast.
 StepPenalties person_penalties(const Abstraction& abstraction,
-                               std::span<const PersonForecast> forecasts, double cost,
+                               std::span<const RouteForecast> forecasts, double cost,
                                double margin_m);
 
 }  // namespace strata

@@ -9,14 +9,14 @@ namespace {
 
 TEST(PersonPenalty, ForecastWalksTheRouteWithDwells) {
   const Vec2 route[] = {{0, 0}, {2, 0}};
-  const PersonForecast f = forecast_route(route, true, 1.0, 1.0, 0.25, 0.5, 10);
+  const RouteForecast f = forecast_route(route, true, 1.0, 1.0, 0.25, 0.5, 10);
   ASSERT_EQ(f.positions.size(), 11u);
   EXPECT_NEAR(f.positions[2].x(), 0.0, 1e-12);  // stands 1 s
   EXPECT_NEAR(f.positions[3].x(), 0.5, 1e-12);
   EXPECT_NEAR(f.positions[6].x(), 2.0, 1e-12);   // arrives at 3 s
   EXPECT_NEAR(f.positions[8].x(), 2.0, 1e-12);   // stands until 4 s
   EXPECT_NEAR(f.positions[10].x(), 1.0, 1e-12);  // and walks back (loop)
-  const PersonForecast once = forecast_route(route, false, 1.0, 0.0, 0.25, 1.0, 6);
+  const RouteForecast once = forecast_route(route, false, 1.0, 0.0, 0.25, 1.0, 6);
   EXPECT_NEAR(once.positions[6].x(), 2.0, 1e-12);  // stays at the end
 }
 
@@ -33,8 +33,8 @@ TEST(PersonPenalty, PenalisesTheCellsAPersonWillOccupyThen) {
                         .turn_rate_factor_rad_s = 2 * std::numbers::pi});
   // A person standing at x = 2.5 m: cells near it cost, far ones do not.
   const Vec2 route[] = {{2.5, 0.5}};
-  const PersonForecast f = forecast_route(route, false, 1.0, 0.0, 0.2, 1.0, 5);
-  const PersonForecast forecasts[] = {f};
+  const RouteForecast f = forecast_route(route, false, 1.0, 0.0, 0.2, 1.0, 5);
+  const RouteForecast forecasts[] = {f};
   const StepPenalties pen = person_penalties(ab, forecasts, 7.0, 0.05);
   EXPECT_EQ(pen.steps(), 6);
   const StateId near = ab.state_of({2.375, 0.375, 0.0});
