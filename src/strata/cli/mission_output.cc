@@ -50,8 +50,9 @@ std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResul
   // Fig. 5: plans dashed, executed dotted, persons, three time stamps.
   if (!r.samples.empty()) {
     TrajectoryFigure f;
+    // The plan of each leg (its first); replans are in run.json.
     for (const PlanRecord& p : r.trace.plans) {
-      if (p.reference.empty()) continue;
+      if (p.reference.empty() || p.trigger != "new_goal") continue;
       std::vector<Vec2> line;
       for (const Pose2& y : p.reference) line.push_back(y.position());
       f.plans.push_back(std::move(line));
@@ -72,8 +73,8 @@ std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResul
       f.marks.push_back({s.time_s, s.robot, s.persons});
     }
     for (const PlaceSpec& p : sc.places) f.places.emplace_back(p.name, p.approach.position());
-    f.title = fmt::format("{} seed {}: RL plans (dashed), executed (dotted), persons", r.scenario,
-                          r.seed);
+    f.title = fmt::format("{} seed {}: RL plan of each leg (dashed), executed (dotted), persons",
+                          r.scenario, r.seed);
     const std::string p = (d / "trajectory.png").string();
     write_trajectory_png(sc.grid, f, p);
     files.push_back(p);

@@ -281,7 +281,11 @@ class HoldComponent final : public Component {
   Pose2 safe_spot(const Pose2& pose, const PersonTracks& tracks) const {
     const Scenario& sc = *ctx_.scenario;
     const double need = ctx_.config->way_clear_distance_m;
-    const double rr = sc.robot.radius_m + sc.control.static_margin_m + 0.05;
+    // A spot's planning cell must stay drivable (the disc at the cell's
+    // centre free), or the planner could not start from it: keep half a
+    // cell diagonal more clearance.
+    const double rr = sc.robot.radius_m + sc.control.static_margin_m +
+                      0.5 * std::sqrt(2.0) * sc.planning.cell_size_m;
     auto free_line = [&](const Vec2& a, const Vec2& b) {
       const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.05)));
       for (int i = 0; i <= n; ++i) {

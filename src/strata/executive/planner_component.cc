@@ -240,9 +240,9 @@ class PlannerComponent final : public Component {
     const PlanningConfig& pc = ctx_.scenario->planning;
     const double step = a.params().primitive_time_s;
     const int steps = std::max(1, static_cast<int>(std::ceil(pc.person_forecast_s / step)));
-    std::vector<PersonForecast> forecasts;
+    std::vector<RouteForecast> forecasts;
     for (const PersonTrack& p : *tracks) {
-      PersonForecast f{.positions = {}, .step_s = step, .radius_m = p.radius_m};
+      RouteForecast f{.positions = {}, .step_s = step, .radius_m = p.radius_m};
       for (int k = 0; k <= steps; ++k) {
         const double tk = std::min(k * step, ctx_.config->person_forecast_s);
         f.positions.push_back(p.position + p.velocity * tk);
@@ -350,19 +350,33 @@ class PlannerComponent final : public Component {
     } else if (result.status == PlanStatus::kNoPlan && !fresh) {
       reason_ = result.message;
     } else {
-      GroundedPlan g = ground_greedy_plan(a, problem, result.q, pose);
+      // A pose off the drivable cells (pushed aside near a wall) starts from
+      // the centre of its nearest state, reached by a straight segment.
+      Pose2 from = pose;
+      if (a.state_of(pose) == kNoState && start != kNoState) {
+        const Vec2 c = a.state_center(start);
+        from = {c.x(), c.y(), pose.phi};
+      }
+      GroundedPlan g = ground_greedy_plan(a, problem, result.q, from);
       if (!g.reached_goal && fresh) {
         // The static solution never loops; ground it when learning with the
         // persons' penalties did not reach the goal in the continuous dynamics.
         PlanningProblem static_problem = problem;
         static_problem.penalties = nullptr;
-        g = ground_greedy_plan(a, static_problem, model_->static_solution.q, pose);
+        g = ground_greedy_plan(a, static_problem, model_->static_solution.q, from);
       }
       if (g.reached_goal) {
         plan_feasible_ = true;
         reason_.clear();
         actions_.assign(g.actions.begin(), g.actions.end());
-        for (const RobotState& y : reference_trajectory(a, pose, g.actions)) {
+        const double gap = (from.position() - pose.position()).norm();
+        const int n =
+            static_cast<int>(std::ceil(gap / (a.params().speed_factor_m_s * a.substep_s())));
+        for (int i = 0; i < n; ++i) {
+          const Vec2 q = pose.position() + (from.position() - pose.position()) * (double(i) / n);
+          reference_.push_back({q.x(), q.y(), pose.phi});
+        }
+        for (const RobotState& y : reference_trajectory(a, from, g.actions)) {
           reference_.push_back({y[0], y[1], y[2]});
         }
       } else {
