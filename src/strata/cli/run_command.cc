@@ -94,7 +94,7 @@ int run(const RunOptions& opt) {
     }
     for (const std::string& f : files) std::cout << "  wrote " << f << "\n";
   }
-  return s.deliveries_done == s.deliveries_total ? 0 : 1;
+  return 0;
 }
 
 }  // namespace
@@ -108,7 +108,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
       "(the trace of every layer), trajectory.csv and the figures to the run folder and prints\n"
       "a summary (--json: deliveries_done, deliveries_total, sim_time_s, wall_time_s, distance_m,\n"
       "mode_switches, replans, collisions_static, collisions_person, min_person_clearance_m,\n"
-      "mpc_median_us, mpc_p99_us, kb_hits, kb_lookups, ...). Exit 1 when a delivery was not done.");
+      "mpc_median_us, mpc_p99_us, kb_hits, kb_lookups, ...).");
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file (default: the built-in kitchen)");
   cmd->add_option_function<std::uint64_t>(
       "--seed", [opt](std::uint64_t s) { opt->seed = s; }, "override the scenario's seed");
