@@ -22,8 +22,10 @@
 /// fixed to the one of the current iterate (the guard has zero derivative
 /// almost everywhere); every trial point of the line search is re-simulated
 /// with the exact guard, so locations update between iterations and the
-/// returned solution is exact. If the run from the initial guess ends
-/// infeasible, one more run starts from the braking fallback.
+/// returned solution is exact. A run that stays infeasible without the
+/// violation shrinking by a tenth over `stall_window` iterations stops early;
+/// if the run from the initial guess ends infeasible and standing still is
+/// feasible, one more run starts from the braking fallback.
 ///
 /// All scratch memory lives in the workspace; solve() does not allocate.
 
