@@ -74,6 +74,10 @@ planning:
   primitive_time_s: 2.0
   speed_factor_m_s: 0.175
   learner: sarsa
+  # Learning episodes may run longer than the 300-step return horizon, so that
+  # an episode from a zero Q-table still reaches the table (the paper's first
+  # runs return about -800).
+  episode_max_steps: 5000
 
 control:
   dt_s: 0.1

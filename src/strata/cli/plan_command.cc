@@ -102,7 +102,9 @@ int run_plan(const PlanArgs& args) {
                           .blocked_reward = ap.obstacle_reward,
                           .max_steps = cfg.max_steps,
                           .initial_q = {},
-                          .greedy_evaluator = {}};
+                          .greedy_evaluator = {},
+                          .episode_max_steps = cfg.episode_max_steps,
+                          .max_q_layers = cfg.q_time_layers};
   PlanningProblem static_problem = problem;
   static_problem.penalties = nullptr;
 

@@ -230,6 +230,8 @@ class TdPlanner final : public Planner {
 
     const auto t0 = std::chrono::steady_clock::now();
     const StateId start = problem.start_state();
+    const int episode_cap =
+        problem.episode_max_steps > 0 ? problem.episode_max_steps : problem.max_steps;
     double epsilon = options_.epsilon;
     Traces traces;
     if (options_.lambda > 0.0) {
@@ -243,7 +245,7 @@ class TdPlanner final : public Planner {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (elapsed >= budget.max_wall_time_s) break;
       }
-      EpisodeStats st = run_episode<kRule>(m, result.q.data(), start, problem.max_steps, options_,
+      EpisodeStats st = run_episode<kRule>(m, result.q.data(), start, episode_cap, options_,
                                            epsilon, rng, traces);
       result.updates += st.steps;
       if (budget.track_greedy_return) st.greedy_return = evaluate_greedy_return(problem, result.q);

@@ -7,7 +7,7 @@
 namespace strata {
 
 RouteForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
-                              double dwell_s, double radius_m, double step_s, int steps) {
+                             double dwell_s, double radius_m, double step_s, int steps) {
   if (route.empty() || !(speed_m_s > 0) || !(step_s > 0) || steps < 0) {
     throw std::invalid_argument("forecast_route: empty route or non-positive speed or step");
   }

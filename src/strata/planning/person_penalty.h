@@ -26,7 +26,7 @@ struct RouteForecast {
 /// with loop, else stay at the last waypoint). `steps` + 1 positions.
 /// Precondition: a non-empty route, speed_m_s > 0.
 RouteForecast forecast_route(std::span<const Vec2> route, bool loop, double speed_m_s,
-                              double dwell_s, double radius_m, double step_s, int steps);
+                             double dwell_s, double radius_m, double step_s, int steps);
 
 /// Penalties for Σ of `abstraction`: entering a state at step k costs `cost`
 /// if the robot's disc (radius + margin_m) at the state's cell centre overlaps

@@ -20,6 +20,11 @@ int q_layers(const StepPenalties* penalties) {
   return penalties && !penalties->empty() ? penalties->steps() + 1 : 1;
 }
 
+int q_layers(const PlanningProblem& problem) {
+  const int layers = q_layers(problem.penalties);
+  return problem.max_q_layers > 0 ? std::min(layers, problem.max_q_layers) : layers;
+}
+
 const char* to_string(PlanStatus s) {
   switch (s) {
     case PlanStatus::kOk:
@@ -49,7 +54,7 @@ std::string check_problem(const PlanningProblem& p, std::size_t q_size) {
     return "penalty table does not match the number of states";
   }
   const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
-  if (q_size != 0 && q_size != layer && q_size != layer * q_layers(p.penalties)) {
+  if (q_size != 0 && q_size != layer && q_size != layer * q_layers(p)) {
     return "initial Q-table has the wrong size";
   }
   return {};
@@ -73,7 +78,7 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
   }
   const TransitionSystem& ts = *problem.system;
   const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
-  const int layers = q_layers(problem.penalties);
+  const int layers = q_layers(problem);
   if (q.empty()) q.assign(layer, 0.0);
   if (q.size() == layer && layers > 1) {
     q.resize(layer * layers);

@@ -64,6 +64,9 @@ class StepPenalties {
 /// min(k, P) used at step k (the last layer is stationary). Without penalties
 /// there is one layer.
 int q_layers(const StepPenalties* penalties);
+struct PlanningProblem;
+/// q_layers(problem.penalties), capped by problem.max_q_layers.
+int q_layers(const PlanningProblem& problem);
 inline std::size_t q_layer_offset(int k, int layers, int num_states, int num_actions) {
   const int layer = k < layers - 1 ? k : layers - 1;
   return static_cast<std::size_t>(layer) * num_states * num_actions;
@@ -86,6 +89,14 @@ struct PlanningProblem {
   /// curve and the convergence episode. Empty: its expected return over Σ's
   /// outcomes (greedy_expected_return in value_iteration.h).
   std::function<double(std::span<const double> q)> greedy_evaluator{};
+  /// Step cap of a learning episode when positive (else max_steps): learning
+  /// from an uninformed Q needs long first episodes to reach the goal at all
+  /// (the paper's first runs return about −800), while reported returns keep
+  /// the max_steps horizon.
+  int episode_max_steps = 0;
+  /// Caps the time layers of Q when positive: 1 gives one stationary Q-table
+  /// (the paper's), learned with the time-indexed penalties in the rewards.
+  int max_q_layers = 0;
 
   StateId start_state() const { return start == kNoState && system ? system->start() : start; }
 };

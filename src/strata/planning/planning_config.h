@@ -41,7 +41,13 @@ struct PlanningConfig {
   std::string learner = "sarsa";
   std::string init = "static";  ///< "static" (value iteration without persons) or "zero"
   int episodes = 300;
-  int max_steps = 300;  ///< per episode; also the horizon of the reported returns
+  int max_steps = 300;  ///< horizon of the reported returns (and of the greedy plan)
+  /// Step cap of a learning episode: long enough that an episode from a zero
+  /// Q-table still reaches the goal (the paper's first runs: return ≈ −800).
+  int episode_max_steps = 5000;
+  /// Time layers of the learned Q with persons: 0 = one per forecast step
+  /// (the time-expanded Σ), 1 = one stationary table (the paper's).
+  int q_time_layers = 0;
   double alpha = 0.1;
   double gamma = 0.99;
   double epsilon = 0.1;
@@ -81,6 +87,10 @@ struct PlanningConfig {
     v.field("episodes", episodes, "learning episodes", {.min = 0, .max = 10000000});
     v.field("max_steps", max_steps, "steps per episode and return horizon",
             {.min = 1, .max = 1000000});
+    v.field("episode_max_steps", episode_max_steps, "step cap of a learning episode",
+            {.min = 1, .max = 10000000});
+    v.field("q_time_layers", q_time_layers, "time layers of Q (0: one per forecast step)",
+            {.min = 0, .max = 100000});
     v.field("alpha", alpha, "learning rate α", {.min = 0.0, .max = 1.0});
     v.field("gamma", gamma, "discount γ", {.min = 0.0, .max = 1.0});
     v.field("epsilon", epsilon, "exploration rate ε", {.min = 0.0, .max = 1.0});

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/planning/value_iteration.h"
@@ -37,6 +39,43 @@ TEST_P(EveryPlanner, ReachesTheOptimalGreedyPolicyOnASmallGrid) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryPlanner, ::testing::ValuesIn(planner_names()));
+
+// episode_max_steps caps learning episodes independently of the max_steps
+// horizon of the reported returns: with ε = 1 on a 6x6 grid (10 steps at
+// best) the random walk needs more than 12 steps in some episode, and the
+// greedy plan is still cut at max_steps.
+TEST(Learners, EpisodeCapIsSeparateFromTheReturnHorizon) {
+  const TransitionSystem ts = testing::grid_world(6);
+  PlanningProblem problem{.system = &ts, .max_steps = 12};
+  const auto planner = make_planner("sarsa", {.epsilon = 1.0});
+  Rng a(3), b(3);
+  const PlanResult capped = planner->solve(problem, {.max_episodes = 20}, a);
+  int longest = 0;
+  for (const EpisodeStats& st : capped.episodes) longest = std::max(longest, st.steps);
+  EXPECT_EQ(longest, 12);
+  problem.episode_max_steps = 400;
+  const PlanResult longer = planner->solve(problem, {.max_episodes = 20}, b);
+  longest = 0;
+  for (const EpisodeStats& st : longer.episodes) longest = std::max(longest, st.steps);
+  EXPECT_GT(longest, 12);
+  EXPECT_LE(longest, 400);
+  EXPECT_LE(longer.plan.size(), 12u);
+}
+
+// max_q_layers = 1 learns one stationary table even with person penalties.
+TEST(Learners, MaxQLayersCapsTheTimeLayers) {
+  const TransitionSystem ts = testing::grid_world(4);
+  StepPenalties pen(4, ts.num_states());
+  pen.add(2, 1, 5.0);
+  PlanningProblem problem{.system = &ts, .penalties = &pen, .max_steps = 50};
+  Rng rng(1);
+  EXPECT_EQ(q_layers(problem), 5);
+  problem.max_q_layers = 1;
+  EXPECT_EQ(q_layers(problem), 1);
+  const PlanResult r = make_planner("sarsa")->solve(problem, {.max_episodes = 30}, rng);
+  EXPECT_EQ(r.q_layers, 1);
+  EXPECT_EQ(r.q.size(), static_cast<std::size_t>(ts.num_states()) * ts.num_actions());
+}
 
 TEST(Learners, SameSeedGivesTheSameCurve) {
   const TransitionSystem ts = testing::grid_world(6);
