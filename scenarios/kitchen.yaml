@@ -39,18 +39,23 @@ robot:
   start: {x: 1.6, y: 1.3, phi: 0.0}
 
 persons:
-  # Walks the length of the room between the table and the kitchenette.
+  # Both persons cross the room between the kitchenette and the table, across
+  # the robot's ways from the dock to the kitchenette and from the kitchenette
+  # to the table, but keep at least 1.0 m from every place's pose: people do
+  # not walk through the spot where the robot works at a counter (they did,
+  # and walked into the robot while it picked or placed).
+  # Walks the length of the room north of the table and back.
   - name: anna
     radius: 0.25
-    route: [[0.8, 4.3], [6.6, 4.1]]
+    route: [[0.6, 3.7], [4.0, 3.7]]
     loop: true
     speed: [0.5, 1.1]
     dwell: [0.5, 3.0]
-  # Zig-zags from the kitchenette past the table's north side to the fridge
-  # and back along the kitchenette, crossing anna's corridor twice.
+  # Comes out of the niche between the kitchenette and the fridge, crosses
+  # anna's corridor to the west wall and walks back the same way.
   - name: ben
     radius: 0.25
-    route: [[1.0, 4.85], [3.5, 3.75], [5.9, 4.85]]
+    route: [[4.0, 5.4], [3.6, 3.75], [0.7, 3.45], [3.6, 3.75]]
     loop: true
     speed: [0.4, 0.9]
     dwell: [1.0, 4.0]
