@@ -27,6 +27,8 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "strata/adaptation/component_registry.h"
 #include "strata/executive/executive_config.h"
@@ -59,6 +61,13 @@ void register_world_components(ComponentRegistry& registry, MissionContext& cont
 void register_control_components(ComponentRegistry& registry, MissionContext& context);
 /// Registers rl_planner.
 void register_planner_component(ComponentRegistry& registry, MissionContext& context);
+
+/// Port declarations for the registrations above.
+PortSpec input_port(std::string name, PortType type, bool required, std::string description);
+PortSpec output_port(std::string name, PortType type, std::string description);
+/// A registry's algorithm names with `first` moved to the front (the
+/// component's default algorithm).
+std::vector<std::string> with_default(std::vector<std::string> names, const std::string& first);
 
 /// All of the above. `context` must outlive the registry and every component
 /// it creates.

@@ -23,23 +23,10 @@ namespace strata {
 namespace {
 
 PortSpec in(std::string name, PortType type, bool required, std::string description) {
-  return {.name = std::move(name),
-          .type = type,
-          .required = required,
-          .description = std::move(description)};
+  return input_port(std::move(name), type, required, std::move(description));
 }
 PortSpec out(std::string name, PortType type, std::string description) {
-  return {.name = std::move(name),
-          .type = type,
-          .required = true,
-          .description = std::move(description)};
-}
-
-// The registry's names with `first` moved to the front (the default algorithm).
-std::vector<std::string> with_default(std::vector<std::string> names, const std::string& first) {
-  auto it = std::find(names.begin(), names.end(), first);
-  if (it != names.end()) std::rotate(names.begin(), it, it + 1);
-  return names;
+  return output_port(std::move(name), type, std::move(description));
 }
 
 PortSpecs tracker_ports() {

@@ -1,6 +1,7 @@
 // The components at the world's edge: robot_sensor, task_list and
 // knowledge_base, and the executive's registry of all component types.
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -12,16 +13,10 @@ namespace strata {
 namespace {
 
 PortSpec in(std::string name, PortType type, std::string description) {
-  return {.name = std::move(name),
-          .type = type,
-          .required = true,
-          .description = std::move(description)};
+  return input_port(std::move(name), type, true, std::move(description));
 }
 PortSpec out(std::string name, PortType type, std::string description) {
-  return {.name = std::move(name),
-          .type = type,
-          .required = true,
-          .description = std::move(description)};
+  return output_port(std::move(name), type, std::move(description));
 }
 
 PortSpecs sensor_ports() {
@@ -154,6 +149,23 @@ ComponentRegistry make_executive_registry(MissionContext& context) {
   register_control_components(registry, context);
   register_planner_component(registry, context);
   return registry;
+}
+
+PortSpec input_port(std::string name, PortType type, bool required, std::string description) {
+  return {.name = std::move(name),
+          .type = type,
+          .required = required,
+          .description = std::move(description)};
+}
+
+PortSpec output_port(std::string name, PortType type, std::string description) {
+  return input_port(std::move(name), type, true, std::move(description));
+}
+
+std::vector<std::string> with_default(std::vector<std::string> names, const std::string& first) {
+  auto it = std::find(names.begin(), names.end(), first);
+  if (it != names.end()) std::rotate(names.begin(), it, it + 1);
+  return names;
 }
 
 }  // namespace strata
