@@ -6,9 +6,8 @@
 #include <utility>
 
 namespace strata {
-namespace {
 
-std::string join(const std::vector<std::string>& names) {
+std::string join_names(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) {
     if (!out.empty()) out += ", ";
@@ -16,6 +15,8 @@ std::string join(const std::vector<std::string>& names) {
   }
   return out.empty() ? "none" : out;
 }
+
+namespace {
 
 // Stands in for a real component when only the wiring is checked.
 class PortsOnly final : public Component {
@@ -74,7 +75,7 @@ const ComponentInfo& ComponentRegistry::at(std::string_view type, const SourceLo
   if (info == nullptr) {
     throw InputError(
         location, field,
-        "unknown component type '" + std::string(type) + "' (known: " + join(names()) + ")");
+        "unknown component type '" + std::string(type) + "' (known: " + join_names(names()) + ")");
   }
   return *info;
 }
@@ -91,7 +92,7 @@ std::string ComponentRegistry::describe() const {
   std::string out;
   for (const auto& [name, info] : entries_) {
     out += name + std::string(width + 2 - name.size(), ' ') + info.description;
-    if (!info.algorithms.empty()) out += " [algorithms: " + join(info.algorithms) + "]";
+    if (!info.algorithms.empty()) out += " [algorithms: " + join_names(info.algorithms) + "]";
     out += '\n';
   }
   return out;
@@ -109,7 +110,7 @@ std::string ComponentRegistry::resolve_algorithm(const ComponentDecl& decl,
       info.algorithms.end()) {
     throw InputError(decl.location, field + ".algorithm",
                      "unknown algorithm '" + decl.algorithm + "' for component type '" + info.type +
-                         "' (known: " + join(info.algorithms) + ")");
+                         "' (known: " + join_names(info.algorithms) + ")");
   }
   return decl.algorithm;
 }

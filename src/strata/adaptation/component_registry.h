@@ -50,6 +50,9 @@ struct SystemSpec {
   std::vector<ChannelSpec> channels{};
 };
 
+/// "a, b, c" (or "none" for an empty list), for the "known: ..." part of messages.
+std::string join_names(const std::vector<std::string>& names);
+
 class ComponentRegistry {
  public:
   /// Registers a component type.

@@ -48,18 +48,9 @@ struct Mode {
   std::vector<std::pair<int, int>> candidates;  // (mode, transition) in firing order; leaves only
 };
 
-std::string join(const std::vector<std::string>& names) {
-  std::string out;
-  for (const auto& n : names) {
-    if (!out.empty()) out += ", ";
-    out += n;
-  }
-  return out.empty() ? "none" : out;
-}
-
 template <class Set>
 std::string join_set(const Set& names) {
-  return join(std::vector<std::string>(names.begin(), names.end()));
+  return join_names(std::vector<std::string>(names.begin(), names.end()));
 }
 
 // ------------------------------------------------------------ YAML helpers
@@ -101,7 +92,7 @@ class Reader {
     for (const auto& kv : map) {
       const std::string key = scalar(kv.first, field);
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        fail(kv.first, field, "unknown key '" + key + "' (expected: " + join(allowed) + ")");
+        fail(kv.first, field, "unknown key '" + key + "' (expected: " + join_names(allowed) + ")");
       }
       if (!seen.insert(key).second) fail(kv.first, field, "duplicate key '" + key + "'");
     }
@@ -295,7 +286,7 @@ class Parser {
   std::string declared_names() const {
     std::vector<std::string> names;
     for (const auto& c : d_.spec.components) names.push_back(c.name);
-    return join(names);
+    return join_names(names);
   }
 
   void parse_mode_components(Mode& mode, const YAML::Node& node, const std::string& field) {
@@ -680,7 +671,7 @@ std::string ModeSwitchDiagram::describe() const {
       own.push_back(e.algorithm.empty() ? e.component : e.component + ": " + e.algorithm);
     }
     out += indent + mode.name + (static_cast<int>(m) == first ? " *" : "") + " [" +
-           (own.empty() ? std::string() : join(own)) + "]\n";
+           (own.empty() ? std::string() : join_names(own)) + "]\n";
     for (const Transition& t : mode.transitions) {
       out += indent + "  -> " + t.to + " when " + t.predicate.text();
       if (t.priority != 0) out += " (priority " + std::to_string(t.priority) + ")";
