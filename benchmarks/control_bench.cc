@@ -3,6 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <array>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -118,6 +120,35 @@ void BM_KbLookup(benchmark::State& state, const char* index) {
 }
 BENCHMARK_CAPTURE(BM_KbLookup, kdtree, "kdtree")->Arg(1000)->Arg(10000)->Arg(100000);
 BENCHMARK_CAPTURE(BM_KbLookup, linear, "linear")->Arg(1000)->Arg(10000)->Arg(100000);
+
+// The figure `strata bench mpc` reports as kb.lookup_us: a stored situation
+// seen again with measurement noise (make_kb_lookup_fixture), queries in turn,
+// in a base of 1000/10000/100000 situations. The base is built once per size
+// (Google Benchmark calls this function several times while it calibrates).
+void BM_KbLookupRevisit(benchmark::State& state) {
+  static std::map<std::int64_t, KbLookupFixture> fixtures;
+  auto it = fixtures.find(state.range(0));
+  if (it == fixtures.end()) {
+    Rng rng(11);
+    it = fixtures
+             .emplace(state.range(0),
+                      make_kb_lookup_fixture(kitchen().setup, static_cast<int>(state.range(0)),
+                                             2000, rng))
+             .first;
+  }
+  const KbLookupFixture& f = it->second;
+  const double radius = f.kb->config().max_distance;
+  std::array<Neighbor, 1> nn{};
+  std::size_t i = 0, found = 0, lookups = 0;
+  for (auto _ : state) {
+    found += f.kb->lookup(f.revisit[i], radius, nn);
+    benchmark::DoNotOptimize(nn[0].id);
+    ++lookups;
+    i = (i + 1) % f.revisit.size();
+  }
+  state.counters["found_rate"] = lookups ? static_cast<double>(found) / lookups : 0.0;
+}
+BENCHMARK(BM_KbLookupRevisit)->Arg(1000)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 void BM_KbInsert(benchmark::State& state) {
   const KitchenProblems& k = kitchen();

@@ -7,6 +7,14 @@ if(TARGET strata_cli_test)
   add_dependencies(strata_cli_test strata)
 endif()
 
+# `strata bench mpc` JSON keys and `strata kb stats|clear|export` (issue 4).
+strata_add_test(strata_cli_kb_bench_test SOURCES cli_kb_bench_test.cc
+  DEPS strata_knowledge nlohmann_json::nlohmann_json)
+if(TARGET strata_cli_kb_bench_test)
+  target_compile_definitions(strata_cli_kb_bench_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
+  add_dependencies(strata_cli_kb_bench_test strata)
+endif()
+
 # Sanitized static libraries need the sanitizer runtime in the consumer, so the
 # package test runs in the normal builds only.
 if(NOT STRATA_SANITIZE)

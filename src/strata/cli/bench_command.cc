@@ -148,6 +148,18 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                 {{"1000", rep.kb.lookup_1000.novel_us},
                  {"10000", rep.kb.lookup_10000.novel_us},
                  {"100000", rep.kb.lookup_100000.novel_us}}},
+               {"lookup_first_pass_us",
+                {{"1000", rep.kb.lookup_1000.revisit_first_pass_us},
+                 {"10000", rep.kb.lookup_10000.revisit_first_pass_us},
+                 {"100000", rep.kb.lookup_100000.revisit_first_pass_us}}},
+               {"lookup_novel_first_pass_us",
+                {{"1000", rep.kb.lookup_1000.novel_first_pass_us},
+                 {"10000", rep.kb.lookup_10000.novel_first_pass_us},
+                 {"100000", rep.kb.lookup_100000.novel_first_pass_us}}},
+               {"lookup_timing",
+                "lookup_us: revisited situation (stored key + measurement noise), median over "
+                "batches of the thread CPU time per query after a first pass; "
+                "lookup_first_pass_us: mean of that first pass (cold caches)"},
                {"lookup_novel_found_rate",
                 {{"1000", rep.kb.lookup_1000.novel_found},
                  {"10000", rep.kb.lookup_10000.novel_found},
@@ -185,6 +197,11 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   std::printf("kb lookup, novel situation:     %.2f us (1000), %.2f us (10000), %.2f us (100000)\n",
               rep.kb.lookup_1000.novel_us, rep.kb.lookup_10000.novel_us,
               rep.kb.lookup_100000.novel_us);
+  std::printf(
+      "kb lookup, revisited, first (cold) pass: %.2f us (1000), %.2f us (10000), %.2f us "
+      "(100000)\n",
+      rep.kb.lookup_1000.revisit_first_pass_us, rep.kb.lookup_10000.revisit_first_pass_us,
+      rep.kb.lookup_100000.revisit_first_pass_us);
   std::printf(
       "kb mission replay (%d problems): hit rate %.3f, warm %.3f, iterations %.2f (kb) vs "
       "%.2f (shift)\n",

@@ -50,8 +50,11 @@ void add_kb_command(CLI::App& app, int& exit_code) {
   CLI::App* kb = app.add_subcommand("kb", "inspect the MPC knowledge base in the experience store");
   kb->require_subcommand(1);
   auto args = std::make_shared<KbArgs>();
-  kb->add_option("--store", args->store,
+  // --experience: the name `plan` uses for the same file. The option belongs
+  // to `kb` and may also follow the subcommand (fallthrough).
+  kb->add_option("--store,--experience", args->store,
                  "experience store (default: $STRATA_EXPERIENCE or .strata/experience.sqlite)");
+  kb->fallthrough();
 
   CLI::App* stats = kb->add_subcommand("stats", "number of stored situations and their costs");
   stats->add_flag("--json", args->json, "print as JSON");

@@ -109,11 +109,14 @@ std::vector<MpcProblem> random_mpc_problems(const MpcBenchSetup& s, int n, Rng& 
   return out;
 }
 
-KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int queries, Rng& rng) {
+KbLookupFixture make_kb_lookup_fixture(const MpcBenchSetup& setup, int entries, int queries,
+                                       Rng& rng) {
   KnowledgeConfig cfg = setup.knowledge;
   cfg.capacity = std::max(entries, 1);
   cfg.index = "kdtree";
-  KnowledgeBase kb(cfg);
+  KbLookupFixture f;
+  f.kb = std::make_unique<KnowledgeBase>(cfg);
+  KnowledgeBase& kb = *f.kb;
   const std::vector<RobotInput> no_inputs;
   std::vector<Situation> kept;
   const int keep_every = std::max(1, entries / std::max(queries, 1));
@@ -127,7 +130,6 @@ KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int 
       kb.insert(std::move(s));
     }
   }
-  std::vector<SituationKey> revisit, novel;
   const double sigma = setup.measurement_noise_m;
   for (Situation s : kept) {
     s.robot[0] += rng.normal(0.0, sigma);
@@ -136,24 +138,48 @@ KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int 
     for (PersonSnapshot& q : s.persons)
       q.position += Vec2(rng.normal(0.0, sigma), rng.normal(0.0, sigma));
     canonicalize(s);
-    revisit.push_back(kb.key_of(s));
+    f.revisit.push_back(kb.key_of(s));
   }
   for (const MpcProblem& p : random_mpc_problems(setup, queries, rng)) {
-    novel.push_back(kb.key_of(situation_of(p, no_inputs, 0.0)));
+    f.novel.push_back(kb.key_of(situation_of(p, no_inputs, 0.0)));
   }
-  auto time_us = [&](const std::vector<SituationKey>& keys, double* found) {
-    std::array<Neighbor, 1> nn{};
+  return f;
+}
+
+KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int queries, Rng& rng) {
+  const KbLookupFixture f = make_kb_lookup_fixture(setup, entries, queries, rng);
+  const KnowledgeBase& kb = *f.kb;
+  const double radius = kb.config().max_distance;
+  std::array<Neighbor, 1> nn{};
+  // Thread CPU time: the machine the bench runs on may be shared.
+  auto first_pass = [&](const std::vector<SituationKey>& keys, double* found) {
     std::size_t n = 0;
-    // Thread CPU time: the machine the bench runs on may be shared.
     const double t0 = thread_cpu_us();
-    for (const SituationKey& k : keys) n += kb.lookup(k, cfg.max_distance, nn);
+    for (const SituationKey& k : keys) n += kb.lookup(k, radius, nn);
     const double us = thread_cpu_us() - t0;
-    *found = static_cast<double>(n) / std::max<double>(1.0, static_cast<double>(keys.size()));
-    return us / std::max<double>(1.0, static_cast<double>(keys.size()));
+    const double count = std::max<double>(1.0, static_cast<double>(keys.size()));
+    *found = static_cast<double>(n) / count;
+    return us / count;
+  };
+  auto median_us = [&](const std::vector<SituationKey>& keys) {
+    // The lookup writes its answer into `nn` through a virtual call in
+    // another translation unit, so it cannot be optimised away.
+    std::vector<double> per_query;
+    for (int pass = 0; pass < kLookupPasses; ++pass) {
+      for (std::size_t b = 0; b < keys.size(); b += kLookupBatch) {
+        const std::size_t e = std::min(keys.size(), b + kLookupBatch);
+        const double t0 = thread_cpu_us();
+        for (std::size_t i = b; i < e; ++i) kb.lookup(keys[i], radius, nn);
+        per_query.push_back((thread_cpu_us() - t0) / static_cast<double>(e - b));
+      }
+    }
+    return quantile(std::move(per_query), 0.5);
   };
   KbLookupTimes t;
-  t.revisit_us = time_us(revisit, &t.revisit_found);
-  t.novel_us = time_us(novel, &t.novel_found);
+  t.revisit_first_pass_us = first_pass(f.revisit, &t.revisit_found);
+  t.novel_first_pass_us = first_pass(f.novel, &t.novel_found);
+  t.revisit_us = median_us(f.revisit);
+  t.novel_us = median_us(f.novel);
   return t;
 }
 

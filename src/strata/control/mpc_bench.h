@@ -8,6 +8,7 @@
 /// the kitchen and the planning layer's reference trajectories.
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -53,16 +54,40 @@ struct SolverBenchStats {
   double mean_iterations = 0.0;
 };
 
-/// Mean lookup time (thread CPU time) of the k-d tree for two kinds of query: a stored
+/// Lookup times (thread CPU time, µs) of the k-d tree for two kinds of query: a stored
 /// situation seen again with measurement noise (the regime of a knowledge base
 /// that is reused: a similar situation exists), and a fresh random situation
 /// (often nothing within max_distance, the worst case of an exact search).
+///
+/// How: the query set is run once untimed per query (its mean is the
+/// *first pass*: the tree's nodes and points come from main memory, as right
+/// after the data generation evicted them), then kLookupPasses more times in
+/// batches of kLookupBatch queries, each batch timed; the figure is the median
+/// over the batches of the mean time per query (robust to preemption on a
+/// shared machine; a per-query clock read would cost as much as the lookup).
 struct KbLookupTimes {
-  double revisit_us = 0.0;
-  double revisit_found = 0.0;  ///< share of queries with a neighbour within max_distance
+  double revisit_us = 0.0;             ///< median over batches, steady state
+  double revisit_first_pass_us = 0.0;  ///< mean over the first (cold) pass
+  double revisit_found = 0.0;          ///< share of queries with a neighbour within max_distance
   double novel_us = 0.0;
+  double novel_first_pass_us = 0.0;
   double novel_found = 0.0;
 };
+inline constexpr int kLookupPasses = 3;
+inline constexpr int kLookupBatch = 32;
+
+/// A knowledge base of `entries` situations drawn like the bench problems
+/// (no inputs: the lookup does not read them), and query keys of both kinds:
+/// `revisit` — every (entries/queries)-th stored situation with measurement
+/// noise on the robot's and the persons' positions and the heading,
+/// `novel` — fresh random problems.
+struct KbLookupFixture {
+  std::unique_ptr<KnowledgeBase> kb;
+  std::vector<SituationKey> revisit;
+  std::vector<SituationKey> novel;
+};
+KbLookupFixture make_kb_lookup_fixture(const MpcBenchSetup& setup, int entries, int queries,
+                                       Rng& rng);
 
 struct KbBenchStats {
   KbLookupTimes lookup_1000;
@@ -94,7 +119,7 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
                              KnowledgeBase* experience = nullptr);
 
 /// k-d tree lookup times (µs) in a base of `entries` situations drawn like
-/// the bench problems, over `queries` queries of each kind.
+/// the bench problems, over `queries` queries of each kind (see KbLookupTimes).
 KbLookupTimes measure_kb_lookup_us(const MpcBenchSetup& setup, int entries, int queries, Rng& rng);
 
 }  // namespace strata

@@ -5,5 +5,5 @@ strata_add_library(knowledge
   PRIVATE_DEPS SQLite::SQLite3 nanoflann::nanoflann)
 
 strata_add_test(strata_knowledge_test
-  SOURCES test/experience_store_test.cc test/knowledge_base_test.cc
+  SOURCES test/experience_store_test.cc test/knowledge_base_test.cc test/nearest_neighbors_test.cc
   DEPS strata_knowledge)

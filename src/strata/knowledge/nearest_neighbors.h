@@ -2,14 +2,17 @@
 /// @file
 /// A small nearest-neighbour interface over situation keys (situation.h),
 /// with interchangeable backends (after OMPL Lightning's experience database):
-/// `kdtree` — nanoflann k-d trees on two levels: the bulk in one static tree,
-/// recent insertions in nanoflann's dynamic tree (a logarithmic forest),
-/// merged into a new static tree when the recent part exceeds 1/32 of the
-/// bulk (1/32: a rebuild costs O(32 log n) per insertion, amortised); lazy deletion, rebuilt when
-/// half the bulk is deleted. (The dynamic forest alone checks a deletion flag per visited point,
-/// which costs a cache miss each: several times slower at 10⁵ keys.) `linear` — a scan, the test
-/// oracle. Keys are kept in single precision by both (see the .cc). Both return the same answer:
-/// the k nearest keys within `max_distance`, ascending by distance, ties by id.
+/// `kdtree` — static nanoflann k-d trees on two levels plus a scanned buffer:
+/// the bulk of the keys in one tree, the recent ones in a second tree rebuilt
+/// every 64 insertions, the last ≤ 64 insertions scanned; the recent tree is
+/// merged into a new bulk tree when it exceeds 1/32 of the bulk (O(32 log n)
+/// per insertion, amortised). Deletion is lazy (a flag checked for the few
+/// candidates), a level half deleted is rebuilt. (nanoflann's dynamic forest
+/// for the recent keys, and alone, checks a deletion flag per visited point
+/// and searches ~24 sub-trees: slower at 10⁵ keys; see the .cc.) `linear` — a
+/// scan, the test oracle. Keys are kept in single precision by both (see the
+/// .cc). Both return the same answer: the k nearest keys within
+/// `max_distance`, ascending by distance, ties by id.
 
 #include <cstdint>
 #include <memory>
