@@ -47,7 +47,11 @@ const Kitchen& kitchen() {
 void BM_TdUpdatesKitchen(benchmark::State& state, const char* learner, double lambda,
                          bool static_init) {
   const Kitchen& k = kitchen();
-  PlanningProblem problem{.system = &k.system, .max_steps = 5000};
+  // The scenario's horizons: learning episodes run up to episode_max_steps,
+  // the greedy plan computed at the end of a solve up to max_steps.
+  PlanningProblem problem{.system = &k.system,
+                          .max_steps = k.scenario.planning.max_steps,
+                          .episode_max_steps = k.scenario.planning.episode_max_steps};
   if (static_init) problem.initial_q = value_iteration(problem, 0.99).q;
   const auto planner = make_planner(learner, {.alpha = 0.1, .epsilon = 0.1, .lambda = lambda});
   const PlanningBudget budget{.max_episodes = static_init ? 1000 : 20,

@@ -1,6 +1,7 @@
 #include "strata/planning/learners.h"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 
@@ -12,16 +13,16 @@ namespace {
 
 enum class TdRule { kSarsa, kQLearning, kExpectedSarsa };
 
+constexpr std::uint8_t kGoalFlag = 1;     // entering the state ends the episode
+constexpr std::uint8_t kRefusedFlag = 2;  // forbidden or blocked: the move is refused
+
 // Read-only view of what one episode step needs, set up once per solve.
 struct StepModel {
   const std::int32_t* begin = nullptr;  // CSR offsets, |S|·|A| + 1
-  const StateId* to = nullptr;
-  const double* cumulative = nullptr;
-  const double* reward = nullptr;
+  const PackedSuccessor* successors = nullptr;
   const std::int32_t* avail_begin = nullptr;
   const ActionId* avail = nullptr;
-  const std::uint8_t* goal = nullptr;
-  const std::uint8_t* refused = nullptr;
+  const std::uint8_t* flags = nullptr;  // kGoalFlag | kRefusedFlag per state
   const StepPenalties* penalties = nullptr;
   int penalty_steps = 0;
   int num_actions = 0;
@@ -34,43 +35,78 @@ inline double* layer(const StepModel& m, double* q, int k) {
   return q + (k < m.layers - 1 ? k : m.layers - 1) * m.layer_size;
 }
 
-// An index in [0, n) from one uniform draw: a 64-bit division per call (as in
-// Rng::uniform_index) would cost more than the rest of a TD step; the bias of
-// scaling a 53-bit uniform is below n / 2^53.
-inline int draw_index(Rng& rng, int n) {
-  const int i = static_cast<int>(rng.uniform01() * n);
+// One Rng draw per step feeds both random decisions of the step: the high 32
+// bits the ε test (and, below ε, the exploratory action), the low 32 bits the
+// successor. A second out-of-line draw per step would cost as much as the
+// rest of the update; 32 bits resolve probabilities to 2.3e-10.
+struct StepDraw {
+  double explore;    // uniform on [0, 1)
+  double successor;  // uniform on [0, 1)
+  explicit StepDraw(std::uint64_t bits)
+      : explore(static_cast<double>(bits >> 32) * 0x1.0p-32),
+        successor(static_cast<double>(bits & 0xffffffffu) * 0x1.0p-32) {}
+};
+
+// An index in [0, n) from a uniform u (no 64-bit division as in Rng::uniform_index).
+inline int index_of(double u, int n) {
+  const int i = static_cast<int>(u * n);
   return i < n ? i : n - 1;
 }
 
-// ε-greedy choice among the available actions, ties broken at random.
-inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon, Rng& rng) {
-  const ActionId* first = m.avail + m.avail_begin[s];
+// Greedy action of s, ties broken at random. Unavailable actions hold
+// kUnavailableQ (solve_from sets it), so a compile-time action count kM
+// lets the maximum run over the whole row without branches, and a bit mask
+// of the maximising actions resolves the usual single winner without a draw.
+template <int kM>
+inline ActionId greedy(const StepModel& m, const double* qs, StateId s, Rng& rng) {
+  if constexpr (kM > 0) {
+    double best = qs[0];
+    for (int a = 1; a < kM; ++a) best = std::max(best, qs[a]);
+    unsigned mask = 0;
+    for (int a = 0; a < kM; ++a) mask |= static_cast<unsigned>(qs[a] == best) << a;
+    if ((mask & (mask - 1)) != 0) {  // ties
+      int ties = 0;                  // (std::popcount is a libgcc call without -mpopcnt)
+      for (unsigned t = mask; t != 0; t &= t - 1) ++ties;
+      int pick = index_of(rng.uniform01(), ties);
+      while (pick-- > 0) mask &= mask - 1;
+    }
+    return static_cast<ActionId>(std::countr_zero(mask));
+  } else {
+    const ActionId* first = m.avail + m.avail_begin[s];
+    const int count = m.avail_begin[s + 1] - m.avail_begin[s];
+    ActionId best = first[0];
+    double best_q = qs[best];
+    int ties = 1;
+    for (int i = 1; i < count; ++i) {
+      const double v = qs[first[i]];
+      if (v > best_q) {
+        best_q = v;
+        best = first[i];
+        ties = 1;
+      } else if (v == best_q) {
+        ++ties;
+      }
+    }
+    if (ties > 1) {
+      int pick = index_of(rng.uniform01(), ties);
+      for (int i = 0; i < count; ++i) {
+        if (qs[first[i]] == best_q && pick-- == 0) return first[i];
+      }
+    }
+    return best;
+  }
+}
+
+// ε-greedy choice among the available actions (-1: none available).
+template <int kM>
+inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon,
+                       double inv_epsilon, double u, Rng& rng) {
   const int count = m.avail_begin[s + 1] - m.avail_begin[s];
   if (count == 0) return -1;
-  if (epsilon > 0.0 && rng.uniform01() < epsilon) {
-    return first[draw_index(rng, count)];
-  }
-  const double* qs = q + static_cast<std::size_t>(s) * m.num_actions;
-  ActionId best = first[0];
-  double best_q = qs[best];
-  int ties = 1;
-  for (int i = 1; i < count; ++i) {
-    const double v = qs[first[i]];
-    if (v > best_q) {
-      best_q = v;
-      best = first[i];
-      ties = 1;
-    } else if (v == best_q) {
-      ++ties;
-    }
-  }
-  if (ties > 1) {
-    int pick = draw_index(rng, ties);
-    for (int i = 0; i < count; ++i) {
-      if (qs[first[i]] == best_q && pick-- == 0) return first[i];
-    }
-  }
-  return best;
+  // Below ε, u / ε is again uniform: it picks the exploratory action.
+  if (u < epsilon) return m.avail[m.avail_begin[s] + index_of(u * inv_epsilon, count)];
+  const int num_actions = kM > 0 ? kM : m.num_actions;
+  return greedy<kM>(m, q + static_cast<std::size_t>(s) * num_actions, s, rng);
 }
 
 inline double max_q(const StepModel& m, const double* q, StateId s) {
@@ -94,11 +130,12 @@ inline double expected_q(const StepModel& m, const double* q, StateId s, double 
   return (1.0 - epsilon) * best + epsilon * sum / count;
 }
 
-// Eligibility traces, allocated once per solve: a dense e over all pairs and
-// the list of pairs with e > 0.
+// Eligibility traces and visit counts, allocated once per solve: a dense e
+// over all pairs and the list of pairs with e > 0.
 struct Traces {
   std::vector<double> e;
   std::vector<std::int32_t> active;
+  std::vector<std::uint32_t> visits;  // per pair, for visit-count step sizes
   void reset() {
     for (std::int32_t p : active) e[p] = 0.0;
     active.clear();
@@ -107,17 +144,23 @@ struct Traces {
 
 constexpr double kTraceCutoff = 1e-3;
 
+inline double step_size(const LearnerOptions& o, const Traces& tr, std::size_t pair) {
+  if (!o.visit_step_size) return o.alpha;
+  return std::max(o.alpha, 1.0 / tr.visits[pair]);
+}
+
 // Q += α·δ·e over the trace, then decay it; the one-step update when λ = 0.
 inline void apply_td(double* q, std::size_t pair, double delta, const LearnerOptions& o,
                      Traces& tr) {
+  if (o.visit_step_size) ++tr.visits[pair];
   if (o.lambda <= 0.0) {
-    q[pair] += o.alpha * delta;
+    q[pair] += step_size(o, tr, pair) * delta;
     return;
   }
   const double decay = o.gamma * o.lambda;
   for (std::size_t i = 0; i < tr.active.size();) {
     const std::int32_t p = tr.active[i];
-    q[p] += o.alpha * delta * tr.e[p];
+    q[p] += step_size(o, tr, p) * delta * tr.e[p];
     tr.e[p] *= decay;
     if (tr.e[p] < kTraceCutoff) {
       tr.e[p] = 0.0;
@@ -135,48 +178,60 @@ inline void visit(Traces& tr, std::size_t pair, const LearnerOptions& o) {
   tr.e[pair] = 1.0;
 }
 
-template <TdRule kRule>
-EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_steps,
-                         const LearnerOptions& o, double epsilon, Rng& rng, Traces& tr) {
+template <TdRule kRule, int kM>
+EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int max_steps,
+                         const LearnerOptions& options, double epsilon, Rng& rng, Traces& tr) {
+  // Local copies: stores into q (double*) could alias the referenced doubles
+  // and would force reloading them after every update.
+  const StepModel m = model;
+  const LearnerOptions o = options;
   tr.reset();
   EpisodeStats st;
   st.epsilon = epsilon;
-  if (m.goal[start]) {
+  if (m.flags[start] & kGoalFlag) {
     st.reached_goal = true;
     return st;
   }
+  const double inv_epsilon = epsilon > 0.0 ? 1.0 / epsilon : 0.0;
+  const int num_actions = kM > 0 ? kM : m.num_actions;
   StateId s = start;
-  ActionId a = choose(m, layer(m, q, 0), s, epsilon, rng);
-  const int num_actions = m.num_actions;
+  StepDraw draw(rng.next_u64());
+  ActionId a = choose<kM>(m, layer(m, q, 0), s, epsilon, inv_epsilon, draw.explore, rng);
   double* q_now = layer(m, q, 0);
-  for (int k = 0; k < max_steps && a >= 0; ++k) {
+  double total = 0.0;
+  int k = 0;
+  for (; k < max_steps && a >= 0; ++k) {
     const std::size_t sa = static_cast<std::size_t>(s) * num_actions + a;
     const std::size_t pair = static_cast<std::size_t>(q_now - q) + sa;
-    double* q_next = layer(m, q, k + 1);
-    std::int32_t i = m.begin[sa];
-    const std::int32_t last = m.begin[sa + 1] - 1;
-    if (i < last) {
-      const double u = rng.uniform01();
-      while (i < last && m.cumulative[i] <= u) ++i;
-    }
-    StateId next = m.to[i];
-    double r = m.reward[i];
-    if (m.refused[next]) {
+    double* q_next = k + 1 < m.layers ? q_now + m.layer_size : q_now;
+    // Successor by one uniform draw: its index is the number of cumulative
+    // probabilities at or below the draw (a count, not a data-dependent branch).
+    const PackedSuccessor* entries = m.successors + m.begin[sa];
+    const std::int32_t last = m.begin[sa + 1] - m.begin[sa] - 1;
+    std::int32_t i = 0;
+    for (std::int32_t j = 0; j < last; ++j) i += entries[j].cumulative <= draw.successor;
+    StateId next = entries[i].to;
+    double r = entries[i].reward;
+    std::uint8_t flags = m.flags[next];
+    if (flags & kRefusedFlag) {
       next = s;
       r = m.blocked_reward;
+      flags = m.flags[s];
     }
     if (k + 1 < m.penalty_steps) r -= m.penalties->row(k + 1)[next];
-    st.total_reward += r;
-    ++st.steps;
+    total += r;
     visit(tr, pair, o);
-    if (m.goal[next]) {
+    if (flags & kGoalFlag) {
       apply_td(q, pair, r - q[pair], o, tr);
       st.reached_goal = true;
+      ++k;
       break;
     }
-    const ActionId next_a = choose(m, q_next, next, epsilon, rng);
+    draw = StepDraw(rng.next_u64());
+    const ActionId next_a = choose<kM>(m, q_next, next, epsilon, inv_epsilon, draw.explore, rng);
     if (next_a < 0) {  // no action available: the episode ends in next
       apply_td(q, pair, r - q[pair], o, tr);
+      ++k;
       break;
     }
     double target;
@@ -199,6 +254,8 @@ EpisodeStats run_episode(const StepModel& m, double* q, StateId start, int max_s
     a = next_a;
     q_now = q_next;
   }
+  st.total_reward = total;
+  st.steps = k;
   return st;
 }
 
@@ -211,14 +268,15 @@ class TdPlanner final : public Planner {
   void do_solve(const PlanningProblem& problem, const PlanningBudget& budget, Rng& rng,
                 PlanResult& result) const override {
     const TransitionSystem& ts = *problem.system;
-    const std::vector<std::uint8_t> refused = refused_mask(problem);
+    std::vector<std::uint8_t> flags = refused_mask(problem);
+    for (StateId st = 0; st < ts.num_states(); ++st) {
+      flags[st] = static_cast<std::uint8_t>((flags[st] ? kRefusedFlag : 0) |
+                                            (ts.is_goal(st) ? kGoalFlag : 0));
+    }
     StepModel m;
     m.begin = ts.offsets().data();
-    m.to = ts.successor_states().data();
-    m.cumulative = ts.successor_cumulative().data();
-    m.reward = ts.successor_rewards().data();
-    m.goal = ts.goal_mask().data();
-    m.refused = refused.data();
+    m.successors = ts.packed_successors().data();
+    m.flags = flags.data();
     m.penalties = problem.penalties;
     m.penalty_steps = problem.penalties ? problem.penalties->steps() : 0;
     m.num_actions = ts.num_actions();
@@ -238,6 +296,7 @@ class TdPlanner final : public Planner {
       traces.e.assign(result.q.size(), 0.0);
       traces.active.reserve(result.q.size());
     }
+    if (options_.visit_step_size) traces.visits.assign(result.q.size(), 0);
     result.episodes.reserve(static_cast<std::size_t>(std::min(budget.max_episodes, 1 << 20)));
     for (int e = 0; e < budget.max_episodes; ++e) {
       if (e > 0 && std::isfinite(budget.max_wall_time_s)) {
@@ -245,8 +304,12 @@ class TdPlanner final : public Planner {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (elapsed >= budget.max_wall_time_s) break;
       }
-      EpisodeStats st = run_episode<kRule>(m, result.q.data(), start, episode_cap, options_,
-                                           epsilon, rng, traces);
+      // The paper's five primitives get an unrolled argmax; other systems the general loop.
+      EpisodeStats st = m.num_actions == 5
+                            ? run_episode<kRule, 5>(m, result.q.data(), start, episode_cap,
+                                                    options_, epsilon, rng, traces)
+                            : run_episode<kRule, 0>(m, result.q.data(), start, episode_cap,
+                                                    options_, epsilon, rng, traces);
       result.updates += st.steps;
       if (budget.track_greedy_return) st.greedy_return = evaluate_greedy_return(problem, result.q);
       result.episodes.push_back(st);

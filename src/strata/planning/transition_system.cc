@@ -120,6 +120,7 @@ TransitionSystem TransitionSystemBuilder::build(double probability_tolerance) &&
   ts.probability_.reserve(entries_.size());
   ts.cumulative_.reserve(entries_.size());
   ts.reward_.reserve(entries_.size());
+  ts.packed_.reserve(entries_.size());
   std::size_t i = 0;
   for (std::size_t p = 0; p < pairs; ++p) {
     ts.offsets_[p] = static_cast<std::int32_t>(ts.to_.size());
@@ -142,6 +143,7 @@ TransitionSystem TransitionSystemBuilder::build(double probability_tolerance) &&
       // The last running sum is exactly 1 so that a draw in [0, 1) always lands.
       ts.cumulative_.push_back(k + 1 == i ? 1.0 : running);
       ts.reward_.push_back(entries_[k].reward);
+      ts.packed_.push_back({ts.cumulative_.back(), entries_[k].reward, entries_[k].to});
     }
   }
   ts.offsets_[pairs] = static_cast<std::int32_t>(ts.to_.size());

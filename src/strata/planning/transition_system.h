@@ -30,6 +30,16 @@ struct Successor {
   double reward = 0.0;
 };
 
+/// One entry of δ(s, a) as a sampling loop reads it: the running sum of the
+/// pair's probabilities up to this entry, the reward and the successor in
+/// one record, so that a sampled step touches one cache line instead of one
+/// per flat array.
+struct PackedSuccessor {
+  double cumulative = 1.0;
+  double reward = 0.0;
+  StateId to = kNoState;
+};
+
 class TransitionSystemBuilder;
 
 class TransitionSystem {
@@ -63,6 +73,8 @@ class TransitionSystem {
   /// for sampling by one uniform draw.
   std::span<const double> successor_cumulative() const { return cumulative_; }
   std::span<const double> successor_rewards() const { return reward_; }
+  /// The same entries as one array of records (indexed by the ranges above).
+  std::span<const PackedSuccessor> packed_successors() const { return packed_; }
   std::vector<Successor> successors(StateId s, ActionId a) const;
 
   StateId start() const { return start_; }
@@ -95,6 +107,7 @@ class TransitionSystem {
   std::vector<double> probability_;
   std::vector<double> cumulative_;
   std::vector<double> reward_;
+  std::vector<PackedSuccessor> packed_;
   std::vector<std::int32_t> available_offsets_;  // |S| + 1
   std::vector<ActionId> available_;
   std::vector<std::uint8_t> goal_;

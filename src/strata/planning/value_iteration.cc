@@ -120,6 +120,70 @@ ValueIterationResult value_iteration(const PlanningProblem& problem, double gamm
   return out;
 }
 
+ValueIterationResult soft_value_iteration(const PlanningProblem& problem, double gamma,
+                                          double epsilon, double tolerance, int max_iterations) {
+  ValueIterationResult out = value_iteration(problem, gamma, tolerance, max_iterations);
+  if (epsilon <= 0.0) return out;
+  const TransitionSystem& ts = *problem.system;
+  const int n = ts.num_states(), m = ts.num_actions();
+  const std::vector<std::uint8_t> mask = refused_mask(problem);
+  const auto to = ts.successor_states();
+  const auto prob = ts.successor_probabilities();
+  const auto rew = ts.successor_rewards();
+  std::vector<double>& v = out.values;
+  // Q's part that does not depend on V, and each entry's successor after refusals.
+  std::vector<double> base(ts.num_transitions());
+  std::vector<StateId> next(ts.num_transitions());
+  for (StateId s = 0; s < n; ++s) {
+    for (ActionId a : ts.available_actions(s)) {
+      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+        const bool refused = mask[to[i]] != 0;
+        next[i] = refused ? s : to[i];
+        base[i] = prob[i] * (refused ? problem.blocked_reward : rew[i]);
+      }
+    }
+  }
+  // V* is an upper bound of V_ε; the ε-greedy backup is a γ-contraction, so
+  // Gauss–Seidel sweeps from V* converge to it monotonically.
+  out.converged = false;
+  std::vector<double> qs(m);
+  for (int it = 0; it < max_iterations; ++it) {
+    ++out.iterations;
+    double change = 0.0;
+    for (StateId s = 0; s < n; ++s) {
+      const auto actions = ts.available_actions(s);
+      if (ts.is_goal(s) || actions.empty()) continue;
+      double best = -std::numeric_limits<double>::infinity(), sum = 0.0;
+      for (ActionId a : actions) {
+        double qa = 0.0;
+        for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+          qa += base[i] + gamma * prob[i] * (ts.is_goal(next[i]) ? 0.0 : v[next[i]]);
+        }
+        best = std::max(best, qa);
+        sum += qa;
+      }
+      const double vs =
+          (1.0 - epsilon) * best + epsilon * sum / static_cast<double>(actions.size());
+      change = std::max(change, std::abs(vs - v[s]));
+      v[s] = vs;
+    }
+    if (change < tolerance) {
+      out.converged = true;
+      break;
+    }
+  }
+  for (StateId s = 0; s < n; ++s) {
+    for (ActionId a : ts.available_actions(s)) {
+      double qa = 0.0;
+      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+        qa += base[i] + gamma * prob[i] * (ts.is_goal(next[i]) ? 0.0 : v[next[i]]);
+      }
+      out.q[static_cast<std::size_t>(s) * m + a] = qa;
+    }
+  }
+  return out;
+}
+
 namespace {
 
 double penalty(const StepPenalties* pen, int k, StateId s) {

@@ -27,6 +27,17 @@ struct ValueIterationResult {
 ValueIterationResult value_iteration(const PlanningProblem& problem, double gamma,
                                      double tolerance = 1e-10, int max_iterations = 100000);
 
+/// The fixed point of the ε-greedy policy on the stationary problem (person
+/// penalties ignored): Q(s,a) = Σ p·(r + γ·V(s')), V(s) = (1−ε)·max_b Q(s,b)
+/// + ε·mean_b Q(s,b) over the available actions, V = 0 in goals, iterated
+/// from Q* until the largest change is below `tolerance`. This is the table
+/// SARSA and expected SARSA with a constant ε hold in expectation, so learning
+/// from it does not move the values of the states it visits.
+/// Precondition: valid problem.
+ValueIterationResult soft_value_iteration(const PlanningProblem& problem, double gamma,
+                                          double epsilon, double tolerance = 1e-9,
+                                          int max_iterations = 100000);
+
 /// The optimum of the problem as an episode sees it: the largest expected
 /// undiscounted return within max_steps steps over all (time-dependent)
 /// policies, penalties included, by backward induction over (s, k).
