@@ -12,6 +12,7 @@ endif()
 
 option(STRATA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(STRATA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(STRATA_PCH "Precompile the headers most translation units parse" ON)
 option(STRATA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(GNUInstallDirs)

@@ -14,5 +14,9 @@ target_link_libraries(strata PRIVATE
   strata_scenario strata_executive
   strata_report
   CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
-  strata_warnings strata_sanitizers)
+  strata_warnings strata_sanitizers strata_driver_flags)
+# CLI11 2.1 is header-only and defines its validators as namespace-scope
+# objects, so every file that includes it compiles all of them again (5 to 8 s a
+# file): the command files are compiled together, two translation units in all.
+set_target_properties(strata PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 install(TARGETS strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "strata/cli/commands.h"
+#include "strata/cli/json_number.h"
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/planning/convergence.h"
@@ -29,10 +30,6 @@ struct MdpArgs {
   std::uint64_t seed = 1;
   bool json = false;
 };
-
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
 
 int run_mdp(const MdpArgs& args) {
   const TransitionSystem system = load_mdp_file(args.file);

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "strata/cli/commands.h"
+#include "strata/cli/json_number.h"
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/knowledge/experience_store.h"
@@ -55,10 +56,6 @@ const Place& place_or_throw(const Scenario& sc, const std::string& name, const c
   for (const Place& p : sc.places) known += (known.empty() ? "" : ", ") + p.name;
   throw InputError({}, flag,
                    "unknown place '" + name + "' in " + sc.source + " (known: " + known + ")");
-}
-
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
 int run_plan(const PlanArgs& args) {
