@@ -131,7 +131,9 @@ int run_plan(const PlanArgs& args) {
     std::optional<std::vector<double>> stored;
     if (store) stored = load_q_table(*store, key, system.num_states(), system.num_actions());
     problem.initial_q =
-        value_iteration(static_problem, cfg.gamma, lo.vi_tolerance, lo.vi_max_iterations).q;
+        cfg.static_init_policy == "epsilon-greedy"
+            ? soft_value_iteration(static_problem, cfg.gamma, cfg.epsilon).q
+            : value_iteration(static_problem, cfg.gamma, lo.vi_tolerance, lo.vi_max_iterations).q;
     // Stored experience replaces the static solution unless its greedy policy
     // is worse on this problem (a table stored by an unconverged run).
     if (stored && greedy_expected_return(problem, *stored) >=

@@ -130,12 +130,11 @@ inline double expected_q(const StepModel& m, const double* q, StateId s, double 
   return (1.0 - epsilon) * best + epsilon * sum / count;
 }
 
-// Eligibility traces and visit counts, allocated once per solve: a dense e
+// Eligibility traces, allocated once per solve: a dense e
 // over all pairs and the list of pairs with e > 0.
 struct Traces {
   std::vector<double> e;
   std::vector<std::int32_t> active;
-  std::vector<std::uint32_t> visits;  // per pair, for visit-count step sizes
   void reset() {
     for (std::int32_t p : active) e[p] = 0.0;
     active.clear();
@@ -144,23 +143,17 @@ struct Traces {
 
 constexpr double kTraceCutoff = 1e-3;
 
-inline double step_size(const LearnerOptions& o, const Traces& tr, std::size_t pair) {
-  if (!o.visit_step_size) return o.alpha;
-  return std::max(o.alpha, 1.0 / tr.visits[pair]);
-}
-
 // Q += α·δ·e over the trace, then decay it; the one-step update when λ = 0.
 inline void apply_td(double* q, std::size_t pair, double delta, const LearnerOptions& o,
                      Traces& tr) {
-  if (o.visit_step_size) ++tr.visits[pair];
   if (o.lambda <= 0.0) {
-    q[pair] += step_size(o, tr, pair) * delta;
+    q[pair] += o.alpha * delta;
     return;
   }
   const double decay = o.gamma * o.lambda;
   for (std::size_t i = 0; i < tr.active.size();) {
     const std::int32_t p = tr.active[i];
-    q[p] += step_size(o, tr, p) * delta * tr.e[p];
+    q[p] += o.alpha * delta * tr.e[p];
     tr.e[p] *= decay;
     if (tr.e[p] < kTraceCutoff) {
       tr.e[p] = 0.0;
@@ -296,7 +289,6 @@ class TdPlanner final : public Planner {
       traces.e.assign(result.q.size(), 0.0);
       traces.active.reserve(result.q.size());
     }
-    if (options_.visit_step_size) traces.visits.assign(result.q.size(), 0);
     result.episodes.reserve(static_cast<std::size_t>(std::min(budget.max_episodes, 1 << 20)));
     for (int e = 0; e < budget.max_episodes; ++e) {
       if (e > 0 && std::isfinite(budget.max_wall_time_s)) {

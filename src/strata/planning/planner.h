@@ -126,9 +126,6 @@ struct LearnerOptions {
   /// Eligibility-trace decay λ of the TD learners (0: one-step updates, the
   /// paper's SARSA; > 0: SARSA(λ) with replacing traces, Watkins' Q(λ)).
   double lambda = 0.0;
-  /// Step sizes from visit counts: the n-th update of a pair (s, a) in a
-  /// time layer uses max(α, 1/n) instead of α.
-  bool visit_step_size = false;
   double vi_tolerance = 1e-10;  ///< value iteration stops below this max change
   int vi_max_iterations = 100000;
 };

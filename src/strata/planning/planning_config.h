@@ -54,8 +54,6 @@ struct PlanningConfig {
   double epsilon_decay = 0.98;  ///< ε is multiplied by this after every episode
   double epsilon_min = 0.0;
   double lambda = 0.0;  ///< eligibility-trace decay λ (0: one-step SARSA)
-  /// "constant": α; "visits": max(α, 1/n) at the n-th update of a pair.
-  std::string step_size = "constant";
   /// The static solution `init: static` starts from: "optimal" (Q* of Σ
   /// without persons) or "epsilon-greedy" (the fixed point of the ε-greedy
   /// policy on Σ without persons, soft_value_iteration in value_iteration.h).
@@ -104,8 +102,6 @@ struct PlanningConfig {
             {.min = 0.0, .max = 1.0});
     v.field("epsilon_min", epsilon_min, "lower bound of the decayed ε", {.min = 0.0, .max = 1.0});
     v.field("lambda", lambda, "eligibility-trace decay λ", {.min = 0.0, .max = 1.0});
-    v.choice("step_size", step_size, "TD step size: constant α or max(α, 1/visits)",
-             {"constant", "visits"});
     v.choice("static_init_policy", static_init_policy,
              "static initialisation: optimal Q* or the ε-greedy fixed point",
              {"epsilon-greedy", "optimal"});

@@ -111,6 +111,85 @@ TEST(Learners, StaticInitialisationConvergesAtOnce) {
   EXPECT_DOUBLE_EQ(r.greedy_return, -10.0);
 }
 
+// A corridor 0 … n−1 (goal n−1), actions right and left, −1 per move and
+// −1 for bumping into the left end.
+TransitionSystem corridor(int n) {
+  TransitionSystemBuilder b(n, 2);
+  b.set_action_name(0, "right");
+  b.set_action_name(1, "left");
+  for (StateId s = 0; s + 1 < n; ++s) {
+    b.add(s, 0, s + 1, 1.0, -1.0);
+    b.add(s, 1, s > 0 ? s - 1 : 0, 1.0, -1.0);
+  }
+  b.set_start(0);
+  b.add_goal(n - 1);
+  return std::move(b).build();
+}
+
+// Zero is optimistic when every reward is negative: SARSA from a zero table
+// explores every pair once and still converges on a corridor within a
+// bounded number of episodes; the static solution converges at once.
+TEST(Learners, ZeroAndStaticInitialisationConvergeOnACorridor) {
+  const TransitionSystem ts = corridor(12);
+  PlanningProblem problem{.system = &ts, .max_steps = 100, .episode_max_steps = 5000};
+  const LearnerOptions options{.alpha = 0.3, .gamma = 0.99, .epsilon = 0.1};
+  const PlanningBudget budget{.max_episodes = 150};
+  Rng a(21), b(21);
+  const PlanResult zero = make_planner("sarsa", options)->solve(problem, budget, a);
+  problem.initial_q = value_iteration(problem, options.gamma).q;
+  const PlanResult warm = make_planner("sarsa", options)->solve(problem, budget, b);
+  ASSERT_TRUE(zero.ok()) << zero.message;
+  EXPECT_DOUBLE_EQ(zero.greedy_return, -11.0);
+  EXPECT_GE(zero.convergence_episode, 1);
+  EXPECT_LE(zero.convergence_episode, 100);
+  EXPECT_EQ(warm.convergence_episode, 0);
+  EXPECT_DOUBLE_EQ(warm.greedy_return, -11.0);
+}
+
+// With a time-indexed penalty the static solution is no longer optimal, but
+// learning from it still pays off: it converges to the optimum while learning
+// from zero has not converged at the same number of episodes, and its greedy
+// return is never worse. The initialisation is the ε-greedy fixed point of
+// the static problem: SARSA's targets agree with it where no penalty
+// intervenes, whereas from Q* every visited pair first sinks to its ε-greedy
+// value below the unvisited ones and the greedy policy wanders meanwhile.
+TEST(Learners, StaticInitialisationPaysOffWithAPenalty) {
+  const TransitionSystem ts = testing::grid_world(5);
+  StepPenalties pen(8, ts.num_states());
+  for (int k = 1; k < 8; ++k) pen.add(k, 2, 20.0);  // a person stands on (2, 0)
+  pen.add(3, 7, 20.0);                              // and passes (2, 1) at step 3
+  PlanningProblem problem{
+      .system = &ts, .penalties = &pen, .max_steps = 100, .episode_max_steps = 2000};
+  const LearnerOptions options{.alpha = 0.2, .gamma = 0.99, .epsilon = 0.1};
+  const PlanningBudget budget{.max_episodes = 150};
+  PlanningProblem without = problem;
+  without.penalties = nullptr;
+  const double optimum = optimal_expected_return(problem);
+  EXPECT_DOUBLE_EQ(optimum, -8.0);
+  EXPECT_DOUBLE_EQ(optimal_expected_return(without), -8.0);  // another route is as short
+
+  Rng a(5), b(5), c(5);
+  const auto sarsa = make_planner("sarsa", options);
+  const PlanResult zero = sarsa->solve(problem, budget, a);
+  problem.initial_q = soft_value_iteration(without, options.gamma, options.epsilon).q;
+  const PlanResult soft = sarsa->solve(problem, budget, b);
+  problem.initial_q = value_iteration(without, options.gamma).q;
+  const PlanResult optimal_init = sarsa->solve(problem, budget, c);
+
+  ASSERT_TRUE(soft.ok()) << soft.message;
+  EXPECT_LT(soft.initial_greedy_return, optimum);  // the static route meets the person
+  EXPECT_DOUBLE_EQ(soft.greedy_return, optimum);
+  ASSERT_GE(soft.convergence_episode, 0);
+  EXPECT_LE(soft.convergence_episode, 20);
+  EXPECT_EQ(zero.convergence_episode, -1);
+  EXPECT_TRUE(optimal_init.convergence_episode < 0 ||
+              soft.convergence_episode <= optimal_init.convergence_episode);
+  for (std::size_t e = 0; e < soft.episodes.size(); ++e) {
+    EXPECT_GE(soft.episodes[e].greedy_return, zero.episodes[e].greedy_return)
+        << "episode " << e + 1;
+  }
+}
+
 TEST(Learners, TimeLayersLetTheLearnerWaitForAPerson) {
   // A corridor 0-1-2 (goal 2) where entering 1 at step 1 costs 50: the
   // optimum bumps into the wall once (−10) and then goes (−2): −12.

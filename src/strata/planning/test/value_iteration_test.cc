@@ -120,5 +120,47 @@ TEST(ValueIteration, TimeExpandedOptimumAvoidsPenalties) {
   EXPECT_DOUBLE_EQ(optimal_expected_return(problem), -12.0);
 }
 
+// The soft fixed point is the value of the ε-greedy policy it defines: V_ε
+// solves (I − γ P_π) V = r_π for π(a|s) = (1−ε)·[a greedy] + ε/|A(s)|, and it
+// lies below V*.
+TEST(SoftValueIteration, IsTheValueOfItsEpsilonGreedyPolicy) {
+  Rng rng(13);
+  for (int trial = 0; trial < 20; ++trial) {
+    const TransitionSystem ts = testing::random_mdp(6, 3, rng);
+    const double gamma = 0.9, epsilon = 0.2;
+    const PlanningProblem problem{.system = &ts};
+    const ValueIterationResult soft = soft_value_iteration(problem, gamma, epsilon, 1e-13);
+    const ValueIterationResult opt = value_iteration(problem, gamma, 1e-13);
+    ASSERT_TRUE(soft.converged);
+    const int n = ts.num_states();
+    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd r = Eigen::VectorXd::Zero(n);
+    for (StateId s = 0; s < n; ++s) {
+      const auto actions = ts.available_actions(s);
+      if (ts.is_goal(s) || actions.empty()) continue;
+      const ActionId greedy = greedy_action(ts, soft.q, s);
+      for (ActionId act : actions) {
+        const double w =
+            epsilon / static_cast<double>(actions.size()) + (act == greedy ? 1.0 - epsilon : 0.0);
+        for (const Successor& x : ts.successors(s, act)) {
+          r[s] += w * x.probability * x.reward;
+          if (!ts.is_goal(x.to)) a(s, x.to) -= gamma * w * x.probability;
+        }
+      }
+    }
+    const Eigen::VectorXd v = a.partialPivLu().solve(r);
+    for (StateId s = 0; s < n; ++s) {
+      EXPECT_NEAR(soft.values[s], v[s], 1e-8) << "trial " << trial << " state " << s;
+      EXPECT_LE(soft.values[s], opt.values[s] + 1e-9);
+    }
+  }
+}
+
+TEST(SoftValueIteration, EpsilonZeroIsValueIteration) {
+  const TransitionSystem ts = testing::grid_world(4);
+  const PlanningProblem problem{.system = &ts};
+  EXPECT_EQ(soft_value_iteration(problem, 0.95, 0.0).q, value_iteration(problem, 0.95).q);
+}
+
 }  // namespace
 }  // namespace strata
