@@ -200,9 +200,18 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     // Successor by one uniform draw: its index is the number of cumulative
     // probabilities at or below the draw (a count, not a data-dependent branch).
     const PackedSuccessor* entries = m.successors + m.begin[sa];
-    const std::int32_t last = m.begin[sa + 1] - m.begin[sa] - 1;
+    const std::int32_t count = m.begin[sa + 1] - m.begin[sa];
     std::int32_t i = 0;
-    for (std::int32_t j = 0; j < last; ++j) i += entries[j].cumulative <= draw.successor;
+    if (count <= kPackedSuccessorPadding + 1) {
+      // A fixed number of masked comparisons: a loop over `count` entries
+      // mispredicts its exit whenever the successor count changes.
+      const double u = draw.successor;
+      for (int j = 0; j < kPackedSuccessorPadding; ++j) {
+        i += static_cast<int>(j + 1 < count) & static_cast<int>(entries[j].cumulative <= u);
+      }
+    } else {
+      for (std::int32_t j = 0; j + 1 < count; ++j) i += entries[j].cumulative <= draw.successor;
+    }
     StateId next = entries[i].to;
     double r = entries[i].reward;
     std::uint8_t flags = m.flags[next];

@@ -147,6 +147,9 @@ TransitionSystem TransitionSystemBuilder::build(double probability_tolerance) &&
     }
   }
   ts.offsets_[pairs] = static_cast<std::int32_t>(ts.to_.size());
+  // Readable records past the last pair: samplers may compare a fixed number
+  // of entries and mask the ones beyond a pair's range.
+  ts.packed_.resize(ts.packed_.size() + kPackedSuccessorPadding);
   ts.available_offsets_.assign(num_states_ + 1, 0);
   for (StateId s = 0; s < num_states_; ++s) {
     ts.available_offsets_[s] = static_cast<std::int32_t>(ts.available_.size());

@@ -40,6 +40,9 @@ struct PackedSuccessor {
   StateId to = kNoState;
 };
 
+/// Records readable after the last entry of packed_successors() (not part of it).
+inline constexpr int kPackedSuccessorPadding = 4;
+
 class TransitionSystemBuilder;
 
 class TransitionSystem {
@@ -74,7 +77,10 @@ class TransitionSystem {
   std::span<const double> successor_cumulative() const { return cumulative_; }
   std::span<const double> successor_rewards() const { return reward_; }
   /// The same entries as one array of records (indexed by the ranges above).
-  std::span<const PackedSuccessor> packed_successors() const { return packed_; }
+  /// kPackedSuccessorPadding further records follow the span in memory.
+  std::span<const PackedSuccessor> packed_successors() const {
+    return {packed_.data(), to_.size()};
+  }
   std::vector<Successor> successors(StateId s, ActionId a) const;
 
   StateId start() const { return start_; }
