@@ -143,10 +143,12 @@ struct Traces {
 
 constexpr double kTraceCutoff = 1e-3;
 
-// Q += α·δ·e over the trace, then decay it; the one-step update when λ = 0.
+// Q += α·δ·e over the trace, then decay it; the one-step update without
+// traces (kTraces = false, λ = 0: the trace code is not in that loop at all).
+template <bool kTraces>
 inline void apply_td(double* q, std::size_t pair, double delta, const LearnerOptions& o,
                      Traces& tr) {
-  if (o.lambda <= 0.0) {
+  if (!kTraces) {
     q[pair] += o.alpha * delta;
     return;
   }
@@ -165,13 +167,14 @@ inline void apply_td(double* q, std::size_t pair, double delta, const LearnerOpt
   }
 }
 
-inline void visit(Traces& tr, std::size_t pair, const LearnerOptions& o) {
-  if (o.lambda <= 0.0) return;
+template <bool kTraces>
+inline void visit(Traces& tr, std::size_t pair) {
+  if (!kTraces) return;
   if (tr.e[pair] == 0.0) tr.active.push_back(static_cast<std::int32_t>(pair));
   tr.e[pair] = 1.0;
 }
 
-template <TdRule kRule, int kM>
+template <TdRule kRule, int kM, bool kTraces>
 EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int max_steps,
                          const LearnerOptions& options, double epsilon, Rng& rng, Traces& tr) {
   // Local copies: stores into q (double*) could alias the referenced doubles
@@ -222,9 +225,9 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     }
     if (k + 1 < m.penalty_steps) r -= m.penalties->row(k + 1)[next];
     total += r;
-    visit(tr, pair, o);
+    visit<kTraces>(tr, pair);
     if (flags & kGoalFlag) {
-      apply_td(q, pair, r - q[pair], o, tr);
+      apply_td<kTraces>(q, pair, r - q[pair], o, tr);
       st.reached_goal = true;
       ++k;
       break;
@@ -232,7 +235,7 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     draw = StepDraw(rng.next_u64());
     const ActionId next_a = choose<kM>(m, q_next, next, epsilon, inv_epsilon, draw.explore, rng);
     if (next_a < 0) {  // no action available: the episode ends in next
-      apply_td(q, pair, r - q[pair], o, tr);
+      apply_td<kTraces>(q, pair, r - q[pair], o, tr);
       ++k;
       break;
     }
@@ -244,11 +247,10 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     } else {
       target = expected_q(m, q_next, next, epsilon);
     }
-    apply_td(q, pair, r + o.gamma * target - q[pair], o, tr);
+    apply_td<kTraces>(q, pair, r + o.gamma * target - q[pair], o, tr);
     if constexpr (kRule == TdRule::kQLearning) {
       // Watkins: the trace only follows greedy behaviour.
-      if (o.lambda > 0.0 &&
-          q_next[static_cast<std::size_t>(next) * num_actions + next_a] < target) {
+      if (kTraces && q_next[static_cast<std::size_t>(next) * num_actions + next_a] < target) {
         tr.reset();
       }
     }
@@ -299,18 +301,20 @@ class TdPlanner final : public Planner {
       traces.active.reserve(result.q.size());
     }
     result.episodes.reserve(static_cast<std::size_t>(std::min(budget.max_episodes, 1 << 20)));
+    // The paper's five primitives get an unrolled argmax, other systems the
+    // general loop; one-step learning a loop without the trace code.
+    auto* const run =
+        m.num_actions == 5
+            ? (options_.lambda > 0.0 ? &run_episode<kRule, 5, true> : &run_episode<kRule, 5, false>)
+            : (options_.lambda > 0.0 ? &run_episode<kRule, 0, true>
+                                     : &run_episode<kRule, 0, false>);
     for (int e = 0; e < budget.max_episodes; ++e) {
       if (e > 0 && std::isfinite(budget.max_wall_time_s)) {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (elapsed >= budget.max_wall_time_s) break;
       }
-      // The paper's five primitives get an unrolled argmax; other systems the general loop.
-      EpisodeStats st = m.num_actions == 5
-                            ? run_episode<kRule, 5>(m, result.q.data(), start, episode_cap,
-                                                    options_, epsilon, rng, traces)
-                            : run_episode<kRule, 0>(m, result.q.data(), start, episode_cap,
-                                                    options_, epsilon, rng, traces);
+      EpisodeStats st = run(m, result.q.data(), start, episode_cap, options_, epsilon, rng, traces);
       result.updates += st.steps;
       if (budget.track_greedy_return) st.greedy_return = evaluate_greedy_return(problem, result.q);
       result.episodes.push_back(st);
