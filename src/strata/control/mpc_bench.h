@@ -59,9 +59,9 @@ struct SolverBenchStats {
 /// that is reused: a similar situation exists), and a fresh random situation
 /// (often nothing within max_distance, the worst case of an exact search).
 ///
-/// How: the query set is run once untimed per query (its mean is the
-/// *first pass*: the tree's nodes and points come from main memory, as right
-/// after the data generation evicted them), then kLookupPasses more times in
+/// How: the query set is run once, timed as a whole (its mean per query is
+/// the *first pass*: the tree's nodes and points are not yet in the caches,
+/// as after the data generation evicted them), then kLookupPasses more times in
 /// batches of kLookupBatch queries, each batch timed; the figure is the median
 /// over the batches of the mean time per query (robust to preemption on a
 /// shared machine; a per-query clock read would cost as much as the lookup).
