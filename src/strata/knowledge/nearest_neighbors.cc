@@ -152,8 +152,8 @@ struct KeySet {
 // Leaf size of the static trees. A search of a revisited situation in 10⁵
 // kitchen keys visits about 37 nodes and 100 points at 32 (45 and 63 at 16,
 // 55 and 40 at 8); the time per query was the same within noise from 8 to 64
-// (memory latency and branch misses dominate, not the distance sums), and 32
-// builds fastest of those.
+// (memory latency and branch misses dominate, not the distance sums); 32
+// keeps fewer nodes than 8 or 16 and fewer distance sums than 64.
 constexpr std::size_t kLeafSize = 32;
 
 // One static nanoflann tree with its points stored in the tree's leaf order,
