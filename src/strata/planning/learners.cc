@@ -35,18 +35,6 @@ inline double* layer(const StepModel& m, double* q, int k) {
   return q + (k < m.layers - 1 ? k : m.layers - 1) * m.layer_size;
 }
 
-// One Rng draw per step feeds both random decisions of the step: the high 32
-// bits the ε test (and, below ε, the exploratory action), the low 32 bits the
-// successor. A second out-of-line draw per step would cost as much as the
-// rest of the update; 32 bits resolve probabilities to 2.3e-10.
-struct StepDraw {
-  double explore;    // uniform on [0, 1)
-  double successor;  // uniform on [0, 1)
-  explicit StepDraw(std::uint64_t bits)
-      : explore(static_cast<double>(bits >> 32) * 0x1.0p-32),
-        successor(static_cast<double>(bits & 0xffffffffu) * 0x1.0p-32) {}
-};
-
 // An index in [0, n) from a uniform u (no 64-bit division as in Rng::uniform_index).
 inline int index_of(double u, int n) {
   const int i = static_cast<int>(u * n);
@@ -62,6 +50,9 @@ inline ActionId greedy(const StepModel& m, const double* qs, StateId s, Rng& rng
   if constexpr (kM > 0) {
     double best = qs[0];
     for (int a = 1; a < kM; ++a) best = std::max(best, qs[a]);
+    // Every available value −∞ (a caller's table): only the general loop
+    // keeps the unavailable actions out of the tie.
+    if (best == kUnavailableQ) return greedy<0>(m, qs, s, rng);
     unsigned mask = 0;
     for (int a = 0; a < kM; ++a) mask |= static_cast<unsigned>(qs[a] == best) << a;
     if ((mask & (mask - 1)) != 0) {  // ties
@@ -97,14 +88,16 @@ inline ActionId greedy(const StepModel& m, const double* qs, StateId s, Rng& rng
   }
 }
 
-// ε-greedy choice among the available actions (-1: none available).
+// ε-greedy choice among the available actions (-1: none available). The
+// draws (ε test, exploratory action, tie-break) and their order are those of
+// the general loop, so both loops give the same curve for a seed.
 template <int kM>
-inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon,
-                       double inv_epsilon, double u, Rng& rng) {
+inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon, Rng& rng) {
   const int count = m.avail_begin[s + 1] - m.avail_begin[s];
   if (count == 0) return -1;
-  // Below ε, u / ε is again uniform: it picks the exploratory action.
-  if (u < epsilon) return m.avail[m.avail_begin[s] + index_of(u * inv_epsilon, count)];
+  if (epsilon > 0.0 && rng.uniform01() < epsilon) {
+    return m.avail[m.avail_begin[s] + index_of(rng.uniform01(), count)];
+  }
   const int num_actions = kM > 0 ? kM : m.num_actions;
   return greedy<kM>(m, q + static_cast<std::size_t>(s) * num_actions, s, rng);
 }
@@ -188,11 +181,9 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     st.reached_goal = true;
     return st;
   }
-  const double inv_epsilon = epsilon > 0.0 ? 1.0 / epsilon : 0.0;
   const int num_actions = kM > 0 ? kM : m.num_actions;
   StateId s = start;
-  StepDraw draw(rng.next_u64());
-  ActionId a = choose<kM>(m, layer(m, q, 0), s, epsilon, inv_epsilon, draw.explore, rng);
+  ActionId a = choose<kM>(m, layer(m, q, 0), s, epsilon, rng);
   double* q_now = layer(m, q, 0);
   double total = 0.0;
   int k = 0;
@@ -205,15 +196,18 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     const PackedSuccessor* entries = m.successors + m.begin[sa];
     const std::int32_t count = m.begin[sa + 1] - m.begin[sa];
     std::int32_t i = 0;
-    if (count <= kPackedSuccessorPadding + 1) {
+    if (count == 1) {
+      // deterministic: no draw
+    } else if (count <= kPackedSuccessorPadding + 1) {
       // A fixed number of masked comparisons: a loop over `count` entries
       // mispredicts its exit whenever the successor count changes.
-      const double u = draw.successor;
+      const double u = rng.uniform01();
       for (int j = 0; j < kPackedSuccessorPadding; ++j) {
         i += static_cast<int>(j + 1 < count) & static_cast<int>(entries[j].cumulative <= u);
       }
     } else {
-      for (std::int32_t j = 0; j + 1 < count; ++j) i += entries[j].cumulative <= draw.successor;
+      const double u = rng.uniform01();
+      for (std::int32_t j = 0; j + 1 < count; ++j) i += entries[j].cumulative <= u;
     }
     StateId next = entries[i].to;
     double r = entries[i].reward;
@@ -232,8 +226,7 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
       ++k;
       break;
     }
-    draw = StepDraw(rng.next_u64());
-    const ActionId next_a = choose<kM>(m, q_next, next, epsilon, inv_epsilon, draw.explore, rng);
+    const ActionId next_a = choose<kM>(m, q_next, next, epsilon, rng);
     if (next_a < 0) {  // no action available: the episode ends in next
       apply_td<kTraces>(q, pair, r - q[pair], o, tr);
       ++k;

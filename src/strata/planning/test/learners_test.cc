@@ -147,12 +147,12 @@ TEST(Learners, ZeroAndStaticInitialisationConvergeOnACorridor) {
 }
 
 // With a time-indexed penalty the static solution is no longer optimal, but
-// learning from it still pays off: it converges to the optimum while learning
-// from zero has not converged at the same number of episodes, and its greedy
-// return is never worse. The initialisation is the ε-greedy fixed point of
-// the static problem: SARSA's targets agree with it where no penalty
-// intervenes, whereas from Q* every visited pair first sinks to its ε-greedy
-// value below the unvisited ones and the greedy policy wanders meanwhile.
+// learning from it still pays off: over a set of seeds it converges sooner
+// and its greedy return is better at equal episodes than learning from zero.
+// The initialisation is the ε-greedy fixed point of the static problem:
+// SARSA's targets agree with it where no penalty intervenes, whereas from Q*
+// every visited pair first sinks to its ε-greedy value below the unvisited
+// ones and the greedy policy wanders meanwhile.
 TEST(Learners, StaticInitialisationPaysOffWithAPenalty) {
   const TransitionSystem ts = testing::grid_world(5);
   StepPenalties pen(8, ts.num_states());
@@ -160,34 +160,41 @@ TEST(Learners, StaticInitialisationPaysOffWithAPenalty) {
   pen.add(3, 7, 20.0);                              // and passes (2, 1) at step 3
   PlanningProblem problem{
       .system = &ts, .penalties = &pen, .max_steps = 100, .episode_max_steps = 2000};
-  const LearnerOptions options{.alpha = 0.2, .gamma = 0.99, .epsilon = 0.1};
-  const PlanningBudget budget{.max_episodes = 150};
   PlanningProblem without = problem;
   without.penalties = nullptr;
   const double optimum = optimal_expected_return(problem);
-  EXPECT_DOUBLE_EQ(optimum, -8.0);
-  EXPECT_DOUBLE_EQ(optimal_expected_return(without), -8.0);  // another route is as short
-
-  Rng a(5), b(5), c(5);
+  EXPECT_DOUBLE_EQ(optimum, -8.0);  // another route is as short as the static one
+  const LearnerOptions options{.alpha = 0.2, .gamma = 0.99, .epsilon = 0.1};
   const auto sarsa = make_planner("sarsa", options);
-  const PlanResult zero = sarsa->solve(problem, budget, a);
-  problem.initial_q = soft_value_iteration(without, options.gamma, options.epsilon).q;
-  const PlanResult soft = sarsa->solve(problem, budget, b);
-  problem.initial_q = value_iteration(without, options.gamma).q;
-  const PlanResult optimal_init = sarsa->solve(problem, budget, c);
-
-  ASSERT_TRUE(soft.ok()) << soft.message;
-  EXPECT_LT(soft.initial_greedy_return, optimum);  // the static route meets the person
-  EXPECT_DOUBLE_EQ(soft.greedy_return, optimum);
-  ASSERT_GE(soft.convergence_episode, 0);
-  EXPECT_LE(soft.convergence_episode, 20);
-  EXPECT_EQ(zero.convergence_episode, -1);
-  EXPECT_TRUE(optimal_init.convergence_episode < 0 ||
-              soft.convergence_episode <= optimal_init.convergence_episode);
-  for (std::size_t e = 0; e < soft.episodes.size(); ++e) {
-    EXPECT_GE(soft.episodes[e].greedy_return, zero.episodes[e].greedy_return)
-        << "episode " << e + 1;
-  }
+  const PlanningBudget budget{.max_episodes = 100};
+  const std::vector<double> soft = soft_value_iteration(without, options.gamma, options.epsilon).q;
+  const std::vector<double> optimal = value_iteration(without, options.gamma).q;
+  // Per initialisation: seeds converged, sum of convergence episodes (the
+  // budget for a run that did not), sum of greedy returns after 10 and 20 episodes.
+  struct Tally {
+    int converged = 0, episodes = 0;
+    double after10 = 0.0, after20 = 0.0;
+  };
+  auto run = [&](const std::vector<double>& init) {
+    Tally t;
+    problem.initial_q = init;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      Rng rng(seed);
+      const PlanResult r = sarsa->solve(problem, budget, rng);
+      t.converged += r.convergence_episode >= 0;
+      t.episodes += r.convergence_episode >= 0 ? r.convergence_episode : budget.max_episodes;
+      t.after10 += r.episodes[9].greedy_return;
+      t.after20 += r.episodes[19].greedy_return;
+    }
+    return t;
+  };
+  const Tally zero = run({}), warm = run(soft), from_q_star = run(optimal);
+  EXPECT_EQ(warm.converged, 10);
+  EXPECT_EQ(zero.converged, 0);
+  EXPECT_LT(warm.episodes, zero.episodes);
+  EXPECT_GT(warm.after10, zero.after10);
+  EXPECT_GT(warm.after20, zero.after20);
+  EXPECT_LE(warm.episodes, from_q_star.episodes);
 }
 
 TEST(Learners, TimeLayersLetTheLearnerWaitForAPerson) {
