@@ -96,7 +96,11 @@ knowledge_base:
 # the channels between their ports, and the mode switch diagram. `drive` plans
 # and tracks the plan by MPC; when the planning layer finds no plan (control
 # reported the way blocked and the replan failed) the robot waits at a safe
-# spot until the way is clear; `handle` stands for a pick or a place. The
+# spot until the way is clear; `handle` stands for a pick or a place;
+# `yield` (from any of them, when a walking person's forecast over
+# executive.evade_horizon_s reaches the robot's spot) steps out of the
+# person's way by a long-horizon escape (executive/evasion.h) and drives on
+# once the threat is gone and the way is clear. The
 # planner's and the MPC's algorithms default to planning.learner and
 # control.solver (write `planner: q-learning` in a mode to pin one).
 adaptation:
@@ -107,6 +111,7 @@ adaptation:
     planner: rl_planner
     mpc: mpc
     holder: hold_position
+    evader: evade_persons
     kb: knowledge_base
   channels:
     - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
@@ -121,12 +126,15 @@ adaptation:
     - {id: feasibility, from: mpc.command, to: planner.mpc, delayed: true}
     - {id: pose_holder, from: sensor.pose, to: holder.pose}
     - {id: tracks_holder, from: tracker.tracks, to: holder.tracks}
+    - {id: pose_evader, from: sensor.pose, to: evader.pose}
+    - {id: tracks_evader, from: tracker.tracks, to: evader.tracks}
   initial: deliver
   modes:
     deliver:
       components: [sensor, tracker, tasks, kb]
       transitions:
         - {to: done, when: "tasks_left == 0", priority: 100}
+        - {to: yield, when: "person_threat", priority: 20}
       modes:
         drive:
           components: [planner, mpc]
@@ -141,5 +149,10 @@ adaptation:
           components: [holder]
           transitions:
             - {to: drive, when: "time_in_mode_s >= 1 && way_clear"}
+        yield:
+          components: [evader]
+          transitions:
+            - {to: handle, when: "goal_reached && !person_threat", priority: 5}
+            - {to: drive, when: "time_in_mode_s >= 1 && !person_threat && way_clear"}
     done:
       components: [sensor, tasks]

@@ -1,5 +1,6 @@
 strata_add_library(executive
-  SOURCES simulator.cc trajectory_csv.cc task_list.cc world_components.cc
+  SOURCES simulator.cc trajectory_csv.cc task_list.cc world_components.cc evasion.cc
+          person_trails.cc
           control_components.cc planner_component.cc mission.cc run_json.cc settings.cc
   PUBLIC_DEPS strata_scenario strata_hybrid strata_core strata_adaptation
               nlohmann_json::nlohmann_json
@@ -12,3 +13,7 @@ strata_add_test(strata_executive_test
 strata_add_test(strata_mission_test
   SOURCES test/mission_test.cc
   DEPS strata_executive nlohmann_json::nlohmann_json)
+
+strata_add_test(strata_evasion_test
+  SOURCES test/evasion_test.cc
+  DEPS strata_executive)

@@ -9,16 +9,19 @@
 ///   rl_planner      the planning layer (planning_layer.h) with a Planner-registry algorithm
 ///   mpc             ExperienceGuidedMpc with an MpcSolver-registry algorithm
 ///   hold_position   holds a safe pose: MPC towards the pose where it was activated
+///   evade_persons   steps out of walking persons' forecast ways (evasion.h)
 ///   knowledge_base  the control layer's knowledge base (its size)
 ///
 /// Ports (inputs ← outputs), with the predicate variables they expose:
 ///
 ///   robot_sensor:   → pose (pose), persons (person_tracks, raw measurements)
-///   person_tracker: pose, persons → tracks, min_person_distance (clearance, m), way_clear (flag)
+///   person_tracker: pose, persons → tracks, min_person_distance (clearance, m), way_clear (flag),
+///                   person_threat (flag: a walking person's forecast reaches the robot's spot)
 ///   task_list:      pose → goal (pose), goal_reached (flag), tasks_left (number)
 ///   rl_planner:     pose, goal, tracks?, mpc? → plan (plan), reference (y over H+1 steps)
 ///   mpc:            pose, reference, tracks? → command (mpc_result)
 ///   hold_position:  pose, tracks? → command (mpc_result), holding (flag)
+///   evade_persons:  pose, tracks → command (mpc_result), evading (flag)
 ///   knowledge_base: → kb_size (number)
 ///
 /// The executive applies the `command` of the active component that has one
@@ -31,6 +34,7 @@
 #include <vector>
 
 #include "strata/adaptation/component_registry.h"
+#include "strata/executive/evasion.h"
 #include "strata/executive/executive_config.h"
 #include "strata/executive/run_trace.h"
 #include "strata/executive/simulator.h"
@@ -40,6 +44,7 @@
 namespace strata {
 
 class KnowledgeBase;
+class PersonTrails;
 class PlanningLayer;
 
 /// What the components share during one mission (all borrowed).
@@ -51,6 +56,9 @@ struct MissionContext {
   KnowledgeBase* kb = nullptr;  ///< nullptr: no knowledge base
   PlanningLayer* planning = nullptr;
   RunTrace* trace = nullptr;
+  /// The persons' observed ways, written by person_tracker and read by
+  /// evade_persons (nullptr: constant-velocity forecasts only).
+  PersonTrails* trails = nullptr;
   std::uint64_t seed = 1;
   bool record_mpc = true;  ///< keep every MPC solve in the trace
 };
@@ -61,6 +69,14 @@ void register_world_components(ComponentRegistry& registry, MissionContext& cont
 void register_control_components(ComponentRegistry& registry, MissionContext& context);
 /// Registers rl_planner.
 void register_planner_component(ComponentRegistry& registry, MissionContext& context);
+
+/// The evasion settings of the mission's executive config (evasion.h).
+EvasionSettings evasion_settings(const MissionContext& ctx);
+/// Every hypothesis of every tracked person: from the mission's trails when
+/// it keeps them (constant velocity of the fitted track plus the ways each
+/// was seen to walk), else constant velocity of the tracks. Replaces `out`.
+void person_forecasts(const MissionContext& ctx, const PersonTracks& tracks, double t_s,
+                      std::vector<ForecastPath>& out);
 
 /// Port declarations for the registrations above.
 PortSpec input_port(std::string name, PortType type, bool required, std::string description);

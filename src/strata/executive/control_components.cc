@@ -4,6 +4,7 @@
 // planner_component.cc).
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -17,9 +18,45 @@
 #include "strata/control/mpc_solver.h"
 #include "strata/control/person_prediction.h"
 #include "strata/executive/components.h"
+#include "strata/executive/evasion.h"
+#include "strata/executive/person_trails.h"
+#include "strata/executive/planning_layer.h"
 #include "strata/knowledge/knowledge_base.h"
 
 namespace strata {
+
+EvasionSettings evasion_settings(const MissionContext& ctx) {
+  const ExecutiveConfig& e = *ctx.config;
+  return {.dt_s = ctx.scenario->control.dt_s,
+          .horizon_s = e.evade_horizon_s,
+          .margin_m = e.evade_margin_m,
+          .growth_m_s = e.evade_growth_m_s,
+          .walking_speed_m_s = 0.15,
+          .static_margin_m = ctx.scenario->control.static_margin_m};
+}
+
+namespace {
+MovingDisc disc_of(const PersonTrack& t) {
+  return {.position = t.position, .velocity = t.velocity, .radius_m = t.radius_m};
+}
+
+}  // namespace
+
+void person_forecasts(const MissionContext& ctx, const PersonTracks& tracks, double t,
+                      std::vector<ForecastPath>& out) {
+  out.clear();
+  const EvasionSettings s = evasion_settings(ctx);
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const int person = static_cast<int>(i);
+    if (ctx.trails != nullptr && ctx.config->evade_trail_hypotheses > 0 &&
+        ctx.trails->estimate(person) != nullptr) {
+      ctx.trails->forecasts(person, t, s, out);
+    } else {
+      out.push_back(constant_velocity_forecast(person, disc_of(tracks[i]), s));
+    }
+  }
+}
+
 namespace {
 
 PortSpec in(std::string name, PortType type, bool required, std::string description) {
@@ -36,7 +73,10 @@ PortSpecs tracker_ports() {
                       out("min_person_distance", PortType::kNumber,
                           "smallest clearance to a person beyond both radii, m"),
                       out("way_clear", PortType::kFlag,
-                          "every person farther than executive.way_clear_distance_m")}};
+                          "every person farther than executive.way_clear_distance_m"),
+                      out("person_threat", PortType::kFlag,
+                          "a walking person's forecast comes too close to the robot's spot "
+                          "(executive.evade_*)")}};
 }
 
 // The smallest clearance (beyond both radii) between a robot standing at `c`
@@ -95,11 +135,22 @@ class TrackerComponent final : public Component {
     c.send("min_person_distance", min_clearance);
     c.send("way_clear", predicted_clearance(ctx_, pose->position(), tracks_) >
                             ctx_.config->way_clear_distance_m);
+    const EvasionSettings s = evasion_settings(ctx_);
+    if (ctx_.trails != nullptr) {
+      for (std::size_t i = 0; i < measured->size(); ++i) {
+        const PersonTrack& m = (*measured)[i];
+        ctx_.trails->observe(static_cast<int>(i), m.position, m.radius_m, t, s);
+      }
+    }
+    person_forecasts(ctx_, tracks_, t, forecasts_);
+    c.send("person_threat",
+           standing_threat(pose->position(), ctx_.scenario->robot.radius_m, forecasts_, s).threat);
   }
 
   MissionContext& ctx_;
   std::map<std::string, PersonTracker, std::less<>> trackers_;
   PersonTracks tracks_;
+  std::vector<ForecastPath> forecasts_;
   double last_s_ = -1.0;
 };
 
@@ -351,6 +402,70 @@ class HoldComponent final : public Component {
   bool has_hold_ = false;
 };
 
+PortSpecs evader_ports() {
+  return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
+                     in("tracks", PortType::kPersonTracks, true, "tracked persons")},
+          .outputs = {out("command", PortType::kMpcResult,
+                          "the first input of the chosen escape manoeuvre"),
+                      out("evading", PortType::kFlag, "the robot moves out of a person's way")}};
+}
+
+// Steps out of walking persons' ways (evasion.h): a receding-horizon choice
+// among open-loop manoeuvres over executive.evade_horizon_s, standing still
+// when that is safe.
+class EvadeComponent final : public Component {
+ public:
+  explicit EvadeComponent(MissionContext& ctx)
+      : Component(evader_ports()),
+        ctx_(ctx),
+        planner_(ctx.scenario->robot, evasion_settings(ctx), &ctx.scenario->distance_field) {}
+
+ private:
+  void do_activate(std::string_view) override { planner_.reset(); }
+
+  void do_step(ComponentContext& c) override {
+    const Pose2* pose = c.input_as<Pose2>("pose");
+    const PersonTracks* tracks = c.input_as<PersonTracks>("tracks");
+    if (pose == nullptr || tracks == nullptr) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    person_forecasts(ctx_, *tracks, c.time_s(), forecasts_);
+    const PlaceSpec* goal = ctx_.tasks != nullptr ? ctx_.tasks->goal() : nullptr;
+    const RobotState x(pose->x, pose->y, pose->phi);
+    RobotInput u;
+    if (goal != nullptr && ctx_.planning != nullptr && ctx_.config->evade_towards_goal) {
+      // Make way towards the goal while staying clear: the planning layer's
+      // static value of each manoeuvre's end (obstacle-aware), then the
+      // straight distance within a cell.
+      const Pose2 g = goal->approach;
+      PlanningLayer* planning = ctx_.planning;
+      u = planner_.plan(x, forecasts_, [planning, g](const RobotState& e) {
+        const double v = planning->path_cost(Pose2{e[0], e[1], e[2]}, g);
+        const double d = (Vec2(e[0], e[1]) - g.position()).norm();
+        return (std::isfinite(v) ? v : 1e6) + 0.5 * d;
+      });
+    } else {
+      u = planner_.plan(x, forecasts_);
+    }
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    if (planner_.last_braked()) {
+      ctx_.trace->event(c.time_s(), "evade_brake", "contact looks unavoidable");
+    }
+    const bool moving = std::abs(u[0]) > 1e-9 || std::abs(u[1]) > 1e-9;
+    c.send("command", MpcResultMessage{.feasible = !planner_.last_braked(),
+                                       .speed_m_s = u[0],
+                                       .turn_rate_rad_s = u[1],
+                                       .cost = -planner_.last_score(),
+                                       .solve_time_us = us,
+                                       .iterations = 1});
+    c.send("evading", moving);
+  }
+
+  MissionContext& ctx_;
+  EvasionPlanner planner_;
+  std::vector<ForecastPath> forecasts_;
+};
+
 }  // namespace
 
 void register_control_components(ComponentRegistry& registry, MissionContext& context) {
@@ -374,6 +489,13 @@ void register_control_components(ComponentRegistry& registry, MissionContext& co
                 .algorithms = {},
                 .factory = [&context](const ComponentDecl&) {
                   return std::make_unique<HoldComponent>(context);
+                }});
+  registry.add({.type = "evade_persons",
+                .description = "steps out of walking persons' forecast ways (long-horizon escape)",
+                .ports = evader_ports(),
+                .algorithms = {},
+                .factory = [&context](const ComponentDecl&) {
+                  return std::make_unique<EvadeComponent>(context);
                 }});
 }
 

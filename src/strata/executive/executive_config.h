@@ -28,6 +28,24 @@ struct ExecutiveConfig {
   int replan_episodes = 40;        ///< episodes of a replan (continued learning)
   double person_forecast_s = 3.0;  ///< planning: persons extrapolated this long, then held
   double max_mission_s = 900.0;    ///< the mission gives up after this simulated time
+  /// person_threat / evade_persons (evasion.h): walking persons forecast
+  /// this long; a threat when one comes closer than evade_margin_m plus
+  /// evade_growth_m_s per second of lead time to the robot's spot.
+  double evade_horizon_s = 3.0;
+  double evade_margin_m = 0.2;
+  double evade_growth_m_s = 0.02;
+  /// Planning: the persons' observed ways (person_trails.h) cost as if a
+  /// person stood on them, so plans cross them where they must, not along.
+  bool avoid_person_ways = true;
+  bool pause_for_persons = true;   ///< drive holds y while a walking person crosses the way ahead
+  bool evade_towards_goal = true;  ///< yield makes way towards the goal among safe manoeuvres
+  int evade_trail_hypotheses = 3;  ///< forecasts along each person's observed ways (0: none)
+  /// The plan's reference y is timed for planning.speed_factor_m_s; the
+  /// executive runs through it up to this many times faster where the
+  /// speed and turn rate it needs stay within reference_limit_fraction of
+  /// the robot's bounds (1: as planned).
+  double reference_speedup = 3.0;
+  double reference_limit_fraction = 0.7;
 
   void visit_params(ParamVisitor& v) {
     v.field("goal_tolerance_m", goal_tolerance_m, "a place is reached within this distance, m",
@@ -58,6 +76,28 @@ struct ExecutiveConfig {
             "planning extrapolates tracked persons this long, s", {.min = 0.0, .max = 600.0});
     v.field("max_mission_s", max_mission_s, "simulated time limit of a mission, s",
             {.min = 0.1, .max = 86400.0});
+    v.field("evade_horizon_s", evade_horizon_s,
+            "person_threat and evasion forecast walking persons this long, s",
+            {.min = 0.1, .max = 60.0});
+    v.field("evade_margin_m", evade_margin_m,
+            "person_threat: forecast clearance to the robot's spot below this, m",
+            {.min = 0.0, .max = 10.0});
+    v.field("avoid_person_ways", avoid_person_ways,
+            "planning penalises the persons' observed ways like standing persons");
+    v.field("evade_towards_goal", evade_towards_goal,
+            "yield makes way towards the goal among the safe manoeuvres");
+    v.field("pause_for_persons", pause_for_persons,
+            "drive holds y while a walking person's forecast crosses the way ahead");
+    v.field("evade_trail_hypotheses", evade_trail_hypotheses,
+            "forecasts along each person's observed ways (0: constant velocity only)",
+            {.min = 0, .max = 20});
+    v.field("reference_speedup", reference_speedup,
+            "largest time compression of the plan's reference y", {.min = 1.0, .max = 20.0});
+    v.field("reference_limit_fraction", reference_limit_fraction,
+            "share of the robot's speed and turn rate a compressed y may need",
+            {.min = 0.05, .max = 1.0});
+    v.field("evade_growth_m_s", evade_growth_m_s,
+            "growth of the evasion margin per second of lead time, m/s", {.min = 0.0, .max = 10.0});
   }
 };
 

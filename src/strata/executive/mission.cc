@@ -12,6 +12,7 @@
 #include "strata/adaptation/mode_switch_diagram.h"
 #include "strata/core/geometry.h"
 #include "strata/executive/components.h"
+#include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/executive/simulator.h"
 #include "strata/executive/task_list.h"
@@ -30,6 +31,7 @@ constexpr const char* kDefaultAdaptation = R"(adaptation:
     planner: rl_planner
     mpc: mpc
     holder: hold_position
+    evader: evade_persons
     kb: knowledge_base
   channels:
     - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
@@ -44,12 +46,15 @@ constexpr const char* kDefaultAdaptation = R"(adaptation:
     - {id: feasibility, from: mpc.command, to: planner.mpc, delayed: true}
     - {id: pose_holder, from: sensor.pose, to: holder.pose}
     - {id: tracks_holder, from: tracker.tracks, to: holder.tracks}
+    - {id: pose_evader, from: sensor.pose, to: evader.pose}
+    - {id: tracks_evader, from: tracker.tracks, to: evader.tracks}
   initial: deliver
   modes:
     deliver:
       components: [sensor, tracker, tasks, kb]
       transitions:
         - {to: done, when: "tasks_left == 0", priority: 100}
+        - {to: yield, when: "person_threat", priority: 20}
       modes:
         drive:
           components: [planner, mpc]
@@ -64,6 +69,11 @@ constexpr const char* kDefaultAdaptation = R"(adaptation:
           components: [holder]
           transitions:
             - {to: drive, when: "time_in_mode_s >= 1 && way_clear"}
+        yield:
+          components: [evader]
+          transitions:
+            - {to: handle, when: "goal_reached && !person_threat", priority: 5}
+            - {to: drive, when: "time_in_mode_s >= 1 && !person_threat && way_clear"}
     done:
       components: [sensor, tasks]
 )";
@@ -121,6 +131,8 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   std::unique_ptr<KnowledgeBase> kb;
   if (sc.knowledge_base.enabled) kb = std::make_unique<KnowledgeBase>(sc.knowledge_base);
 
+  PersonTrails trails;
+  trails.set_max_hypotheses(opt.executive.evade_trail_hypotheses);
   MissionContext ctx{.scenario = &sc,
                      .config = &opt.executive,
                      .world = &world,
@@ -128,6 +140,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                      .kb = kb.get(),
                      .planning = planning,
                      .trace = &trace,
+                     .trails = &trails,
                      .seed = result.seed,
                      .record_mpc = true};
   const ComponentRegistry registry = make_executive_registry(ctx);

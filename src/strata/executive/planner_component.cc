@@ -19,6 +19,7 @@
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/executive/components.h"
+#include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/planning/abstraction.h"
 #include "strata/planning/learners.h"
@@ -53,6 +54,7 @@ std::vector<StateId> goal_states(const Abstraction& a, const Pose2& place, doubl
 struct GoalModel {
   TransitionSystem system;
   ValueIterationResult static_solution;
+  std::vector<signed char> reachable;  // per state: −1 not yet known, 0 no, 1 yes
 };
 
 struct PlanningLayer::Impl {
@@ -63,7 +65,22 @@ struct PlanningLayer::Impl {
   double build_s = 0.0;
   std::map<std::vector<StateId>, std::unique_ptr<GoalModel>> goals;
 
+  // The last place asked for (path_cost is asked once per manoeuvre).
+  Pose2 last_place{};
+  GoalModel* last_model = nullptr;
+
   GoalModel& goal_model(const Pose2& place) {
+    if (last_model != nullptr && place.x == last_place.x && place.y == last_place.y &&
+        place.phi == last_place.phi) {
+      return *last_model;
+    }
+    GoalModel& m = find_goal_model(place);
+    last_place = place;
+    last_model = &m;
+    return m;
+  }
+
+  GoalModel& find_goal_model(const Pose2& place) {
     std::vector<StateId> g = goal_states(*abstraction, place, config.goal_radius_m);
     auto it = goals.find(g);
     if (it != goals.end()) return *it->second;
@@ -104,9 +121,11 @@ PlanningLayer::~PlanningLayer() = default;
 double PlanningLayer::path_cost(const Pose2& from, const Pose2& to) {
   GoalModel& g = impl_->goal_model(to);
   const StateId s = impl_->abstraction->nearest_state(from);
-  if (s == kNoState || !goal_reachable(g.system, s, {})) {
-    return std::numeric_limits<double>::infinity();
-  }
+  if (s == kNoState) return std::numeric_limits<double>::infinity();
+  if (g.reachable.empty()) g.reachable.assign(static_cast<std::size_t>(num_states()), -1);
+  signed char& r = g.reachable[static_cast<std::size_t>(s)];
+  if (r < 0) r = goal_reachable(g.system, s, {}) ? 1 : 0;
+  if (r == 0) return std::numeric_limits<double>::infinity();
   return -g.static_solution.values[static_cast<std::size_t>(s)];
 }
 
@@ -139,8 +158,14 @@ PortSpecs planner_ports() {
                      in("mpc", PortType::kMpcResult, false, "the control layer's last solve")},
           .outputs = {out("plan", PortType::kPlan, "the action plan (feasible or why not)"),
                       out("reference", PortType::kReferenceTrajectory,
-                          "y(t_k) .. y(t_k+H), the window the MPC tracks")}};
+                          "y(t_k) .. y(t_k+H), the window the MPC tracks"),
+                      out("paused", PortType::kFlag,
+                          "y is held: a walking person's forecast crosses the way ahead")}};
 }
+
+// The persons' observed ways enter planning as standing persons this far
+// apart (their penalty discs, robot + person radius + margin, overlap).
+constexpr double kWaySpacingM = 0.6;
 
 // The rl_planner component (see components.h).
 class PlannerComponent final : public Component {
@@ -198,16 +223,10 @@ class PlannerComponent final : public Component {
     c.send("plan", std::move(msg));
     if (!plan_feasible_ || reference_.empty()) return;
     // The window y(t_k) .. y(t_k+H). Time along y runs at the robot's speed
-    // factor (half in z2), so slowing down near a person is no deviation.
-    const int h = ctx_.scenario->control.horizon;
-    ReferenceTrajectory window{.dt_s = ctx_.scenario->control.dt_s, .poses = {}};
-    window.poses.reserve(static_cast<std::size_t>(h) + 1);
-    const std::size_t i0 = index();
-    for (int j = 0; j <= h; ++j) {
-      window.poses.push_back(
-          reference_[std::min(i0 + static_cast<std::size_t>(j), reference_.size() - 1)]);
-    }
-    c.send("reference", std::move(window));
+    // factor (half in z2), so slowing down near a person is no deviation;
+    // it is compressed by up to executive.reference_speedup where the next
+    // steps' speed and turn rate stay within reference_limit_fraction of the
+    // robot's bounds (the plan's primitives are timed for a slow robot).
     double factor = 1.0;
     if (tracks != nullptr) {
       for (const PersonTrack& p : *tracks) {
@@ -216,7 +235,69 @@ class PlannerComponent final : public Component {
         }
       }
     }
-    progress_ += factor;
+    const int h = ctx_.scenario->control.horizon;
+    double rate = factor * time_rate(h);
+    // Wait on the spot (it is safe, or person_threat would have switched to
+    // yield) while a walking person's forecast crosses the way ahead.
+    const bool paused =
+        cfg.pause_for_persons && tracks != nullptr && way_ahead_threatened(*pose, *tracks, rate, t);
+    if (paused) rate = 0.0;
+    ReferenceTrajectory window{.dt_s = ctx_.scenario->control.dt_s, .poses = {}};
+    window.poses.reserve(static_cast<std::size_t>(h) + 1);
+    for (int j = 0; j <= h; ++j) {
+      const auto i = static_cast<std::size_t>(std::floor(progress_ + j * rate + 1e-9));
+      window.poses.push_back(reference_[std::min(i, reference_.size() - 1)]);
+    }
+    c.send("reference", std::move(window));
+    c.send("paused", paused);
+    progress_ += rate;
+  }
+
+  // Does following y at `rate` over the evasion horizon bring the robot
+  // closer to a walking person's forecast than the margin (growing with lead
+  // time), while standing where it is would not?
+  bool way_ahead_threatened(const Pose2& pose, const PersonTracks& tracks, double rate, double t) {
+    person_forecasts(ctx_, tracks, t, forecasts_);
+    const EvasionSettings s = evasion_settings(ctx_);
+    const double rr = ctx_.scenario->robot.radius_m;
+    if (standing_threat(pose.position(), rr, forecasts_, s).threat) return false;
+    for (const ForecastPath& f : forecasts_) {
+      if (!f.walking) continue;
+      const double now = (f.positions.front() - pose.position()).norm() - f.radius_m - rr;
+      for (std::size_t k = 1; k < f.positions.size(); ++k) {
+        const auto i =
+            static_cast<std::size_t>(std::floor(progress_ + static_cast<double>(k) * rate + 1e-9));
+        const Vec2 at = reference_[std::min(i, reference_.size() - 1)].position();
+        const double c = (f.positions[k] - at).norm() - f.radius_m - rr -
+                         s.growth_m_s * static_cast<double>(k) * s.dt_s;
+        if (c < s.margin_m && c < now - 0.05) return true;
+      }
+    }
+    return false;
+  }
+
+  // How many reference steps one tick advances (before the z2 factor): the
+  // speed-up, capped so that the steps over the horizon ahead need at most
+  // the limit fraction of the robot's speed and turn rate (z2 halves both
+  // the rate and the robot's bounds).
+  double time_rate(int h) const {
+    const ExecutiveConfig& cfg = *ctx_.config;
+    const RobotParams& robot = ctx_.scenario->robot;
+    const double dt = ctx_.scenario->control.dt_s;
+    double ds = 0.0, dphi = 0.0;
+    const std::size_t i0 = index();
+    const std::size_t n = std::min(reference_.size(), i0 + static_cast<std::size_t>(h) + 2);
+    for (std::size_t i = i0 + 1; i < n; ++i) {
+      ds = std::max(ds, (reference_[i].position() - reference_[i - 1].position()).norm());
+      dphi = std::max(dphi, std::abs(wrap_angle(reference_[i].phi - reference_[i - 1].phi)));
+    }
+    double rate = std::max(1.0, cfg.reference_speedup);
+    const double v = cfg.reference_limit_fraction * robot.speed_max_m_s * dt;
+    const double w = cfg.reference_limit_fraction *
+                     std::min(robot.turn_rate_max_rad_s, -robot.turn_rate_min_rad_s) * dt;
+    if (ds > 1e-12) rate = std::min(rate, v / ds);
+    if (dphi > 1e-12) rate = std::min(rate, w / dphi);
+    return std::max(1.0, rate);
   }
 
   std::size_t index() const { return static_cast<std::size_t>(std::floor(progress_ + 1e-9)); }
@@ -235,6 +316,14 @@ class PlannerComponent final : public Component {
         f.positions.push_back(p.position + p.velocity * tk);
       }
       forecasts.push_back(std::move(f));
+    }
+    if (ctx_.config->avoid_person_ways && ctx_.trails != nullptr) {
+      const double radius = tracks->front().radius_m;
+      for (const Vec2& w : ctx_.trails->ways(kWaySpacingM)) {
+        forecasts.push_back({.positions = std::vector<Vec2>(static_cast<std::size_t>(steps) + 1, w),
+                             .step_s = step,
+                             .radius_m = radius});
+      }
     }
     return person_penalties(a, forecasts, pc.person_penalty, pc.person_margin_m);
   }
@@ -397,6 +486,7 @@ class PlannerComponent final : public Component {
   GoalModel* model_ = nullptr;
   std::unique_ptr<Replanner> replanner_;
   std::vector<Pose2> reference_;
+  std::vector<ForecastPath> forecasts_;
   std::vector<int> actions_;
   bool plan_feasible_ = false;
   std::string reason_;

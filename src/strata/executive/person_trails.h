@@ -1,0 +1,84 @@
+#pragma once
+/// @file
+/// The ways each person has been seen to walk, for forecasts beyond
+/// constant velocity (identification of the persons' habits, SPEC §1.3).
+///
+/// Long forecasts need a steadier velocity than the MPC's Kalman tracker
+/// gives (its heading wanders by some 20° at a 0.02 m measurement noise,
+/// which over 4 s is a metre): observe() fits position and velocity by least
+/// squares to the last window_s of raw measurements (to the last half of it
+/// when the fit's residual shows a turn), about 0.02 m/s of velocity noise.
+///
+/// Persons in a home walk the same ways again and again, and a person who
+/// stands at the end of a way walks off along one of them — which a
+/// constant-velocity model, which predicts a standing person to stand on,
+/// cannot foresee: a robot waiting in that way is walked into when the
+/// person departs. So the tracker records every person's walking positions
+/// (every record_every_s), and forecasts() adds, to the constant-velocity
+/// hypothesis, the way the person walked on from each of its last few
+/// passes near where it is now (heading alike when it walks), re-timed at
+/// its current speed (a standing person: the fastest it was seen to walk,
+/// departing at once).
+
+#include <cstddef>
+#include <vector>
+
+#include "strata/executive/evasion.h"
+
+namespace strata {
+
+struct PersonTrailsOptions {
+  double window_s = 1.0;              ///< least-squares window of the velocity fit
+  double record_every_s = 0.2;        ///< trail sampling while walking
+  double match_radius_m = 0.4;        ///< a pass is "near" within this distance
+  double recent_s = 4.0;              ///< passes newer than this are the current walk
+  int max_hypotheses = 3;             ///< trail hypotheses per person (the newest passes)
+  std::size_t max_samples = 4000;     ///< per person; the oldest half is dropped beyond
+  bool trails_while_walking = false;  ///< trail hypotheses for walking persons too
+};
+
+class PersonTrails {
+ public:
+  explicit PersonTrails(PersonTrailsOptions options = {}) : o_(options) {}
+
+  /// Fuses person `person`'s raw measured position at time t_s (strictly
+  /// increasing per person) and records its trail while it walks.
+  void observe(int person, const Vec2& measured, double radius_m, double t_s,
+               const EvasionSettings& s);
+
+  /// The fitted position and velocity (nullptr before the first observe()).
+  const MovingDisc* estimate(int person) const;
+
+  /// Appends the hypotheses of person `person` at time t_s to `out`: the
+  /// constant-velocity one of estimate() first, then the trail hypotheses
+  /// (each marked walking, settings.steps() + 1 positions). Nothing before
+  /// the first observe().
+  void forecasts(int person, double t_s, const EvasionSettings& s,
+                 std::vector<ForecastPath>& out) const;
+  void set_max_hypotheses(int n) { o_.max_hypotheses = n; }
+
+  std::size_t samples(int person) const;
+  /// Every person's observed walking positions, thinned to at least
+  /// spacing_m apart (the persons' habitual ways).
+  std::vector<Vec2> ways(double spacing_m) const;
+
+ private:
+  struct Sample {
+    Vec2 position;
+    Vec2 velocity;
+    double time_s;
+  };
+  struct Trail {
+    std::vector<Vec2> window;  // raw measurements, oldest first
+    std::vector<double> window_t;
+    MovingDisc estimate;
+    bool has_estimate = false;
+    std::vector<Sample> samples;
+    double last_s = -1e18;
+    double max_speed_m_s = 0.0;
+  };
+  PersonTrailsOptions o_;
+  std::vector<Trail> trails_;
+};
+
+}  // namespace strata

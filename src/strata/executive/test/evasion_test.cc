@@ -1,0 +1,170 @@
+// Evasion of walking persons (evasion.h, person_trails.h) and, in the closed
+// loop, a person walking straight at a robot standing at a pick: the
+// adaptation layer switches to `yield` and the robot steps aside in time.
+
+#include "strata/executive/evasion.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "strata/executive/mission.h"
+#include "strata/executive/person_trails.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+namespace {
+
+EvasionSettings settings() {
+  return {};
+}
+
+TEST(StandingThreat, WalkingAtTheRobotIsAThreatStandingOrWalkingAwayIsNot) {
+  const EvasionSettings s = settings();
+  const Vec2 robot(0.0, 0.0);
+  const MovingDisc at_robot{.position = {3.0, 0.0}, .velocity = {-1.0, 0.0}, .radius_m = 0.25};
+  const MovingDisc away{.position = {1.0, 0.0}, .velocity = {1.0, 0.0}, .radius_m = 0.25};
+  const MovingDisc standing{.position = {0.7, 0.0}, .velocity = {0.0, 0.0}, .radius_m = 0.25};
+  const MovingDisc passing{.position = {3.0, 2.0}, .velocity = {-1.0, 0.0}, .radius_m = 0.25};
+  const std::vector<ForecastPath> threat = {constant_velocity_forecast(0, at_robot, s)};
+  const ThreatAssessment a = standing_threat(robot, 0.3, threat, s);
+  EXPECT_TRUE(a.threat);
+  EXPECT_EQ(a.person, 0);
+  EXPECT_LT(a.margin_m, 0.0);
+  for (const MovingDisc& p : {away, standing, passing}) {
+    const std::vector<ForecastPath> f = {constant_velocity_forecast(0, p, s)};
+    EXPECT_FALSE(standing_threat(robot, 0.3, f, s).threat)
+        << p.position.transpose() << " v " << p.velocity.transpose();
+  }
+}
+
+// Closed loop without the executive: the true person at constant velocity,
+// the robot driven by the planner's first input every tick through the flow
+// with the z2 slow-down.
+double evade_in_open_room(const Vec2& person_start, const Vec2& person_velocity, double phi0,
+                          bool* moved_at_contact) {
+  const RobotParams robot;
+  const EvasionSettings s = settings();
+  EvasionPlanner planner(robot, s, nullptr);
+  RobotState x(0.0, 0.0, phi0);
+  Vec2 q = person_start;
+  double min_clearance = 1e9;
+  *moved_at_contact = false;
+  for (int k = 0; k < 80; ++k) {
+    const MovingDisc p{.position = q, .velocity = person_velocity, .radius_m = 0.25};
+    const std::vector<ForecastPath> f = {constant_velocity_forecast(0, p, s)};
+    const RobotInput u = planner.plan(x, f);
+    EXPECT_LE(u[0], robot.speed_max_m_s);
+    EXPECT_GE(u[0], robot.speed_min_m_s);
+    const bool near = (q - x.head<2>()).norm() < robot.slow_radius_m;
+    const RobotState next = robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, u, 0.1);
+    const Vec2 q1 = q + person_velocity * 0.1;
+    const double c = min_distance_linear_motion(x.head<2>(), next.head<2>(), q, q1) - 0.55;
+    if (c < 0 && (next - x).head<2>().norm() > 0.005) *moved_at_contact = true;
+    min_clearance = std::min(min_clearance, c);
+    x = next;
+    q = q1;
+  }
+  return min_clearance;
+}
+
+TEST(EvasionPlanner, StepsOutOfTheWayOfAPersonWalkingStraightAtTheRobot) {
+  // Facing across the person's way, facing along it towards the person, and
+  // with the person coming from behind.
+  for (double phi : {0.0, 1.5707963267948966, -1.5707963267948966}) {
+    bool moved = false;
+    const double c = evade_in_open_room({4.5, 0.0}, {-1.0, 0.0}, phi, &moved);
+    EXPECT_GT(c, 0.0) << "phi " << phi;
+    EXPECT_FALSE(moved) << "phi " << phi;
+  }
+}
+
+TEST(EvasionPlanner, StandsStillWhenNobodyComes) {
+  EvasionPlanner planner(RobotParams{}, settings(), nullptr);
+  const MovingDisc p{.position = {3.0, 3.0}, .velocity = {0.0, 1.0}, .radius_m = 0.25};
+  const std::vector<ForecastPath> f = {constant_velocity_forecast(0, p, settings())};
+  const RobotInput u = planner.plan(RobotState(0.0, 0.0, 0.0), f);
+  EXPECT_EQ(u[0], 0.0);
+  EXPECT_EQ(u[1], 0.0);
+  EXPECT_FALSE(planner.last_braked());
+}
+
+TEST(PersonTrails, AStandingPersonIsForecastToWalkBackTheWayItCame) {
+  const EvasionSettings s = settings();
+  PersonTrails trails;
+  // Walks from (0, 0) to (4, 0) at 1 m/s, turns and walks back, and again.
+  double t = 0.0;
+  auto walk = [&](double x0, double x1) {
+    const double dir = x1 > x0 ? 1.0 : -1.0;
+    for (double x = x0; dir * (x1 - x) > 1e-9; x += dir * 0.1, t += 0.1) {
+      trails.observe(0, Vec2(x, 0.0), 0.25, t, s);
+    }
+  };
+  walk(0.0, 4.0);
+  walk(4.0, 0.0);
+  walk(0.0, 4.0);
+  for (int k = 0; k < 15; ++k, t += 0.1) trails.observe(0, Vec2(4.0, 0.0), 0.25, t, s);  // stands
+  EXPECT_GT(trails.samples(0), 50u);
+  ASSERT_NE(trails.estimate(0), nullptr);
+  EXPECT_LT(trails.estimate(0)->velocity.norm(), 1e-6);
+  std::vector<ForecastPath> f;
+  trails.forecasts(0, t, s, f);
+  ASSERT_GE(f.size(), 2u);
+  EXPECT_FALSE(f.front().walking);  // constant velocity: stands
+  EXPECT_TRUE(f[1].walking);
+  ASSERT_EQ(static_cast<int>(f[1].positions.size()), s.steps() + 1);
+  // Back towards (0, 0) at the fastest speed seen (1 m/s) over the horizon.
+  EXPECT_NEAR(f[1].positions.back().x(), 4.0 - s.horizon_s, 0.3);
+  EXPECT_NEAR(f[1].positions.back().y(), 0.0, 0.1);
+  // A robot standing in that way is threatened; the constant-velocity model
+  // alone does not see it.
+  EXPECT_TRUE(standing_threat({2.5, 0.2}, 0.3, f, s).threat);
+  const std::vector<ForecastPath> cv = {f.front()};
+  EXPECT_FALSE(standing_threat({2.5, 0.2}, 0.3, cv, s).threat);
+}
+
+// A pick that takes 15 s at `shelf`, and a person who walks straight through
+// the shelf's approach pose (and never yields).
+const char* kHeadOn = R"(name: head_on
+seed: 3
+map: {size: [7.0, 4.0], resolution: 0.05, border_walls: 0.1}
+places:
+  shelf: {x: 3.5, y: 2.0, phi: 0.0}
+  desk: {x: 3.5, y: 3.2, phi: 0.0}
+robot: {radius: 0.3, speed: [-0.2, 1.0], turn_rate: [-1.0, 1.0], slow_radius: 1.2,
+        start: {x: 3.5, y: 2.0, phi: 0.0}}
+persons:
+  - {name: walker, radius: 0.25, route: [[6.6, 2.0], [0.4, 2.0]], loop: false,
+     speed: [1.0, 1.0], dwell: [2.0, 2.0], skip_probability: 0, turn_back_probability: 0,
+     pace_change_mean_s: 0}
+sensing: {measurement_noise: 0.02}
+tasks:
+  - {object: box, from: shelf, to: desk}
+planning: {cell_size_m: 0.25, heading_bins: 8, primitive_time_s: 1.0, speed_factor_m_s: 0.25}
+)";
+
+TEST(EvasionMission, APersonWalkingStraightAtAStandingRobotMakesNoContact) {
+  const Scenario sc = load_scenario_text(kHeadOn, "head_on.yaml");
+  MissionOptions o;
+  o.executive.handle_dwell_s = 15.0;  // the robot stands at the shelf when the person comes
+  o.executive.max_mission_s = 120.0;
+  const MissionResult r = run_mission(sc, o);
+  const MissionSummary& s = r.summary;
+  EXPECT_EQ(s.collisions_person, 0);
+  EXPECT_EQ(s.collisions_person_moving, 0);
+  EXPECT_EQ(s.collisions_static, 0);
+  EXPECT_GT(s.min_person_clearance_m, 0.0);
+  EXPECT_EQ(s.deliveries_done, 1);
+  // The robot was handling (standing) when the threat fired and yielded.
+  auto yield = std::find_if(r.trace.mode_switches.begin(), r.trace.mode_switches.end(),
+                            [](const ModeSwitchRecord& m) { return m.to == "yield"; });
+  ASSERT_NE(yield, r.trace.mode_switches.end());
+  EXPECT_EQ(yield->from, "handle");
+  EXPECT_EQ(yield->predicate, "person_threat");
+  EXPECT_EQ(yield->values.at("person_threat"), 1.0);
+}
+
+}  // namespace
+}  // namespace strata
