@@ -6,7 +6,12 @@ PRESET ?= release
 deps:
 	bash scripts/install-deps.sh
 
+# A build folder configured by another generator (older checkouts used Unix
+# Makefiles) cannot be reconfigured with Ninja: start it afresh.
 build: deps
+	@if [ -f build/$(PRESET)/CMakeCache.txt ] && \
+	  ! grep -qx 'CMAKE_GENERATOR:INTERNAL=Ninja' build/$(PRESET)/CMakeCache.txt; then \
+	  rm -rf build/$(PRESET); fi
 	cmake --preset $(PRESET) > /dev/null
 	cmake --build --preset $(PRESET)
 

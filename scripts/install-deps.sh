@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake ninja-build pkg-config git
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev libnanoflann-dev libsqlite3-dev libmuparser-dev
   libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
