@@ -13,7 +13,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSafeBuffer = 0.05;       // safe manoeuvres keep this much beyond the margin
 constexpr double kEarlyWindowS = 0.3;      // "contact is imminent" looks this far ahead
 constexpr double kPreviousBonus = 0.02;    // hysteresis for the previous manoeuvre, m
-constexpr double kCloseClearanceM = 0.12;  // a person this close: move only to gain clearance
+constexpr double kCloseClearanceM = 0.18;  // a person this close: move only to gain clearance
 
 }  // namespace
 
