@@ -2,19 +2,15 @@
 // and `strata kb stats|clear|export FILE` on experience stores in a temp dir.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "cli_harness.h"
 #include "strata/knowledge/experience_store.h"
 #include "strata/knowledge/knowledge_store.h"
 
@@ -22,58 +18,22 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using strata::test::Outcome;
+using strata::test::read_file;
 
 int line_count(const std::string& text) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
-// A scratch folder per test, removed at the end.
-class Scratch {
+// A scratch folder per test that is also the working directory of `strata`
+// (a default store would land there, never in the source tree).
+class Scratch : public strata::test::ScratchDir {
  public:
-  Scratch() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    for (char& c : name) {
-      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    }
-    dir_ = fs::temp_directory_path() / ("strata_kb_cli_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  ~Scratch() { fs::remove_all(dir_); }
-  fs::path operator/(const std::string& leaf) const { return dir_ / leaf; }
-  const fs::path& dir() const { return dir_; }
-
-  // `strata ARGS` with the scratch folder as working directory (a default
-  // store would land there, never in the source tree); `env` is prepended
-  // as shell assignments (e.g. "STRATA_EXPERIENCE=/tmp/x").
+  Scratch() : ScratchDir("strata_kb_cli_") {}
+  const fs::path& dir() const { return path(); }
   Outcome strata(const std::string& args, const std::string& env = "") const {
-    const fs::path out = dir_ / "stdout.txt";
-    const fs::path err = dir_ / "stderr.txt";
-    const std::string cmd = "cd '" + dir_.string() + "' && " + env + " '" STRATA_BINARY "' " +
-                            args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return strata::test::run_strata(args, path(), path(), env);
   }
-
- private:
-  fs::path dir_;
 };
 
 std::string quoted(const fs::path& p) {
@@ -200,7 +160,7 @@ TEST(KbCli, ExportWritesTheStoredSituationsAndClearEmptiesTheStore) {
   const Outcome ex = tmp.strata(at + "export " + quoted(file));
   ASSERT_EQ(ex.exit_code, 0) << ex.err;
   nlohmann::json j;
-  ASSERT_NO_THROW(j = nlohmann::json::parse(slurp(file)));
+  ASSERT_NO_THROW(j = nlohmann::json::parse(read_file(file)));
   ASSERT_EQ(j.at("situations").size(), 5u);
   for (int i = 0; i < 5; ++i) {
     const strata::Situation want = situation(i);
@@ -222,7 +182,7 @@ TEST(KbCli, ExportWritesTheStoredSituationsAndClearEmptiesTheStore) {
   st = stats_of(tmp, at + "stats --json");
   EXPECT_EQ(st.at("situations").get<int>(), 0);
   ASSERT_EQ(tmp.strata(at + "export " + quoted(file)).exit_code, 0);
-  EXPECT_TRUE(nlohmann::json::parse(slurp(file)).at("situations").empty());
+  EXPECT_TRUE(nlohmann::json::parse(read_file(file)).at("situations").empty());
 }
 
 TEST(KbCli, UnwritableExportPathExits2WithOneLine) {

@@ -2,72 +2,34 @@
 // of every malformed file in tests/data/bad/, and byte-identical runs.
 
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "cli_harness.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using strata::test::Outcome;
+using strata::test::read_file;
 
 std::string first_line(const std::string& text) {
   return text.substr(0, text.find('\n'));
 }
 
-// A fresh folder per test, removed at the end.
-class TempDir {
+class TempDir : public strata::test::ScratchDir {
  public:
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    std::replace_if(
-        name.begin(), name.end(),
-        [](char c) { return !std::isalnum(static_cast<unsigned char>(c)); }, '_');
-    path_ =
-        fs::temp_directory_path() / ("strata_cli_test_" + std::to_string(::getpid()) + "_" + name);
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+  TempDir() : ScratchDir("strata_cli_test_") {}
 };
 
 // Runs `strata ARGS` in `cwd` (default: the source dir, so paths read as in the docs).
 Outcome run_strata(const std::string& args, const fs::path& scratch,
                    const fs::path& cwd = STRATA_SOURCE_DIR) {
-  const fs::path out = scratch / "stdout.txt";
-  const fs::path err = scratch / "stderr.txt";
-  const std::string cmd = "cd '" + cwd.string() + "' && '" STRATA_BINARY "' " + args + " >'" +
-                          out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome o;
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = read_file(out);
-  o.err = read_file(err);
-  return o;
+  return strata::test::run_strata(args, scratch, cwd);
 }
 
 const char* kBadDir = "tests/data/bad";
