@@ -105,12 +105,7 @@ int run_plan(const PlanArgs& args) {
   PlanningProblem static_problem = problem;
   static_problem.penalties = nullptr;
 
-  const LearnerOptions lo{.alpha = cfg.alpha,
-                          .gamma = cfg.gamma,
-                          .epsilon = cfg.epsilon,
-                          .epsilon_decay = cfg.epsilon_decay,
-                          .epsilon_min = cfg.epsilon_min,
-                          .lambda = cfg.lambda};
+  const LearnerOptions lo = learner_options(cfg);
   const std::unique_ptr<Planner> planner = make_planner(cfg.learner, lo);
 
   // Initialisation (--init static): stored experience for this (map, robot,

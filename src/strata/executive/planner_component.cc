@@ -359,12 +359,7 @@ class PlannerComponent final : public Component {
                             .max_steps = pc.max_steps,
                             .initial_q = {},
                             .greedy_evaluator = {}};
-    const LearnerOptions lo{.alpha = pc.alpha,
-                            .gamma = pc.gamma,
-                            .epsilon = pc.epsilon,
-                            .epsilon_decay = pc.epsilon_decay,
-                            .epsilon_min = pc.epsilon_min,
-                            .lambda = pc.lambda};
+    const LearnerOptions lo = learner_options(pc);
     PlanRecord rec{.time_s = t,
                    .leg = ctx_.tasks->leg(),
                    .trigger = trigger,

@@ -7,6 +7,8 @@
 #include "strata/core/error.h"
 #include "strata/planning/convergence.h"
 #include "strata/planning/learners.h"
+#include "strata/planning/planning_config.h"
+#include "strata/planning/planning_config.h"
 #include "strata/planning/value_iteration.h"
 
 namespace strata {
@@ -165,6 +167,15 @@ std::unique_ptr<Planner> make_planner(std::string_view name, const LearnerOption
     known += (known.empty() ? "" : ", ") + info.name;
   throw InputError({}, "learner",
                    "unknown learner '" + std::string(name) + "' (known: " + known + ")");
+}
+
+LearnerOptions learner_options(const PlanningConfig& config) {
+  return LearnerOptions{.alpha = config.alpha,
+                        .gamma = config.gamma,
+                        .epsilon = config.epsilon,
+                        .epsilon_decay = config.epsilon_decay,
+                        .epsilon_min = config.epsilon_min,
+                        .lambda = config.lambda};
 }
 
 }  // namespace strata

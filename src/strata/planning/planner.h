@@ -130,6 +130,10 @@ struct LearnerOptions {
   int vi_max_iterations = 100000;
 };
 
+struct PlanningConfig;
+/// The learner settings of a scenario's `planning:` block.
+LearnerOptions learner_options(const PlanningConfig& config);
+
 struct EpisodeStats {
   double total_reward = 0.0;  ///< the return of the (exploring) episode
   int steps = 0;
