@@ -152,4 +152,18 @@ TEST(Cli, RunOfABadScenarioIsBadInput) {
       "tests/data/bad/unknown_key.yaml:15:3: robot.radiu: unknown key (did you mean 'radius'?)");
 }
 
+TEST(Cli, PlanSetOverridesAPlanningParameterAndRejectsAnUnknownKey) {
+  TempDir tmp;
+  const std::string base =
+      "plan kitchen --from kitchenette --to table --no-experience --json "
+      "--curve '' --set planning.episodes=3 --set planning.alpha=0.5";
+  const Outcome o = run_strata(base, tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_NE(o.out.find("\"episodes\": 3,"), std::string::npos) << o.out;
+
+  const Outcome bad = run_strata(base + " --set planning.alfa=0.5", tmp.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(first_line(bad.err).find("planning.alfa"), std::string::npos) << bad.err;
+}
+
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "strata/cli/commands.h"
 #include "strata/cli/json_number.h"
+#include "strata/cli/mission_output.h"
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/knowledge/experience_store.h"
@@ -44,6 +45,7 @@ struct PlanArgs {
   std::string experience_path;
   std::string curve_path = "learning_curve.csv";
   std::string trajectory_path;
+  std::vector<std::string> settings;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -60,8 +62,8 @@ const Place& place_or_throw(const Scenario& sc, const std::string& name, const c
 
 int run_plan(const PlanArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Scenario sc =
-      args.scenario == "kitchen" ? builtin_kitchen() : load_scenario_file(args.scenario);
+  ExecutiveConfig unused_executive;
+  const Scenario sc = load_with_settings(args.scenario, args.settings, unused_executive);
   const Place& from = place_or_throw(sc, args.from, "--from");
   const Place& to = place_or_throw(sc, args.to, "--to");
   PlanningConfig cfg = sc.planning;
@@ -276,6 +278,9 @@ void add_plan_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--curve", args->curve_path, "learning-curve CSV to write ('' for none)");
   cmd->add_option("--trajectory", args->trajectory_path,
                   "write the plan's reference trajectory y(t) as CSV");
+  cmd->add_option("--set", args->settings,
+                  "key=value for any scenario parameter, e.g. planning.alpha=0.5 (see `run`)")
+      ->allow_extra_args(false);
   cmd->callback([args, &exit_code] { exit_code = run_plan(*args); });
 }
 
