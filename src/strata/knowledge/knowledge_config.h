@@ -30,7 +30,7 @@ struct SimilarityWeights {
 struct KnowledgeConfig {
   bool enabled = true;
   int capacity = 100000;                 ///< situations kept before the oldest are evicted
-  std::string index = "kdtree";          ///< nearest-neighbour backend: kdtree or linear
+  std::string index = "kdtree";          ///< nearest-neighbour backend: kdtree, nanoflann or linear
   double max_distance = 0.5;             ///< beyond this key distance nothing is similar
   double hit_relative_tolerance = 0.05;  ///< re-simulated cost may exceed the promise by this share
   double hit_absolute_tolerance = 1e-3;  ///< ... plus this much
@@ -39,7 +39,7 @@ struct KnowledgeConfig {
   void visit_params(ParamVisitor& v) {
     v.field("enabled", enabled, "use the knowledge base");
     v.field("capacity", capacity, "stored situations before eviction", {.min = 1, .max = 10000000});
-    v.choice("index", index, "nearest-neighbour index", {"kdtree", "linear"});
+    v.choice("index", index, "nearest-neighbour index", {"kdtree", "nanoflann", "linear"});
     v.field("max_distance", max_distance, "largest key distance still similar",
             {.min = 0.0, .max = 1e6});
     v.field("hit_relative_tolerance", hit_relative_tolerance,

@@ -53,9 +53,9 @@ class BoundedResult {
   // so it is widened by one ulp: a point at exactly the radius, or tied with
   // the current worst, still reaches insert(), which decides the tie by id as
   // the linear scan does.
-  float worstDist() const {
-    return std::nextafter(full() ? static_cast<float>(out_[count_ - 1].distance) : max_sq_, kInf);
-  }
+  float worstDist() const { return std::nextafter(bound(), kInf); }
+  // The squared distance a key must not exceed to enter the result.
+  float bound() const { return full() ? static_cast<float>(out_[count_ - 1].distance) : max_sq_; }
   bool addPoint(float dist_sq, std::uint32_t index) {
     if (!(*alive_)[index]) return true;
     insert(dist_sq, (*ids_)[index]);
@@ -149,7 +149,7 @@ struct KeySet {
   }
 };
 
-// Leaf size of the static trees. A search of a revisited situation in 10⁵
+// Leaf size of the nanoflann trees. A search of a revisited situation in 10⁵
 // kitchen keys visits about 37 nodes and 100 points at 32 (45 and 63 at 16,
 // 55 and 40 at 8); the time per query was the same within noise from 8 to 64
 // (memory latency and branch misses dominate, not the distance sums); 32
@@ -160,7 +160,7 @@ constexpr std::size_t kLeafSize = 32;
 // so a leaf's points are contiguous in memory (one sequential read instead of
 // a cache miss per point). Deletion is lazy: a dead flag, checked only for the
 // few candidates closer than the current best.
-class StaticLevel {
+class NanoflannLevel {
  public:
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, KeySet>,
                                                    KeySet, kKeyDim, std::uint32_t>;
@@ -235,6 +235,253 @@ class StaticLevel {
   std::unique_ptr<Tree> tree_;
 };
 
+// The static tree of the `kdtree` backend (it replaced nanoflann's, kept as
+// the `nanoflann` backend: 2.5 times faster for a situation unlike the stored
+// ones at 10⁵ kitchen keys, 5.9 → 2.3 µs in a 0.5 ball). What makes it fast:
+//  - leaves of kLeaf keys stored dimension by dimension (structure of
+//    arrays), so a leaf's distances are computed for all its keys at once
+//    (the loops vectorise) instead of key by key with a branch per key;
+//  - each leaf keeps its keys' tight bounding box, tested before the scan:
+//    about 2 in 3 leaves the search reaches are skipped by it;
+//  - the split dimension is the one of largest variance (not of largest
+//    spread, which one outlier decides) and the split value its mean, moved
+//    to the quartiles if it would leave fewer than a quarter on one side:
+//    12 % fewer nodes and leaves per search than nanoflann's sliding midpoint
+//    of the widest dimension in the kitchen data;
+//  - a removed key's coordinates become +∞, so it is never a candidate and
+//    the scan needs no per-key flag.
+// Leaf size, measured (10⁵ kitchen keys, novel situations, 0.5 ball): 16 →
+// 2.8 µs, 32 → 2.2, 48 → 1.9, 64 → 2.3; 48 is also best for the revisited
+// situations and for smaller balls. The search is nanoflann's: nearer child
+// first, the farther one only if the incremental distance to its cell (the
+// split planes crossed so far) does not exceed the current bound.
+//
+// Exactness: a key is skipped only if a lower bound of its distance exceeds
+// the result's bound. The box bound sums, dimension by dimension from 0,
+// terms no larger than the key's own, so in floating point too it never
+// exceeds the key's distance (rounding is monotone). The incremental cell
+// bound adds and subtracts, so it can round up; it is compared with a
+// relative slack of 2⁻¹⁶, far above that rounding. Every key within the
+// bound therefore reaches BoundedResult::insert, which decides exactly (and
+// ties by id) as the linear scan does, from the same float distance.
+class SoaTreeLevel {
+ public:
+  static constexpr std::size_t kLeaf = 48;
+
+  std::size_t points() const { return points_; }
+  std::size_t live() const { return points_ - dead_; }
+  std::size_t dead() const { return dead_; }
+
+  void collect(std::vector<StoredKey>& keys, std::vector<std::uint64_t>& ids) const {
+    for (std::size_t p = 0; p < ids_.size(); ++p) {
+      if (!alive_[p]) continue;
+      const Leaf& leaf = leaves_[p / kLeaf];
+      StoredKey k{};
+      for (std::size_t d = 0; d < k.size(); ++d) k[d] = leaf.coord[d][p % kLeaf];
+      keys.push_back(k);
+      ids.push_back(ids_[p]);
+    }
+  }
+
+  template <class SlotFn>
+  void build(std::vector<StoredKey>&& keys, std::vector<std::uint64_t>&& ids, SlotFn&& slot) {
+    clear();
+    points_ = keys.size();
+    if (keys.empty()) return;
+    std::vector<std::uint32_t> order(keys.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+    slot_of_.assign(order.size(), 0);
+    nodes_.reserve(4 * keys.size() / kLeaf + 2);
+    leaves_.reserve(2 * keys.size() / kLeaf + 2);
+    divide(keys, order, 0, order.size());
+    ids_.assign(leaves_.size() * kLeaf, 0);
+    alive_.assign(ids_.size(), 0);
+    // Leaves were filled in order: the j-th key of `order` sits in slot j
+    // of the packed leaves, recorded by divide() in slot_of_.
+    for (std::size_t j = 0; j < order.size(); ++j) {
+      const std::uint32_t p = slot_of_[j];
+      ids_[p] = ids[order[j]];
+      alive_[p] = 1;
+      slot(ids_[p], p);
+    }
+    slot_of_.clear();
+    slot_of_.shrink_to_fit();
+  }
+
+  void kill(std::size_t p) {
+    alive_[p] = 0;
+    ++dead_;
+    Leaf& leaf = leaves_[p / kLeaf];
+    for (auto& dim : leaf.coord) dim[p % kLeaf] = kInf;
+  }
+
+  void search(BoundedResult& r, const StoredKey& q) const {
+    if (nodes_.empty()) return;
+    std::array<float, kKeyDim> cell{};
+    search_node(0, q, 0.0f, cell, r);
+  }
+
+  void clear() {
+    nodes_.clear();
+    leaves_.clear();
+    ids_.clear();
+    alive_.clear();
+    slot_of_.clear();
+    points_ = 0;
+    dead_ = 0;
+  }
+
+ private:
+  static constexpr float kInf = std::numeric_limits<float>::infinity();
+  static constexpr float kSlack = 1.0f + 1.0f / 65536.0f;
+
+  // Inner node: children are the next node (low side) and `right`; the low
+  // side's keys have coordinate `dim` ≤ low, the high side's ≥ high. Leaf:
+  // dim < 0 and `right` is the leaf's index.
+  struct Node {
+    float low = 0.0f, high = 0.0f;
+    std::int32_t dim = -1;
+    std::uint32_t right = 0;
+  };
+  struct Leaf {
+    std::array<float, kKeyDim> lo{}, hi{};
+    std::array<std::array<float, kLeaf>, kKeyDim> coord{};  // +∞: empty or removed
+  };
+
+  void divide(const std::vector<StoredKey>& keys, std::vector<std::uint32_t>& order, std::size_t b,
+              std::size_t e) {
+    const std::size_t me = nodes_.size();
+    nodes_.emplace_back();
+    if (e - b <= kLeaf) {
+      const std::size_t li = leaves_.size();
+      Leaf& leaf = leaves_.emplace_back();
+      for (auto& dim : leaf.coord) dim.fill(kInf);
+      leaf.lo.fill(kInf);
+      leaf.hi.fill(-kInf);
+      for (std::size_t j = b; j < e; ++j) {
+        const StoredKey& k = keys[order[j]];
+        for (std::size_t d = 0; d < k.size(); ++d) {
+          leaf.coord[d][j - b] = k[d];
+          leaf.lo[d] = std::min(leaf.lo[d], k[d]);
+          leaf.hi[d] = std::max(leaf.hi[d], k[d]);
+        }
+        slot_of_[j] = static_cast<std::uint32_t>(li * kLeaf + (j - b));
+      }
+      nodes_[me].right = static_cast<std::uint32_t>(li);
+      return;
+    }
+    // Dimension of largest variance (in double: sums of 10⁵ floats).
+    std::array<double, kKeyDim> sum{}, sq{};
+    for (std::size_t j = b; j < e; ++j) {
+      const StoredKey& k = keys[order[j]];
+      for (std::size_t d = 0; d < k.size(); ++d) {
+        sum[d] += k[d];
+        sq[d] += static_cast<double>(k[d]) * k[d];
+      }
+    }
+    const double n = static_cast<double>(e - b);
+    std::size_t dim = 0;
+    double best_var = -1.0;
+    for (std::size_t d = 0; d < kKeyDim; ++d) {
+      const double var = sq[d] / n - (sum[d] / n) * (sum[d] / n);
+      if (var > best_var) {
+        best_var = var;
+        dim = d;
+      }
+    }
+    const auto below = [&](std::uint32_t a, std::uint32_t c) {
+      return keys[a][dim] < keys[c][dim];
+    };
+    const float mean = static_cast<float>(sum[dim] / n);
+    auto mid_it = std::partition(order.begin() + static_cast<std::ptrdiff_t>(b),
+                                 order.begin() + static_cast<std::ptrdiff_t>(e),
+                                 [&](std::uint32_t a) { return keys[a][dim] < mean; });
+    std::size_t m = static_cast<std::size_t>(mid_it - order.begin());
+    const std::size_t lo = b + (e - b) / 4, hi = e - (e - b) / 4;
+    if (m < lo || m > hi) {
+      m = std::clamp(m, lo, hi);
+      std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(b),
+                       order.begin() + static_cast<std::ptrdiff_t>(m),
+                       order.begin() + static_cast<std::ptrdiff_t>(e), below);
+    }
+    float low = -kInf, high = kInf;
+    for (std::size_t j = b; j < m; ++j) low = std::max(low, keys[order[j]][dim]);
+    for (std::size_t j = m; j < e; ++j) high = std::min(high, keys[order[j]][dim]);
+    divide(keys, order, b, m);
+    const std::size_t right = nodes_.size();
+    divide(keys, order, m, e);
+    nodes_[me] = {low, high, static_cast<std::int32_t>(dim), static_cast<std::uint32_t>(right)};
+  }
+
+  // `cell[d]`: squared distance from q to the cell along d (split planes
+  // crossed on the way down); `lower` their sum.
+  void search_node(std::size_t n, const StoredKey& q, float lower, std::array<float, kKeyDim>& cell,
+                   BoundedResult& r) const {
+    const Node& node = nodes_[n];
+    if (node.dim < 0) {
+      scan_leaf(node.right, q, r);
+      return;
+    }
+    const std::size_t d = static_cast<std::size_t>(node.dim);
+    const float v = q[d];
+    const float to_low = v - node.low, to_high = v - node.high;
+    std::size_t near = n + 1, far = node.right;
+    float cut = to_high * to_high;
+    if (to_low + to_high >= 0.0f) {
+      std::swap(near, far);
+      cut = to_low * to_low;
+    }
+    search_node(near, q, lower, cell, r);
+    const float before = cell[d];
+    const float far_lower = lower + cut - before;
+    if (far_lower <= r.bound() * kSlack) {
+      cell[d] = cut;
+      search_node(far, q, far_lower, cell, r);
+      cell[d] = before;
+    }
+  }
+
+  void scan_leaf(std::size_t li, const StoredKey& q, BoundedResult& r) const {
+    const Leaf& leaf = leaves_[li];
+    float box = 0.0f;
+    for (std::size_t d = 0; d < kKeyDim; ++d) {
+      const float e = std::max(leaf.lo[d] - q[d], 0.0f) + std::max(q[d] - leaf.hi[d], 0.0f);
+      box += e * e;
+    }
+    float bound = r.bound();
+    if (box > bound * kSlack) return;
+    // The same float distance as squared_distance(): dimension by dimension
+    // from 0, (key − query)² = (query − key)² exactly.
+    std::array<float, kLeaf> dist{};
+    for (std::size_t d = 0; d < kKeyDim; ++d) {
+      const float v = q[d];
+      const std::array<float, kLeaf>& c = leaf.coord[d];
+      for (std::size_t i = 0; i < kLeaf; ++i) {
+        const float e = c[i] - v;
+        dist[i] += e * e;
+      }
+    }
+    int any = 0;
+    for (std::size_t i = 0; i < kLeaf; ++i) any |= dist[i] <= bound;
+    if (!any) return;
+    const std::uint64_t* ids = &ids_[li * kLeaf];
+    for (std::size_t i = 0; i < kLeaf; ++i) {
+      if (dist[i] <= bound) {
+        r.insert(dist[i], ids[i]);
+        bound = r.bound();
+      }
+    }
+  }
+
+  std::vector<Node> nodes_;
+  std::vector<Leaf> leaves_;
+  std::vector<std::uint64_t> ids_;  // per slot (leaf * kLeaf + lane)
+  std::vector<char> alive_;
+  std::vector<std::uint32_t> slot_of_;  // during build only
+  std::size_t points_ = 0;
+  std::size_t dead_ = 0;
+};
+
 // The newest insertions: a small buffer scanned linearly, stored dimension by
 // dimension so the scan vectorises (64 keys cost about 0.1 µs).
 class BufferLevel {
@@ -297,10 +544,12 @@ class BufferLevel {
 // dynamic forest for the recent keys: at 10⁵ keys its ~24 sub-trees and its
 // per-point removal check added about 0.5 µs to a query, the recent tree and
 // the buffer add about 0.35 µs, and insertion got cheaper (7 µs amortised
-// instead of 9.6 µs).
+// instead of 9.6 µs). `StaticLevel` is the static tree of the bulk and mid
+// levels: SoaTreeLevel (`kdtree`) or NanoflannLevel (`nanoflann`).
+template <class StaticLevel>
 class KdTreeIndex final : public NearestNeighbors {
  public:
-  KdTreeIndex() : NearestNeighbors("kdtree") {}
+  explicit KdTreeIndex(std::string name) : NearestNeighbors(std::move(name)) {}
 
  private:
   static constexpr std::size_t kMidShare = 32;
@@ -427,14 +676,16 @@ std::size_t NearestNeighbors::nearest(const SituationKey& query, double max_dist
 }
 
 std::unique_ptr<NearestNeighbors> make_nearest_neighbors(const std::string& name) {
-  if (name == "kdtree") return std::make_unique<KdTreeIndex>();
+  if (name == "kdtree") return std::make_unique<KdTreeIndex<SoaTreeLevel>>(name);
+  if (name == "nanoflann") return std::make_unique<KdTreeIndex<NanoflannLevel>>(name);
   if (name == "linear") return std::make_unique<LinearIndex>();
-  throw InputError({}, "knowledge_base.index",
-                   "unknown nearest-neighbour index '" + name + "' (known: kdtree, linear)");
+  throw InputError(
+      {}, "knowledge_base.index",
+      "unknown nearest-neighbour index '" + name + "' (known: kdtree, nanoflann, linear)");
 }
 
 std::vector<std::string> nearest_neighbors_names() {
-  return {"kdtree", "linear"};
+  return {"kdtree", "nanoflann", "linear"};
 }
 
 }  // namespace strata

@@ -1,17 +1,21 @@
 #pragma once
 /// @file
 /// A small nearest-neighbour interface over situation keys (situation.h),
-/// with interchangeable backends (after OMPL Lightning's experience database):
-/// `kdtree` — static nanoflann k-d trees on two levels plus a scanned buffer:
-/// the bulk of the keys in one tree, the recent ones in a second tree rebuilt
-/// every 64 insertions, the last ≤ 64 insertions scanned; the recent tree is
-/// merged into a new bulk tree when it exceeds 1/32 of the bulk (O(32 log n)
-/// per insertion, amortised). Deletion is lazy (a flag checked for the few
-/// candidates), a level half deleted is rebuilt. (nanoflann's dynamic forest
-/// for the recent keys, and alone, checks a deletion flag per visited point
-/// and searches ~24 sub-trees: slower at 10⁵ keys; see the .cc.) `linear` — a
-/// scan, the test oracle. Keys are kept in single precision by both (see the
-/// .cc). Both return the same answer: the k nearest keys within
+/// with interchangeable backends (after OMPL Lightning's experience database),
+/// all exact:
+/// `kdtree` — static k-d trees on two levels plus a scanned buffer: the bulk
+/// of the keys in one tree, the recent ones in a second tree rebuilt every 64
+/// insertions, the last ≤ 64 insertions scanned; the recent tree is merged
+/// into a new bulk tree when it exceeds 1/32 of the bulk (O(32 log n) per
+/// insertion, amortised). Deletion is lazy, a level half deleted is rebuilt.
+/// The trees are the project's own (leaves stored dimension by dimension and
+/// scanned all at once, a bounding box per leaf, variance splits; see the
+/// .cc): 2.5 times faster than nanoflann's for a situation unlike the stored
+/// ones. `nanoflann` — the same levels with nanoflann's static trees (the
+/// previous `kdtree`; nanoflann's dynamic forest alone checks a deletion flag
+/// per visited point and searches ~24 sub-trees: slower still at 10⁵ keys).
+/// `linear` — a scan, the test oracle. Keys are kept in single precision by
+/// all (see the .cc). All return the same answer: the k nearest keys within
 /// `max_distance`, ascending by distance, ties by id.
 
 #include <cstdint>
@@ -59,7 +63,7 @@ class NearestNeighbors {
   std::string name_;
 };
 
-/// "kdtree" or "linear"; throws InputError for another name.
+/// "kdtree", "nanoflann" or "linear"; throws InputError for another name.
 std::unique_ptr<NearestNeighbors> make_nearest_neighbors(const std::string& name);
 std::vector<std::string> nearest_neighbors_names();
 
