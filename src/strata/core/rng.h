@@ -16,9 +16,21 @@ class Rng {
   /// this one's future draws and reproducible from (seed, stream).
   Rng derive(std::uint64_t stream) const;
 
-  std::uint64_t next_u64();
+  // Inline: the learners draw about twice per Q update, and a call per draw
+  // kept the generator's state in memory in their inner loops.
+  std::uint64_t next_u64() {
+    const std::uint64_t result = rotl(s_[1] * 5, 7) * 9;
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return result;
+  }
   /// Uniform on [0, 1), 53 random bits.
-  double uniform01();
+  double uniform01() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   /// Uniform on [lo, hi); returns lo when hi <= lo.
   double uniform(double lo, double hi);
   /// Uniform integer on [0, n), unbiased (rejection); n must be > 0.
@@ -32,6 +44,8 @@ class Rng {
   std::uint64_t seed() const { return seed_; }
 
  private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+
   std::uint64_t seed_;
   std::uint64_t s_[4];
   bool has_spare_normal_ = false;

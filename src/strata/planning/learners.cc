@@ -48,13 +48,20 @@ inline int index_of(double u, int n) {
 template <int kM>
 inline ActionId greedy(const StepModel& m, const double* qs, StateId s, Rng& rng) {
   if constexpr (kM > 0) {
-    double best = qs[0];
-    for (int a = 1; a < kM; ++a) best = std::max(best, qs[a]);
+    double best;
+    if constexpr (kM == 5) {  // a tree: the maximum is on the step-to-step dependency chain
+      best = std::max(std::max(qs[0], qs[1]), std::max(std::max(qs[2], qs[3]), qs[4]));
+    } else {
+      best = qs[0];
+      for (int a = 1; a < kM; ++a) best = std::max(best, qs[a]);
+    }
     // Every available value −∞ (a caller's table): only the general loop
     // keeps the unavailable actions out of the tie.
     if (best == kUnavailableQ) return greedy<0>(m, qs, s, rng);
     unsigned mask = 0;
-    for (int a = 0; a < kM; ++a) mask |= static_cast<unsigned>(qs[a] == best) << a;
+    // ≥ is == against the maximum (solve_from leaves no NaN in the table)
+    // and needs one flag test where == needs an ordered-equal pair.
+    for (int a = 0; a < kM; ++a) mask |= static_cast<unsigned>(qs[a] >= best) << a;
     if ((mask & (mask - 1)) != 0) {  // ties
       int ties = 0;                  // (std::popcount is a libgcc call without -mpopcnt)
       for (unsigned t = mask; t != 0; t &= t - 1) ++ties;
@@ -169,11 +176,19 @@ inline void visit(Traces& tr, std::size_t pair) {
 
 template <TdRule kRule, int kM, bool kTraces>
 EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int max_steps,
-                         const LearnerOptions& options, double epsilon, Rng& rng, Traces& tr) {
+                         const LearnerOptions& options, double epsilon, Rng& caller_rng,
+                         Traces& tr) {
   // Local copies: stores into q (double*) could alias the referenced doubles
-  // and would force reloading them after every update.
+  // and would force reloading them after every update; the generator's copy
+  // keeps its state in registers, and the caller's continues from it.
   const StepModel m = model;
   const LearnerOptions o = options;
+  Rng rng = caller_rng;
+  struct WriteBack {
+    Rng& to;
+    const Rng& from;
+    ~WriteBack() { to = from; }
+  } write_back{caller_rng, rng};
   tr.reset();
   EpisodeStats st;
   st.epsilon = epsilon;
