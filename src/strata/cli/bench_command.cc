@@ -159,7 +159,10 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                {"lookup_timing",
                 "lookup_us: revisited situation (stored key + measurement noise), median over "
                 "batches of the thread CPU time per query after a first pass; "
-                "lookup_first_pass_us: mean of that first pass (cold caches)"},
+                "lookup_first_pass_us: mean of that first pass (cold caches); lookup_novel_us: "
+                "a fresh random problem; every lookup searches the ball of radius lookup_radius "
+                "(knowledge_base.max_distance, as the policy does)"},
+               {"lookup_radius", setup.knowledge.max_distance},
                {"lookup_novel_found_rate",
                 {{"1000", rep.kb.lookup_1000.novel_found},
                  {"10000", rep.kb.lookup_10000.novel_found},
@@ -220,7 +223,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       "mpc",
       "every MPC solver on the same random kitchen problems (robot poses along planned\n"
       "reference paths, persons near them): median/p99 solve time, feasible rate, violations\n"
-      "on exact simulation, cost gap to IPOPT; knowledge-base lookup time and mission replay");
+      "on exact simulation, cost gap to IPOPT; knowledge-base lookup time (revisited and\n"
+      "novel situations, in the policy's similarity ball knowledge_base.max_distance) and\n"
+      "mission replay");
   mpc->add_option("--problems", args->problems, "number of random problems")->capture_default_str();
   mpc->add_option("--seed", args->seed, "seed of the problem generator")->capture_default_str();
   mpc->add_flag("--json", args->json, "print the results as JSON");

@@ -29,9 +29,20 @@ struct SimilarityWeights {
 
 struct KnowledgeConfig {
   bool enabled = true;
-  int capacity = 100000;                 ///< situations kept before the oldest are evicted
-  std::string index = "kdtree";          ///< nearest-neighbour backend: kdtree, nanoflann or linear
-  double max_distance = 0.5;             ///< beyond this key distance nothing is similar
+  int capacity = 100000;         ///< situations kept before the oldest are evicted
+  std::string index = "kdtree";  ///< nearest-neighbour backend: kdtree, nanoflann or linear
+  /// Beyond this key distance nothing is similar: the lookup searches only
+  /// this ball, and "nothing within it" is its exact answer (cold start).
+  /// 0.15 from the mission replay of `strata bench mpc` (kitchen, seeds
+  /// 1–10, only this changed): against 0.5 the mean hit rate rose from 0.599
+  /// to 0.610 and the mean native iterations fell from 1.30 to 1.25 (fewer
+  /// on 7 of 10 seeds), the mean cost was lower on all 10, the feasible rate
+  /// equal within one problem in 400 (0.2: 0.604 and 1.28; 0.1: 0.600 and
+  /// 1.26). A farther match is no better start than the shifted previous
+  /// solution. It also bounds the lookup: at 10⁵ entries a situation unlike
+  /// the stored ones takes ~1.1 µs in this ball and ~2.4 µs in the 0.5 ball
+  /// (where its nearest stored situation lies at ~0.27).
+  double max_distance = 0.15;
   double hit_relative_tolerance = 0.05;  ///< re-simulated cost may exceed the promise by this share
   double hit_absolute_tolerance = 1e-3;  ///< ... plus this much
   SimilarityWeights weights;

@@ -38,7 +38,11 @@ TEST(ExperienceGuidedMpc, SecondPassHitsWithoutOptimising) {
 
 TEST(ExperienceGuidedMpc, InvalidatedExperienceIsOnlyAWarmStart) {
   auto native = make_mpc_solver("native", ControlConfig{});
-  KnowledgeBase kb(KnowledgeConfig{});
+  // A similarity ball wide enough for the moved person below (the default
+  // is smaller).
+  KnowledgeConfig wide;
+  wide.max_distance = 0.5;
+  KnowledgeBase kb(wide);
   ExperienceGuidedMpc mpc(*native, kb);
   MpcResult r;
   MpcProblem p = test::straight_problem(0.8);
