@@ -236,8 +236,9 @@ class NanoflannLevel {
 };
 
 // The static tree of the `kdtree` backend (it replaced nanoflann's, kept as
-// the `nanoflann` backend: 2.5 times faster for a situation unlike the stored
-// ones at 10⁵ kitchen keys, 5.9 → 2.3 µs in a 0.5 ball). What makes it fast:
+// the `nanoflann` backend; `strata bench mpc` at 10⁵ kitchen keys in a 0.5
+// ball: a situation unlike the stored ones 5.8 → 2.4 µs, a revisited one
+// 1.6 → 0.8 µs, its first, cold pass 2.2 → 1.3 µs). What makes it fast:
 //  - leaves of kLeaf keys stored dimension by dimension (structure of
 //    arrays), so a leaf's distances are computed for all its keys at once
 //    (the loops vectorise) instead of key by key with a branch per key;
@@ -246,15 +247,18 @@ class NanoflannLevel {
 //  - the split dimension is the one of largest variance (not of largest
 //    spread, which one outlier decides) and the split value its mean, moved
 //    to the quartiles if it would leave fewer than a quarter on one side:
-//    12 % fewer nodes and leaves per search than nanoflann's sliding midpoint
-//    of the widest dimension in the kitchen data;
+//    about 12 % fewer nodes per search in the kitchen data than splitting at
+//    the middle of the widest dimension (nanoflann's rule);
 //  - a removed key's coordinates become +∞, so it is never a candidate and
 //    the scan needs no per-key flag.
-// Leaf size, measured (10⁵ kitchen keys, novel situations, 0.5 ball): 16 →
-// 2.8 µs, 32 → 2.2, 48 → 1.9, 64 → 2.3; 48 is also best for the revisited
-// situations and for smaller balls. The search is nanoflann's: nearer child
-// first, the farther one only if the incremental distance to its cell (the
-// split planes crossed so far) does not exceed the current bound.
+// Leaf size, measured on one tree (10⁵ kitchen keys, novel situations, 0.5
+// ball): 16 → 2.8 µs, 32 → 2.2, 48 → 1.9, 64 → 2.3; 48 is also best for the
+// revisited situations and in balls of 0.15 and 0.2. Software prefetching of
+// the farther child, vector-extension code for the box test and the scan,
+// AVX2 and an early exit after the first dimensions of a leaf were tried and
+// gained nothing measurable: leaf memory and branches dominate, not flops. The search is
+// nanoflann's: nearer child first, the farther one only if the incremental distance to its cell
+// (the split planes crossed so far) does not exceed the current bound.
 //
 // Exactness: a key is skipped only if a lower bound of its distance exceeds
 // the result's bound. The box bound sums, dimension by dimension from 0,

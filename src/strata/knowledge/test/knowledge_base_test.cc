@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
@@ -90,6 +92,64 @@ TEST(NearestNeighbors, KdTreeAnswersExactlyAsLinear) {
         EXPECT_LE(a[i - 1].distance, a[i].distance);
       }
       EXPECT_LE(a[i].distance, radius);
+    }
+  }
+}
+
+// The lookup searches only the similarity ball (knowledge_base.max_distance):
+// a stored situation moved farther than that is not similar, nothing is the
+// exact answer, and every backend agrees on it and on the one just inside.
+TEST(KnowledgeBase, LookupIsBoundedBySimilarityBallInEveryBackend) {
+  Rng rng(23);
+  std::vector<Situation> stored;
+  for (int i = 0; i < 2000; ++i) stored.push_back(random_situation(rng));
+  std::vector<std::size_t> picks;
+  for (int q = 0; q < 50; ++q) picks.push_back(rng.uniform_index(stored.size()));
+  std::vector<std::vector<Neighbor>> answers;  // per backend, per query
+  for (const std::string& index : nearest_neighbors_names()) {
+    SCOPED_TRACE(index);
+    KnowledgeConfig cfg;
+    cfg.index = index;
+    KnowledgeBase kb(cfg);
+    for (const Situation& s : stored) kb.insert(s);
+    const double r = cfg.max_distance;
+    ASSERT_GT(r, 0.0);
+    std::array<Neighbor, 1> nn{};
+    int inside = 0, outside = 0;
+    std::vector<Neighbor>& answer = answers.emplace_back();
+    for (const std::size_t pick : picks) {
+      const Situation& s = *kb.find(kb.order()[pick]);
+      // The whole scene shifted along x1 by 0.9 r and by 1.1 r: only the
+      // robot's position changes in the key (persons and the reference enter
+      // relative to the robot), so only the first is within the ball.
+      for (const double share : {0.9, 1.1}) {
+        Situation moved = s;
+        const double dx = share * r / cfg.weights.robot_position;
+        moved.robot[0] += dx;
+        for (PersonSnapshot& p : moved.persons) p.position[0] += dx;
+        const SituationKey key = kb.key_of(moved);
+        const std::size_t n = kb.lookup(key, r, nn);
+        answer.push_back(n == 1 ? nn[0] : Neighbor{0, -1.0});
+        if (share < 1.0) {
+          ASSERT_EQ(n, 1u);
+          EXPECT_LE(nn[0].distance, r);
+          EXPECT_LE(nn[0].distance, key_distance(key, kb.key_of(s)) + 1e-6);
+          ++inside;
+        } else if (n == 0) {
+          ++outside;
+        } else {
+          EXPECT_LE(nn[0].distance, r);  // another stored situation is that close
+        }
+      }
+    }
+    EXPECT_EQ(inside, 50);
+    EXPECT_GT(outside, 40);
+  }
+  for (std::size_t b = 1; b < answers.size(); ++b) {
+    ASSERT_EQ(answers[b].size(), answers[0].size());
+    for (std::size_t i = 0; i < answers[0].size(); ++i) {
+      EXPECT_EQ(answers[b][i].id, answers[0][i].id) << "query " << i;
+      EXPECT_EQ(answers[b][i].distance, answers[0][i].distance) << "query " << i;
     }
   }
 }
