@@ -160,6 +160,7 @@ TEST(Cli, PlanSetOverridesAPlanningParameterAndRejectsAnUnknownKey) {
   const Outcome o = run_strata(base, tmp.path());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   EXPECT_NE(o.out.find("\"episodes\": 3,"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("\"policy\": \""), std::string::npos) << o.out;
 
   const Outcome bad = run_strata(base + " --set planning.alfa=0.5", tmp.path());
   EXPECT_EQ(bad.exit_code, 2);

@@ -205,6 +205,9 @@ int run_plan(const PlanArgs& args) {
   out["plan"] = names;
   out["greedy_return"] = number_or_null(result.greedy_return);
   out["initial_greedy_return"] = number_or_null(result.initial_greedy_return);
+  // "initial": learning ended worse than it started, so the plan follows the
+  // initial table (PlanningBudget::keep_better_initial); the curve shows both.
+  out["policy"] = result.kept_initial ? "initial" : "learned";
   out["plan_return"] = number_or_null(result.plan_return);
   out["optimal_return"] = optimal;
   out["static_optimal_return"] = static_optimal;

@@ -8,7 +8,6 @@
 #include "strata/planning/convergence.h"
 #include "strata/planning/learners.h"
 #include "strata/planning/planning_config.h"
-#include "strata/planning/planning_config.h"
 #include "strata/planning/value_iteration.h"
 
 namespace strata {
@@ -101,18 +100,34 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
   }
   result.q = std::move(q);
   result.q_layers = layers;
-  if (budget.track_greedy_return) {
+  const bool keep = budget.keep_better_initial && capabilities().learns_from_episodes;
+  if (budget.track_greedy_return || keep) {
     result.initial_greedy_return = evaluate_greedy_return(problem, result.q);
   }
+  std::vector<double> initial;
+  if (keep) initial = result.q;
   do_solve(problem, budget, rng, result);
+  double learned_return = std::numeric_limits<double>::quiet_NaN();
+  if (keep) {
+    learned_return = evaluate_greedy_return(problem, result.q);
+    // NaN (an evaluator that failed) compares false: the learned table stays.
+    if (learned_return < result.initial_greedy_return) {
+      result.q = std::move(initial);
+      result.kept_initial = true;
+      learned_return = result.initial_greedy_return;
+    }
+  }
   if (result.q.size() == layer && layers > 1) {  // a stationary answer (value iteration)
     result.q.resize(layer * layers);
     for (int l = 1; l < layers; ++l) {
       std::copy(result.q.begin(), result.q.begin() + layer, result.q.begin() + l * layer);
     }
   }
-  if (budget.evaluate_final_return)
+  if (keep) {
+    result.greedy_return = learned_return;
+  } else if (budget.evaluate_final_return) {
     result.greedy_return = evaluate_greedy_return(problem, result.q);
+  }
   if (capabilities().learns_from_episodes) {
     if (budget.track_greedy_return) {
       result.convergence_episode =

@@ -114,6 +114,12 @@ struct PlanningBudget {
   /// Compute PlanResult::greedy_return at the end (a forward pass over Σ;
   /// replanning and benchmarks skip it).
   bool evaluate_final_return = true;
+  /// Learners: if the learned greedy policy's expected return is below the
+  /// initial table's (learning from a good initialisation can make it worse
+  /// within a short budget, e.g. a time-layered Q that persons' penalties
+  /// drive into exploring), return the initial table instead and say so in
+  /// PlanResult::kept_initial. The learning curve is reported either way.
+  bool keep_better_initial = true;
 };
 
 /// Learner parameters; every learner reads the ones it uses.
@@ -161,6 +167,9 @@ struct PlanResult {
   double initial_greedy_return = std::numeric_limits<double>::quiet_NaN();
   /// The return along `path` (the plan's most likely outcome).
   double plan_return = std::numeric_limits<double>::quiet_NaN();
+  /// The learned table was worse than the initial one, which q holds instead
+  /// (PlanningBudget::keep_better_initial).
+  bool kept_initial = false;
   std::int64_t updates = 0;  ///< Q updates (steps) done
   int value_iterations = 0;  ///< sweeps, for value iteration
   double wall_time_s = 0.0;

@@ -6,6 +6,7 @@
 
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
+#include "strata/planning/value_iteration.h"
 #include "test_systems.h"
 
 namespace strata {
@@ -44,6 +45,35 @@ TEST(Planner, StepPenaltiesAndTimeLayers) {
   EXPECT_EQ(q_layer_offset(2, 4, 10, 2), 40u);
   EXPECT_EQ(q_layer_offset(9, 4, 10, 2), 60u);  // the stationary last layer
   EXPECT_STREQ(to_string(PlanStatus::kNoPlan), "no_plan");
+}
+
+TEST(Planner, KeepsTheInitialTableWhenLearningEndsWorse) {
+  const TransitionSystem ts = testing::grid_world(4);
+  PlanningProblem problem{.system = &ts, .max_steps = 50};
+  problem.initial_q = value_iteration(problem, 1.0).q;  // optimal: learning cannot improve it
+  // α = 1 on the targets of a uniformly random policy: the table ends as
+  // the last noisy samples, and its greedy policy is worse than Q*'s.
+  const auto sarsa = make_planner("sarsa", {.alpha = 1.0, .gamma = 1.0, .epsilon = 1.0});
+  PlanningBudget raw{.max_episodes = 30, .keep_better_initial = false};
+  Rng rng_raw(3);
+  const PlanResult learned = sarsa->solve(problem, raw, rng_raw);
+  ASSERT_LT(learned.greedy_return, learned.initial_greedy_return);
+  EXPECT_FALSE(learned.kept_initial);
+
+  PlanningBudget keep = raw;
+  keep.keep_better_initial = true;
+  Rng rng_keep(3);
+  const PlanResult kept = sarsa->solve(problem, keep, rng_keep);
+  EXPECT_TRUE(kept.kept_initial);
+  EXPECT_EQ(kept.q, problem.initial_q);
+  EXPECT_DOUBLE_EQ(kept.greedy_return, kept.initial_greedy_return);
+  EXPECT_DOUBLE_EQ(kept.greedy_return, -6.0);  // 3 + 3 moves on the 4 x 4 grid
+  EXPECT_EQ(kept.plan.size(), 6u);
+  // The curve is the learner's, the same as without the option.
+  ASSERT_EQ(kept.episodes.size(), learned.episodes.size());
+  for (std::size_t e = 0; e < kept.episodes.size(); ++e) {
+    EXPECT_EQ(kept.episodes[e].total_reward, learned.episodes[e].total_reward);
+  }
 }
 
 }  // namespace
