@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <vector>
 
 namespace strata {
 
@@ -69,23 +70,33 @@ StepPenalties person_penalties(const Abstraction& abstraction,
   StepPenalties pen(steps, ts.num_states());
   const int bins = abstraction.params().heading_bins;
   constexpr int kInstants = 4;
+  // The persons' positions at the instants of step k do not depend on the
+  // cell: computed once per step, then every cell is tested against them.
+  std::vector<Vec2> points;
+  std::vector<double> reaches;
+  points.reserve(forecasts.size() * kInstants);
+  reaches.reserve(forecasts.size() * kInstants);
   for (int k = 1; k < steps; ++k) {
+    points.clear();
+    reaches.clear();
+    for (const RouteForecast& f : forecasts) {
+      const double reach = f.radius_m + abstraction.robot().radius_m + margin_m;
+      for (int j = 1; j <= kInstants; ++j) {
+        // Time of instant j in forecast steps (forecasts may use another step than T).
+        const double t = ((k - 1) + static_cast<double>(j) / kInstants) * step_ratio / f.step_s;
+        const int i0 =
+            std::min(static_cast<int>(std::floor(t)), static_cast<int>(f.positions.size()) - 1);
+        const int i1 = std::min(i0 + 1, static_cast<int>(f.positions.size()) - 1);
+        const double w = std::clamp(t - i0, 0.0, 1.0);
+        points.push_back((1 - w) * f.positions[i0] + w * f.positions[i1]);
+        reaches.push_back(reach);
+      }
+    }
     for (int rank = 0; rank < abstraction.num_drivable_cells(); ++rank) {
       const Vec2 c = abstraction.state_center(rank * bins);
       bool occupied = false;
-      for (const RouteForecast& f : forecasts) {
-        const double reach = f.radius_m + abstraction.robot().radius_m + margin_m;
-        for (int j = 1; j <= kInstants && !occupied; ++j) {
-          // Time of instant j in forecast steps (forecasts may use another step than T).
-          const double t = ((k - 1) + static_cast<double>(j) / kInstants) * step_ratio / f.step_s;
-          const int i0 =
-              std::min(static_cast<int>(std::floor(t)), static_cast<int>(f.positions.size()) - 1);
-          const int i1 = std::min(i0 + 1, static_cast<int>(f.positions.size()) - 1);
-          const double w = std::clamp(t - i0, 0.0, 1.0);
-          const Vec2 p = (1 - w) * f.positions[i0] + w * f.positions[i1];
-          occupied = (p - c).norm() < reach;
-        }
-        if (occupied) break;
+      for (std::size_t i = 0; i < points.size() && !occupied; ++i) {
+        occupied = (points[i] - c).norm() < reaches[i];
       }
       if (occupied) {
         for (int h = 0; h < bins; ++h) pen.add(k, rank * bins + h, cost);
