@@ -113,7 +113,9 @@ KbLookupFixture make_kb_lookup_fixture(const MpcBenchSetup& setup, int entries, 
                                        Rng& rng) {
   KnowledgeConfig cfg = setup.knowledge;
   cfg.capacity = std::max(entries, 1);
-  cfg.index = "kdtree";
+  // The scenario's tree (knowledge_base.index); the linear oracle would time
+  // a scan of every entry, not the index the policy runs on.
+  if (cfg.index == "linear") cfg.index = "kdtree";
   KbLookupFixture f;
   f.kb = std::make_unique<KnowledgeBase>(cfg);
   KnowledgeBase& kb = *f.kb;
