@@ -2,6 +2,9 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdlib>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <exception>
 #include <iostream>
 
@@ -22,6 +25,15 @@ void set_log_level(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__)
+  // A mission replans dozens of times, each with time-layered Q-tables of
+  // about 1 MB that glibc would hand back to the kernel on every free (trim
+  // and munmap) and fault in afresh on the next replan: 21 000 page faults
+  // in the kitchen run, a third of its wall time on this VM. Keeping freed
+  // memory in the process brings that to 3 600.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+#endif
   spdlog::set_pattern("[%l] %v");
   spdlog::set_level(spdlog::level::info);
   if (const char* env = std::getenv("STRATA_LOG_LEVEL"); env && *env) set_log_level(env);
