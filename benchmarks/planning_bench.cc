@@ -56,7 +56,8 @@ void BM_TdUpdatesKitchen(benchmark::State& state, const char* learner, double la
   const auto planner = make_planner(learner, {.alpha = 0.1, .epsilon = 0.1, .lambda = lambda});
   const PlanningBudget budget{.max_episodes = static_init ? 1000 : 20,
                               .track_greedy_return = false,
-                              .evaluate_final_return = false};
+                              .evaluate_final_return = false,
+                              .keep_better_initial = false};
   Rng rng(1);
   std::int64_t updates = 0;
   for (auto _ : state) {
