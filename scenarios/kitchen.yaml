@@ -35,7 +35,11 @@ robot:
   radius: 0.3
   speed: [-0.2, 1.0]
   turn_rate: [-1.0, 1.0]
-  slow_radius: 1.2
+  # z2 (half speed and turn rate) within this distance of a person: 0.8 m
+  # rather than 1.2 m, so that the robot, which keeps off the persons' ways
+  # and crosses them only when the forecasts are clear, is out of a way
+  # again quickly (campaign --seeds 60: success 0.40 -> 0.57).
+  slow_radius: 0.8
   start: {x: 1.6, y: 1.3, phi: 0.0}
 
 persons:

@@ -1,6 +1,6 @@
 strata_add_library(executive
   SOURCES simulator.cc trajectory_csv.cc task_list.cc world_components.cc evasion.cc
-          person_trails.cc
+          person_trails.cc way_map.cc
           control_components.cc planner_component.cc mission.cc run_json.cc settings.cc
   PUBLIC_DEPS strata_scenario strata_hybrid strata_core strata_adaptation
               nlohmann_json::nlohmann_json
@@ -15,5 +15,5 @@ strata_add_test(strata_mission_test
   DEPS strata_executive nlohmann_json::nlohmann_json)
 
 strata_add_test(strata_evasion_test
-  SOURCES test/evasion_test.cc
+  SOURCES test/evasion_test.cc test/way_map_test.cc
   DEPS strata_executive)

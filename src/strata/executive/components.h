@@ -78,6 +78,14 @@ EvasionSettings evasion_settings(const MissionContext& ctx);
 void person_forecasts(const MissionContext& ctx, const PersonTracks& tracks, double t_s,
                       std::vector<ForecastPath>& out);
 
+/// The forecasts of the crossing check (executive.cross_*): every tracked
+/// person over `s.horizon_s`, its constant velocity also cross_speedup times
+/// faster (up to the fastest it was seen to walk, if faster) and at 0.6
+/// times, a walking person also along the ways it walked on from its alike
+/// passes (it turns where it turned before). Replaces `out`.
+void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, double t_s,
+                        const EvasionSettings& s, std::vector<ForecastPath>& out);
+
 /// Port declarations for the registrations above.
 PortSpec input_port(std::string name, PortType type, bool required, std::string description);
 PortSpec output_port(std::string name, PortType type, std::string description);

@@ -57,6 +57,53 @@ void person_forecasts(const MissionContext& ctx, const PersonTracks& tracks, dou
   }
 }
 
+// The pace assumed of a person not yet seen walking, m/s.
+constexpr double kUnknownWalkSpeedMS = 0.7;
+// Trail samples (one per 0.2 s walking) after which a person's ways are known.
+constexpr std::size_t kKnownWalkSamples = 10;
+// How long after a person came into view it gets the fan of unknown ways, s.
+constexpr double kFanS = 5.0;
+
+void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, double t,
+                        const EvasionSettings& s, std::vector<ForecastPath>& out) {
+  out.clear();
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const int person = static_cast<int>(i);
+    const std::size_t first = out.size();
+    const MovingDisc* est = ctx.trails != nullptr ? ctx.trails->estimate(person) : nullptr;
+    const MovingDisc track = est != nullptr ? *est : disc_of(tracks[i]);
+    if (est != nullptr) {
+      ctx.trails->forecasts(person, t, s, out, true);
+    } else {
+      out.push_back(constant_velocity_forecast(person, track, s));
+    }
+    if (out.size() == first) continue;
+    const double v = track.velocity.norm();
+    // Just after it came into view, a person not yet seen walking far (a
+    // few noisy samples aside) may set off any way: fan out.
+    if (ctx.trails != nullptr && v < kUnknownWalkSpeedMS &&
+        t - ctx.trails->first_seen_s(person) < kFanS &&
+        ctx.trails->samples(person) < kKnownWalkSamples) {
+      constexpr int kFan = 16;
+      for (int j = 0; j < kFan; ++j) {
+        const double a = 2.0 * std::numbers::pi * j / kFan;
+        MovingDisc d = track;
+        d.velocity = kUnknownWalkSpeedMS * Vec2(std::sin(a), std::cos(a));
+        out.push_back(constant_velocity_forecast(person, d, s));
+      }
+    }
+    if (!out[first].walking) continue;
+    // Persons change their pace mid-way: a faster and a slower one.
+    const double fastest = ctx.trails != nullptr ? ctx.trails->max_speed(person) : 0.0;
+    const double faster = std::max(v * ctx.config->cross_speedup, std::min(fastest, 2.0 * v));
+    for (const double speed : {faster, 0.6 * v}) {
+      MovingDisc d = track;
+      d.velocity = track.velocity * (speed / v);
+      out.push_back(constant_velocity_forecast(person, d, s));
+    }
+  }
+}
+
 namespace {
 
 PortSpec in(std::string name, PortType type, bool required, std::string description) {
@@ -438,10 +485,19 @@ class EvadeComponent final : public Component {
       // straight distance within a cell.
       const Pose2 g = goal->approach;
       PlanningLayer* planning = ctx_.planning;
-      u = planner_.plan(x, forecasts_, [planning, g](const RobotState& e) {
+      const WayMap* ways = ctx_.trails != nullptr ? ctx_.trails->way_map() : nullptr;
+      const double rr = ctx_.scenario->robot.radius_m;
+      const double way_margin = ctx_.config->way_margin_m;
+      const double way_weight = ctx_.config->way_weight;
+      u = planner_.plan(x, forecasts_, [=](const RobotState& e) {
         const double v = planning->path_cost(Pose2{e[0], e[1], e[2]}, g);
         const double d = (Vec2(e[0], e[1]) - g.position()).norm();
-        return (std::isfinite(v) ? v : 1e6) + 0.5 * d;
+        // Persons do not yield: an escape ending on a person's way is walked
+        // into later, so it costs like a long detour.
+        const double off = ways != nullptr
+                               ? std::max(0.0, way_margin - ways->clearance(Vec2(e[0], e[1]), rr))
+                               : 0.0;
+        return (std::isfinite(v) ? v : 1e6) + 0.5 * d + way_weight * off;
       });
     } else {
       u = planner_.plan(x, forecasts_);

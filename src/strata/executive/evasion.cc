@@ -150,6 +150,27 @@ double EvasionPlanner::near_min(const RobotState& x0, std::span<const ForecastPa
   return out;
 }
 
+bool EvasionPlanner::closes_in(const RobotState& x0, std::span<const ForecastPath> forecasts,
+                               std::span<const RobotInput> inputs) const {
+  const double slow2 = robot_.slow_radius_m * robot_.slow_radius_m;
+  RobotState x = x0;
+  const Vec2 still = x0.head<2>();
+  for (std::size_t k = 1; k <= 2 && k <= inputs.size(); ++k) {
+    bool near = false;
+    for (const ForecastPath& f : forecasts)
+      near = near || (f.positions[k - 1] - x.head<2>()).squaredNorm() < slow2;
+    x = robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, inputs[k - 1], s_.dt_s);
+    for (const ForecastPath& f : forecasts) {
+      const double r = robot_.radius_m + f.radius_m;
+      if ((f.positions.front() - still).norm() - r >= kCloseClearanceM) continue;
+      if ((f.positions[k] - x.head<2>()).norm() < (f.positions[k] - still).norm() - 1e-6) {
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
 RobotInput EvasionPlanner::plan(const RobotState& x, std::span<const ForecastPath> forecasts,
                                 const std::function<double(const RobotState&)>& to_goal) {
   for (const ForecastPath& f : forecasts) {
@@ -237,7 +258,8 @@ RobotInput EvasionPlanner::plan(const RobotState& x, std::span<const ForecastPat
   for (const ForecastPath& f : forecasts) {
     now = std::min(now, (f.positions.front() - x.head<2>()).norm() - robot_.radius_m - f.radius_m);
   }
-  if (now < kCloseClearanceM && near_min(x, forecasts, *chosen) < now + 0.02) {
+  if (now < kCloseClearanceM &&
+      (near_min(x, forecasts, *chosen) < now + 0.02 || closes_in(x, forecasts, *chosen))) {
     previous_.clear();
     last_score_ = chosen_score;
     last_braked_ = true;

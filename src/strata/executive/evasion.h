@@ -81,6 +81,8 @@ ThreatAssessment standing_threat(const Vec2& at, double robot_radius_m,
 /// previous manoeuvre, shifted by a tick, competes with a small bonus so the
 /// choice does not dither. When even the best manoeuvre comes into contact
 /// within 0.3 s it brakes instead: a contact is then the person's doing.
+/// Within 0.18 m of a person it moves only to gain clearance, and never
+/// closer to any person that near than standing still would be.
 class EvasionPlanner {
  public:
   /// `map` is borrowed (nullptr: no static obstacles).
@@ -114,6 +116,11 @@ class EvasionPlanner {
   // The smallest clearance over the next two ticks of `inputs`.
   double near_min(const RobotState& x, std::span<const ForecastPath> forecasts,
                   std::span<const RobotInput> inputs) const;
+  // Whether `inputs` bring the robot, over the next two ticks, closer to a
+  // hypothesis of a person now within the close clearance than standing
+  // still would (a contact that motion makes is the robot's).
+  bool closes_in(const RobotState& x, std::span<const ForecastPath> forecasts,
+                 std::span<const RobotInput> inputs) const;
 
   RobotParams robot_;
   EvasionSettings s_;

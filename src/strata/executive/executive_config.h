@@ -44,8 +44,19 @@ struct ExecutiveConfig {
   /// executive runs through it up to this many times faster where the
   /// speed and turn rate it needs stay within reference_limit_fraction of
   /// the robot's bounds (1: as planned).
-  double reference_speedup = 3.0;
-  double reference_limit_fraction = 0.7;
+  /// (6 and 1.0: the full speed where the plan runs straight — a robot
+  /// crossing a person's way is quickly out of it again.)
+  double reference_speedup = 6.0;
+  double reference_limit_fraction = 1.0;
+  /// The persons' observed ways (way_map.h): yield prefers escapes that end
+  /// at least way_margin_m (beyond both radii) off every way, at a cost of
+  /// way_weight per metre short of it; drive crosses a way only when the
+  /// persons' forecasts over cross_horizon_s (at their own speed and up to
+  /// cross_speedup times it) keep the robot's way ahead clear.
+  double way_margin_m = 0.15;
+  double way_weight = 30.0;
+  double cross_horizon_s = 3.0;
+  double cross_speedup = 1.5;
 
   void visit_params(ParamVisitor& v) {
     v.field("goal_tolerance_m", goal_tolerance_m, "a place is reached within this distance, m",
@@ -96,6 +107,17 @@ struct ExecutiveConfig {
     v.field("reference_limit_fraction", reference_limit_fraction,
             "share of the robot's speed and turn rate a compressed y may need",
             {.min = 0.05, .max = 1.0});
+    v.field("way_margin_m", way_margin_m,
+            "yield ends escapes this far beyond both radii off the persons' ways, m",
+            {.min = -1.0, .max = 10.0});
+    v.field("way_weight", way_weight, "escape cost per metre short of way_margin_m (0: off)",
+            {.min = 0.0, .max = 1e6});
+    v.field("cross_horizon_s", cross_horizon_s,
+            "drive crosses a person's way when its forecast over this long stays clear (0: off), s",
+            {.min = 0.0, .max = 60.0});
+    v.field("cross_speedup", cross_speedup,
+            "the crossing check also forecasts persons this many times faster",
+            {.min = 1.0, .max = 5.0});
     v.field("evade_growth_m_s", evade_growth_m_s,
             "growth of the evasion margin per second of lead time, m/s", {.min = 0.0, .max = 10.0});
   }

@@ -133,6 +133,11 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
 
   PersonTrails trails;
   trails.set_max_hypotheses(opt.executive.evade_trail_hypotheses);
+  {
+    const GridOrigin& o = sc.grid.origin();
+    const double res = sc.grid.resolution();
+    trails.enable_way_map(Vec2(o.x, o.y), Vec2(sc.grid.width() * res, sc.grid.height() * res));
+  }
   MissionContext ctx{.scenario = &sc,
                      .config = &opt.executive,
                      .world = &world,

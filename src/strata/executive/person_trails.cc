@@ -7,6 +7,9 @@ namespace strata {
 
 namespace {
 
+// A standing person's newest approach is walked back only this soon after.
+constexpr double kReverseMaxAgeS = 10.0;
+
 // Least-squares line through (t_i, p_i) for i in [first, n): position at
 // t_now, velocity, and the RMS residual.
 void fit_line(const std::vector<Vec2>& p, const std::vector<double>& t, std::size_t first,
@@ -44,6 +47,7 @@ void PersonTrails::observe(int person, const Vec2& measured, double radius_m, do
   }
   Trail& tr = trails_[static_cast<std::size_t>(person)];
   if (!tr.window_t.empty() && t_s <= tr.window_t.back()) return;
+  tr.first_s = std::min(tr.first_s, t_s);
   tr.window.push_back(measured);
   tr.window_t.push_back(t_s);
   while (tr.window_t.front() < t_s - o_.window_s - 1e-9) {
@@ -66,6 +70,10 @@ void PersonTrails::observe(int person, const Vec2& measured, double radius_m, do
   if (tr.samples.size() >= o_.max_samples) {
     tr.samples.erase(tr.samples.begin(),
                      tr.samples.begin() + static_cast<std::ptrdiff_t>(tr.samples.size() / 2));
+  }
+  if (way_map_ && !tr.samples.empty() &&
+      t_s - tr.samples.back().time_s <= 3.0 * o_.record_every_s) {
+    way_map_->add_segment(person, tr.samples.back().position, pos, radius_m);
   }
   tr.samples.push_back({pos, vel, t_s});
   tr.last_s = t_s;
@@ -90,6 +98,20 @@ std::vector<Vec2> PersonTrails::ways(double spacing_m) const {
   return out;
 }
 
+void PersonTrails::enable_way_map(const Vec2& lower, const Vec2& extent) {
+  way_map_.emplace(lower, extent);
+}
+
+double PersonTrails::max_speed(int person) const {
+  if (person < 0 || static_cast<std::size_t>(person) >= trails_.size()) return 0.0;
+  return trails_[static_cast<std::size_t>(person)].max_speed_m_s;
+}
+
+double PersonTrails::first_seen_s(int person) const {
+  if (person < 0 || static_cast<std::size_t>(person) >= trails_.size()) return 1e18;
+  return trails_[static_cast<std::size_t>(person)].first_s;
+}
+
 const MovingDisc* PersonTrails::estimate(int person) const {
   if (person < 0 || static_cast<std::size_t>(person) >= trails_.size()) return nullptr;
   const Trail& tr = trails_[static_cast<std::size_t>(person)];
@@ -103,6 +125,11 @@ std::size_t PersonTrails::samples(int person) const {
 
 void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
                              std::vector<ForecastPath>& out) const {
+  forecasts(person, t_s, s, out, o_.trails_while_walking);
+}
+
+void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
+                             std::vector<ForecastPath>& out, bool walking_trails) const {
   const MovingDisc* est = estimate(person);
   if (est == nullptr) return;
   const MovingDisc& track = *est;
@@ -113,13 +140,43 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
   const bool walking = speed_now >= s.walking_speed_m_s;
   // A walking person keeps its heading until it stands at a waypoint (the
   // constant-velocity hypothesis); one standing may walk off along any way.
-  if (walking && !o_.trails_while_walking) return;
+  if (walking && !walking_trails) return;
   const double speed = walking ? speed_now : tr.max_speed_m_s;
   if (speed < s.walking_speed_m_s) return;
   const Vec2 heading = walking ? Vec2(track.velocity / speed_now) : Vec2::Zero();
   const double r2 = o_.match_radius_m * o_.match_radius_m;
   const int steps = s.steps();
   const std::size_t first_new = out.size();
+  if (!walking && !w.empty() && t_s - w.back().time_s < kReverseMaxAgeS &&
+      (w.back().position - track.position).squaredNorm() < 4.0 * r2) {
+    // Most often a person at the end of a way walks back the way it came:
+    // its newest approach, reversed (up to where it stood before).
+    const Vec2 offset = track.position - w.back().position;
+    ForecastPath f{.person = person, .radius_m = track.radius_m, .walking = true, .positions = {}};
+    f.positions.reserve(static_cast<std::size_t>(steps) + 1);
+    f.positions.push_back(track.position);
+    std::size_t seg = w.size() - 1;
+    Vec2 at = track.position;
+    const double step_len = speed * s.dt_s;
+    for (int n = 1; n <= steps; ++n) {
+      double left = step_len;
+      while (left > 0.0 && seg > 0 &&
+             w[seg].time_s - w[seg - 1].time_s <= 3.0 * o_.record_every_s + 1e-9) {
+        const Vec2 next = w[seg - 1].position + offset;
+        const double d = (next - at).norm();
+        if (d > left) {
+          at += (next - at) * (left / d);
+          left = 0.0;
+        } else {
+          at = next;
+          left -= d;
+          --seg;
+        }
+      }
+      f.positions.push_back(at);
+    }
+    if ((f.positions.back() - track.position).norm() > 0.3) out.push_back(std::move(f));
+  }
   int made = 0;
   // Newest passes first; a pass is a run of consecutive samples near the
   // person, represented by its sample nearest to it.

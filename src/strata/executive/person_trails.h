@@ -21,9 +21,11 @@
 /// departing at once).
 
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "strata/executive/evasion.h"
+#include "strata/executive/way_map.h"
 
 namespace strata {
 
@@ -55,7 +57,23 @@ class PersonTrails {
   /// the first observe().
   void forecasts(int person, double t_s, const EvasionSettings& s,
                  std::vector<ForecastPath>& out) const;
+  /// As above; with walking_trails a walking person also gets the trail
+  /// hypotheses of its passes heading alike (where it turned or went on
+  /// before), whatever the options say.
+  void forecasts(int person, double t_s, const EvasionSettings& s, std::vector<ForecastPath>& out,
+                 bool walking_trails) const;
   void set_max_hypotheses(int n) { o_.max_hypotheses = n; }
+
+  /// Also records the ways in a WayMap over [lower, lower + extent]: the
+  /// segments between consecutive walking samples (at most 3 record
+  /// intervals apart).
+  void enable_way_map(const Vec2& lower, const Vec2& extent);
+  /// The ways recorded so far (nullptr unless enable_way_map() was called).
+  const WayMap* way_map() const { return way_map_ ? &*way_map_ : nullptr; }
+  /// The fastest person `person` was seen to walk, m/s (0 before).
+  double max_speed(int person) const;
+  /// When person `person` was first observed (+inf before).
+  double first_seen_s(int person) const;
 
   std::size_t samples(int person) const;
   /// Every person's observed walking positions, thinned to at least
@@ -75,10 +93,12 @@ class PersonTrails {
     bool has_estimate = false;
     std::vector<Sample> samples;
     double last_s = -1e18;
+    double first_s = 1e18;
     double max_speed_m_s = 0.0;
   };
   PersonTrailsOptions o_;
   std::vector<Trail> trails_;
+  std::optional<WayMap> way_map_;
 };
 
 }  // namespace strata

@@ -163,6 +163,12 @@ PortSpecs planner_ports() {
                           "y is held: a walking person's forecast crosses the way ahead")}};
 }
 
+// A reference that moves less than this over a tick turns on the spot, m.
+constexpr double kOnTheSpotM = 0.02;
+// The crossing check holds a robot whose way ahead comes this much closer to
+// a person's way than it is now, m.
+constexpr double kDeeperM = 0.1;
+
 // The persons' observed ways enter planning as standing persons this far
 // apart (their penalty discs, robot + person radius + margin, overlap).
 constexpr double kWaySpacingM = 0.6;
@@ -241,7 +247,8 @@ class PlannerComponent final : public Component {
     // yield) while a walking person's forecast crosses the way ahead.
     const bool paused =
         cfg.pause_for_persons && tracks != nullptr && way_ahead_threatened(*pose, *tracks, rate, t);
-    if (paused) rate = 0.0;
+
+    if (paused && !turns_on_the_spot(rate)) rate = 0.0;
     ReferenceTrajectory window{.dt_s = ctx_.scenario->control.dt_s, .poses = {}};
     window.poses.reserve(static_cast<std::size_t>(h) + 1);
     for (int j = 0; j <= h; ++j) {
@@ -261,6 +268,7 @@ class PlannerComponent final : public Component {
     const EvasionSettings s = evasion_settings(ctx_);
     const double rr = ctx_.scenario->robot.radius_m;
     if (standing_threat(pose.position(), rr, forecasts_, s).threat) return false;
+    if (crossing_threatened(pose, tracks, rate, t)) return true;
     for (const ForecastPath& f : forecasts_) {
       if (!f.walking) continue;
       const double now = (f.positions.front() - pose.position()).norm() - f.radius_m - rr;
@@ -276,16 +284,93 @@ class PlannerComponent final : public Component {
     return false;
   }
 
+  // Whether y over the next tick at `rate` only turns on the spot: a paused
+  // robot turns to where it will set off, so that the crossing takes less.
+  bool turns_on_the_spot(double rate) const {
+    const std::size_t last = reference_.size() - 1;
+    const std::size_t i0 = std::min(index(), last);
+    const auto i1 = std::min(static_cast<std::size_t>(std::floor(progress_ + rate + 1e-9)), last);
+    const Vec2 here = reference_[i0].position();
+    for (std::size_t i = i0; i <= i1; ++i) {
+      if ((reference_[i].position() - here).norm() > kOnTheSpotM) return false;
+    }
+    return i1 > i0;
+  }
+
+  // The crossing check: a robot off every person's way (way_map.h) waits
+  // there while following y over executive.cross_horizon_s — at its rate or
+  // down to half of it (z2 near a person) — would bring it closer to a
+  // person's crossing forecast than the evasion margin. Once on a way it
+  // does not stop for this (standing there is what gets it walked into).
+  bool crossing_threatened(const Pose2& pose, const PersonTracks& tracks, double rate, double t) {
+    const ExecutiveConfig& cfg = *ctx_.config;
+    if (cfg.cross_horizon_s <= 0.0 || rate <= 0.0) return false;
+    const int h = ctx_.scenario->control.horizon;
+    const WayMap* ways = ctx_.trails != nullptr ? ctx_.trails->way_map() : nullptr;
+    const double rr = ctx_.scenario->robot.radius_m;
+    EvasionSettings s = evasion_settings(ctx_);
+    s.horizon_s = cfg.cross_horizon_s;
+    // Where y will be: its progress per tick halves while a person's
+    // constant-velocity forecast is within the slow radius (z2).
+    const std::size_t last = reference_.size() - 1;
+    const int steps = s.steps();
+    const double slow2 = ctx_.scenario->robot.slow_radius_m * ctx_.scenario->robot.slow_radius_m;
+    cross_index_.assign(static_cast<std::size_t>(steps) + 1, std::min(index(), last));
+    double progress = progress_;
+    for (int k = 1; k <= steps; ++k) {
+      const Vec2 at = reference_[cross_index_[static_cast<std::size_t>(k - 1)]].position();
+      bool near = false;
+      for (const PersonTrack& p : tracks) {
+        near = near || (p.position + p.velocity * ((k - 1) * s.dt_s) - at).squaredNorm() < slow2;
+      }
+      const double r = time_rate_at(cross_index_[static_cast<std::size_t>(k - 1)], h);
+      progress += near ? 0.5 * r : r;
+      cross_index_[static_cast<std::size_t>(k)] =
+          std::min(static_cast<std::size_t>(std::floor(progress + 1e-9)), last);
+    }
+    if (ways != nullptr && !ways->empty()) {
+      // Only before going deeper into a way: leaving one is not held up.
+      const double here = ways->clearance(pose.position(), rr);
+      double ahead = here;
+      for (const std::size_t i : cross_index_) {
+        ahead = std::min(ahead, ways->clearance(reference_[i].position(), rr));
+      }
+      if (ahead >= std::min(here - kDeeperM, cfg.way_margin_m)) return false;
+    }
+    // Only the stretch on the ways counts: off them the robot is no more
+    // in a person's way than anywhere (and person_threat watches it there).
+    cross_on_way_.assign(cross_index_.size(), 1);
+    if (ways != nullptr && !ways->empty()) {
+      for (std::size_t k = 0; k < cross_index_.size(); ++k) {
+        cross_on_way_[k] =
+            ways->clearance(reference_[cross_index_[k]].position(), rr) < cfg.way_margin_m ? 1 : 0;
+      }
+    }
+    crossing_forecasts(ctx_, tracks, t, s, cross_forecasts_);
+    for (const ForecastPath& f : cross_forecasts_) {
+      if (!f.walking) continue;
+      const double now = (f.positions.front() - pose.position()).norm() - f.radius_m - rr;
+      for (std::size_t k = 1; k < f.positions.size(); ++k) {
+        if (cross_on_way_[k] == 0) continue;
+        const double need = s.margin_m + s.growth_m_s * static_cast<double>(k) * s.dt_s;
+        const double c =
+            (f.positions[k] - reference_[cross_index_[k]].position()).norm() - f.radius_m - rr;
+        if (c < need && c < now - 0.05) return true;
+      }
+    }
+    return false;
+  }
+
   // How many reference steps one tick advances (before the z2 factor): the
   // speed-up, capped so that the steps over the horizon ahead need at most
   // the limit fraction of the robot's speed and turn rate (z2 halves both
   // the rate and the robot's bounds).
-  double time_rate(int h) const {
+  double time_rate(int h) const { return time_rate_at(index(), h); }
+  double time_rate_at(std::size_t i0, int h) const {
     const ExecutiveConfig& cfg = *ctx_.config;
     const RobotParams& robot = ctx_.scenario->robot;
     const double dt = ctx_.scenario->control.dt_s;
     double ds = 0.0, dphi = 0.0;
-    const std::size_t i0 = index();
     const std::size_t n = std::min(reference_.size(), i0 + static_cast<std::size_t>(h) + 2);
     for (std::size_t i = i0 + 1; i < n; ++i) {
       ds = std::max(ds, (reference_[i].position() - reference_[i - 1].position()).norm());
@@ -482,6 +567,9 @@ class PlannerComponent final : public Component {
   std::unique_ptr<Replanner> replanner_;
   std::vector<Pose2> reference_;
   std::vector<ForecastPath> forecasts_;
+  std::vector<ForecastPath> cross_forecasts_;
+  std::vector<std::size_t> cross_index_;
+  std::vector<char> cross_on_way_;
   std::vector<int> actions_;
   bool plan_feasible_ = false;
   std::string reason_;
