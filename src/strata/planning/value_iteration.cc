@@ -233,26 +233,16 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
   const auto to = ts.successor_states();
   const auto prob = ts.successor_probabilities();
   const auto rew = ts.successor_rewards();
-  // The greedy policy breaks ties uniformly at random, as the learners do:
-  // tied[tied_begin[s] .. tied_begin[s + 1]) are the maximising actions of s.
-  // With time layers (planner.h) the sets are per layer: index layer·n + s.
+  // The greedy policy breaks ties uniformly at random, as the learners do.
+  // With time layers (planner.h) the maximising actions depend on the
+  // step's layer. They are found when a state first carries mass in a layer
+  // (few of the layers' |S| ever do) and kept: tied[tied_begin[l·n + s] ..
+  // + tied_count[...]) are those of s in layer l; tied_begin −1: not yet.
   const std::size_t layer_size = static_cast<std::size_t>(n) * ts.num_actions();
   const int layers = static_cast<int>(q.size() / layer_size);
-  std::vector<std::int32_t> tied_begin(static_cast<std::size_t>(layers) * n + 1, 0);
+  std::vector<std::int32_t> tied_begin(static_cast<std::size_t>(layers) * n, -1);
+  std::vector<std::int32_t> tied_count(static_cast<std::size_t>(layers) * n, 0);
   std::vector<ActionId> tied;
-  for (int l = 0; l < layers; ++l) {
-    const std::span<const double> ql = q.subspan(l * layer_size, layer_size);
-    for (StateId s = 0; s < n; ++s) {
-      tied_begin[static_cast<std::size_t>(l) * n + s] = static_cast<std::int32_t>(tied.size());
-      const ActionId best = greedy_action(ts, ql, s);
-      if (best < 0) continue;
-      const double best_q = ql[static_cast<std::size_t>(s) * ts.num_actions() + best];
-      for (ActionId a : ts.available_actions(s)) {
-        if (ql[static_cast<std::size_t>(s) * ts.num_actions() + a] == best_q) tied.push_back(a);
-      }
-    }
-  }
-  tied_begin[static_cast<std::size_t>(layers) * n] = static_cast<std::int32_t>(tied.size());
   // Forward propagation of the state distribution; only states carrying mass are visited.
   std::vector<double> mass(n, 0.0), next_mass(n, 0.0);
   std::vector<StateId> live, next_live;
@@ -264,13 +254,28 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
   double expected = 0.0;
   for (int k = 0; k < problem.max_steps && !live.empty(); ++k) {
     next_live.clear();
-    const std::size_t base = static_cast<std::size_t>(std::min(k, layers - 1)) * n;
+    const int l = std::min(k, layers - 1);
+    const std::span<const double> ql =
+        q.subspan(static_cast<std::size_t>(l) * layer_size, layer_size);
     for (StateId s : live) {
       const double ms = mass[s];
       mass[s] = 0.0;
-      const int ties = tied_begin[base + s + 1] - tied_begin[base + s];
-      if (ties == 0 || ms == 0.0) continue;
-      for (std::int32_t t = tied_begin[base + s]; t < tied_begin[base + s + 1]; ++t) {
+      if (ms == 0.0) continue;
+      const std::size_t ls = static_cast<std::size_t>(l) * n + s;
+      if (tied_begin[ls] < 0) {
+        tied_begin[ls] = static_cast<std::int32_t>(tied.size());
+        const ActionId best = greedy_action(ts, ql, s);
+        if (best >= 0) {
+          const std::size_t row = static_cast<std::size_t>(s) * ts.num_actions();
+          for (ActionId a : ts.available_actions(s)) {
+            if (ql[row + a] == ql[row + best]) tied.push_back(a);
+          }
+        }
+        tied_count[ls] = static_cast<std::int32_t>(tied.size()) - tied_begin[ls];
+      }
+      const int ties = tied_count[ls];
+      if (ties == 0) continue;
+      for (std::int32_t t = tied_begin[ls]; t < tied_begin[ls] + ties; ++t) {
         const ActionId a = tied[t];
         for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
           const bool refused = mask[to[i]] != 0;
