@@ -23,9 +23,11 @@ struct ExecutiveConfig {
   /// way_clear / safe spot: no person predicted (constant velocity over
   /// lookahead_s) closer than this clearance beyond both radii.
   double way_clear_distance_m = 0.5;
-  double lookahead_s = 3.0;        ///< how far the hold and way_clear predictions look ahead
-  int leg_episodes = -1;           ///< learning episodes of a leg (−1: planning.episodes)
-  int replan_episodes = 40;        ///< episodes of a replan (continued learning)
+  double lookahead_s = 3.0;  ///< how far the hold and way_clear predictions look ahead
+  int leg_episodes = -1;     ///< learning episodes of a leg (−1: planning.episodes)
+  /// Episodes of a replan (continued learning from the leg's Q; 20 rather
+  /// than 40 halves a replan's wall time with the same campaign figures).
+  int replan_episodes = 20;
   double person_forecast_s = 3.0;  ///< planning: persons extrapolated this long, then held
   double max_mission_s = 900.0;    ///< the mission gives up after this simulated time
   /// person_threat / evade_persons (evasion.h): walking persons forecast
