@@ -38,7 +38,7 @@ robot:
   # z2 (half speed and turn rate) within this distance of a person: 0.8 m
   # rather than 1.2 m, so that the robot, which keeps off the persons' ways
   # and crosses them only when the forecasts are clear, is out of a way
-  # again quickly (campaign --seeds 100: success 0.43 with 1.2 m, 0.66 with 0.8 m).
+  # again quickly (campaign --seeds 100: success 0.37 with 1.2 m, 0.66 with 0.8 m).
   slow_radius: 0.8
   start: {x: 1.6, y: 1.3, phi: 0.0}
 
