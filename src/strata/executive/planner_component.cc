@@ -443,7 +443,9 @@ class PlannerComponent final : public Component {
                             .blocked_reward = L.params.obstacle_reward,
                             .max_steps = pc.max_steps,
                             .initial_q = {},
-                            .greedy_evaluator = {}};
+                            .greedy_evaluator = {},
+                            .episode_max_steps = pc.episode_max_steps,
+                            .max_q_layers = pc.q_time_layers};
     const LearnerOptions lo = learner_options(pc);
     PlanRecord rec{.time_s = t,
                    .leg = ctx_.tasks->leg(),
