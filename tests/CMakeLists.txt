@@ -1,7 +1,7 @@
 # Whole-program tests: the CLI and the installed package.
 
 # The strata binary end to end: exit codes, every file in tests/data/bad/, runs.
-strata_add_test(strata_cli_test SOURCES cli_test.cc)
+strata_add_test(strata_cli_test SOURCES cli_test.cc DEPS nlohmann_json::nlohmann_json)
 if(TARGET strata_cli_test)
   target_compile_definitions(strata_cli_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
   add_dependencies(strata_cli_test strata)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -165,6 +166,27 @@ TEST(Cli, PlanSetOverridesAPlanningParameterAndRejectsAnUnknownKey) {
   const Outcome bad = run_strata(base + " --set planning.alfa=0.5", tmp.path());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(first_line(bad.err).find("planning.alfa"), std::string::npos) << bad.err;
+}
+
+TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
+  TempDir tmp;
+  const Outcome o = run_strata("campaign --seeds 2 --first-seed 5 --json", tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["per_seed"].size(), 2u);
+  int successes = 0, collisions = 0;
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(j["per_seed"][i]["seed"], 5 + i);
+    successes += j["per_seed"][i]["success"].get<bool>() ? 1 : 0;
+    collisions += j["per_seed"][i]["collisions"].get<int>();
+  }
+  EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), successes / 2.0);
+  EXPECT_EQ(j["collisions"].get<int>(), collisions);
+
+  // An episode re-run alone is the same mission.
+  const Outcome one = run_strata("campaign --seeds 1 --first-seed 6 --json", tmp.path());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(nlohmann::json::parse(one.out)["per_seed"][0], j["per_seed"][1]);
 }
 
 }  // namespace

@@ -70,6 +70,10 @@ int run_campaign(const CampaignOptions& opt) {
   std::vector<double> clearances;
   double mission_time = 0.0;
   const Rng root(base.seed);
+  // One row per episode, so that a failing seed can be re-run alone
+  // (`strata run --seed N` with the same randomisation is not the same
+  // mission; `campaign --first-seed N --seeds 1` is).
+  nlohmann::json per_seed = nlohmann::json::array();
   for (int e = 0; e < opt.seeds; ++e) {
     const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(e);
     const Scenario sc = randomise(base, root.derive(1000 + seed));
@@ -85,6 +89,16 @@ int run_campaign(const CampaignOptions& opt) {
     min_clearance = std::min(min_clearance, s.min_person_clearance_m);
     clearances.push_back(s.min_person_clearance_m);
     mission_time += s.sim_time_s;
+    per_seed.push_back({{"seed", seed},
+                        {"success", s.success},
+                        {"deliveries_done", s.deliveries_done},
+                        {"collisions", s.collisions_person + s.collisions_static},
+                        {"collisions_robot_moving", s.collisions_person_moving},
+                        {"min_clearance_m", std::isfinite(s.min_person_clearance_m)
+                                                ? nlohmann::json(s.min_person_clearance_m)
+                                                : nlohmann::json()},
+                        {"sim_time_s", s.sim_time_s},
+                        {"infeasible_solves", s.infeasible_solves}});
     if (tty) {
       const int width = 30;
       const int done = (e + 1) * width / opt.seeds;
@@ -110,6 +124,7 @@ int run_campaign(const CampaignOptions& opt) {
   j["replans"] = replans;
   j["infeasible_solves"] = infeasible;
   if (opt.json) {
+    j["per_seed"] = std::move(per_seed);
     std::cout << j.dump(2) << "\n";
   } else {
     for (auto it = j.begin(); it != j.end(); ++it) {
@@ -130,7 +145,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "delivery done without a contact), collisions (every contact, including persons walking\n"
       "into a stopped robot), collisions_robot_moving (contacts while the robot moved faster\n"
       "than 0.05 m/s), min_clearance_m, p5_clearance_m (5th percentile of the episodes' smallest\n"
-      "clearance), mean_mission_time_s, replans and infeasible_solves.");
+      "clearance), mean_mission_time_s, replans and infeasible_solves; with --json also\n"
+      "per_seed, one row per episode (re-run one with --first-seed N --seeds 1).");
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file, or `kitchen` (default)");
   cmd->add_option("--seeds", opt->seeds, "number of episodes")->check(CLI::Range(1, 1000000));
   cmd->add_option("--first-seed", opt->first_seed, "seed of the first episode");
