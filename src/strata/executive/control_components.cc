@@ -285,7 +285,16 @@ class MpcComponent final : public Component {
   void do_step(ComponentContext& c) override {
     const Pose2* pose = c.input_as<Pose2>("pose");
     const ReferenceTrajectory* ref = c.input_as<ReferenceTrajectory>("reference");
-    if (pose == nullptr || ref == nullptr || ref->poses.empty() || !solver_) return;
+    if (pose == nullptr || !solver_) return;
+    if (ref == nullptr || ref->poses.empty()) {
+      // No plan to follow (the planner found none this tick): stop. Sending
+      // nothing would leave the last command on the output, and the robot
+      // would go on driving it (campaign seed 60 crept into a wall so).
+      // Nothing was solved, so nothing infeasible is reported.
+      previous_.clear();
+      c.send("command", MpcResultMessage{.feasible = true});
+      return;
+    }
     fill_problem(ctx_, *pose, c.input_as<PersonTracks>("tracks"), problem_);
     const int h = problem_.horizon();
     problem_.reference.resize(static_cast<std::size_t>(h));
