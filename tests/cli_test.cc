@@ -183,10 +183,14 @@ TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), successes / 2.0);
   EXPECT_EQ(j["collisions"].get<int>(), collisions);
 
-  // An episode re-run alone is the same mission.
-  const Outcome one = run_strata("campaign --seeds 1 --first-seed 6 --json", tmp.path());
+  // An episode re-run alone is the same mission, and --out writes its run folder.
+  const Outcome one = run_strata(
+      "campaign --seeds 1 --first-seed 6 --json --out '" + (tmp.path() / "c").string() + "'",
+      tmp.path());
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(nlohmann::json::parse(one.out)["per_seed"][0], j["per_seed"][1]);
+  EXPECT_TRUE(fs::exists(tmp.path() / "c" / "seed-6" / "run.json"));
+  EXPECT_GT(fs::file_size(tmp.path() / "c" / "seed-6" / "trajectory.csv"), 1000u);
 }
 
 }  // namespace
