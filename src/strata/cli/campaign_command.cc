@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -16,6 +18,7 @@
 
 #include "strata/cli/commands.h"
 #include "strata/cli/mission_output.h"
+#include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
@@ -29,6 +32,7 @@ struct CampaignOptions {
   std::uint64_t first_seed = 1;
   std::vector<std::string> settings;
   bool json = false;
+  std::string out_dir;  ///< non-empty: every episode's run folder, DIR/seed-N
 };
 
 // The scenario of one episode: every waypoint moved by up to 0.3 m in each
@@ -79,7 +83,28 @@ int run_campaign(const CampaignOptions& opt) {
     const Scenario sc = randomise(base, root.derive(1000 + seed));
     MissionOptions mo{
         .seed = seed, .executive = exec, .planning = &planning, .record_samples = false};
+    std::filesystem::path dir;
+    std::ofstream csv;
+    if (!opt.out_dir.empty()) {
+      dir = std::filesystem::path(opt.out_dir) / fmt::format("seed-{}", seed);
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      if (ec) {
+        throw InputError({dir.string(), 0, 0}, "--out", "cannot create folder: " + ec.message());
+      }
+      csv.open(dir / "trajectory.csv", std::ios::binary | std::ios::trunc);
+      if (!csv)
+        throw InputError({(dir / "trajectory.csv").string(), 0, 0}, "--out", "cannot write file");
+      mo.record_samples = true;
+      mo.trajectory_csv = &csv;
+    }
     const MissionResult r = run_mission(sc, mo);
+    if (!opt.out_dir.empty()) {
+      csv.close();
+      if (!csv)
+        throw InputError({(dir / "trajectory.csv").string(), 0, 0}, "--out", "write failed");
+      write_run_folder(sc, r, dir.string());
+    }
     const MissionSummary& s = r.summary;
     successes += s.success ? 1 : 0;
     collisions += s.collisions_person + s.collisions_static;
@@ -153,6 +178,9 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--set", opt->settings, "key=value for any scenario parameter (see `run`)")
       ->allow_extra_args(false);
   cmd->add_flag("--json", opt->json, "print JSON");
+  cmd->add_option("--out", opt->out_dir,
+                  "write every episode's run folder (run.json, trajectory.csv, figures) to "
+                  "DIR/seed-N");
   cmd->callback([opt, &exit_code] { exit_code = run_campaign(*opt); });
 }
 
