@@ -94,7 +94,6 @@ EvasionPlanner::Scored EvasionPlanner::score(const RobotState& x0,
                                              std::span<const RobotInput> inputs,
                                              double give_up_below) {
   const double r = robot_.radius_m;
-  const double slow2 = robot_.slow_radius_m * robot_.slow_radius_m;
   const int early = static_cast<int>(std::ceil(kEarlyWindowS / s_.dt_s - 1e-9));
   const double static_floor =
       map_ ? std::min(0.0, map_->distance(x0.head<2>()) - r - s_.static_margin_m) : 0.0;
@@ -102,12 +101,7 @@ EvasionPlanner::Scored EvasionPlanner::score(const RobotState& x0,
   RobotState x = x0;
   for (int k = 1; k <= steps_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
-    const Vec2 pos = x.head<2>();
-    // z2 when any hypothesis is near (the slower prediction is the safe one).
-    bool near = false;
-    for (const ForecastPath& f : forecasts)
-      near = near || (f.positions[kk - 1] - pos).squaredNorm() < slow2;
-    const RobotLocation z = near ? RobotLocation::kZ2 : RobotLocation::kZ1;
+    const RobotLocation z = location_for_step(x.head<2>(), forecasts, kk);
     const RobotInput& u = inputs[kk - 1];
     x = robot_flow(z, x, u, s_.dt_s);
     const double f = location_speed_factor(z) * s_.dt_s;
@@ -133,16 +127,22 @@ RobotInput EvasionPlanner::plan(const RobotState& x, std::span<const ForecastPat
   return plan(x, forecasts, {});
 }
 
+RobotLocation EvasionPlanner::location_for_step(const Vec2& p,
+                                                std::span<const ForecastPath> forecasts,
+                                                std::size_t k) const {
+  const double slow2 = robot_.slow_radius_m * robot_.slow_radius_m;
+  bool near = false;
+  for (const ForecastPath& f : forecasts)
+    near = near || (f.positions[k - 1] - p).squaredNorm() < slow2;
+  return near ? RobotLocation::kZ2 : RobotLocation::kZ1;
+}
+
 double EvasionPlanner::near_min(const RobotState& x0, std::span<const ForecastPath> forecasts,
                                 std::span<const RobotInput> inputs) const {
-  const double slow2 = robot_.slow_radius_m * robot_.slow_radius_m;
   double out = kInf;
   RobotState x = x0;
   for (std::size_t k = 1; k <= 2 && k <= inputs.size(); ++k) {
-    bool near = false;
-    for (const ForecastPath& f : forecasts)
-      near = near || (f.positions[k - 1] - x.head<2>()).squaredNorm() < slow2;
-    x = robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, inputs[k - 1], s_.dt_s);
+    x = robot_flow(location_for_step(x.head<2>(), forecasts, k), x, inputs[k - 1], s_.dt_s);
     for (const ForecastPath& f : forecasts) {
       out = std::min(out, (f.positions[k] - x.head<2>()).norm() - robot_.radius_m - f.radius_m);
     }
@@ -152,14 +152,10 @@ double EvasionPlanner::near_min(const RobotState& x0, std::span<const ForecastPa
 
 bool EvasionPlanner::closes_in(const RobotState& x0, std::span<const ForecastPath> forecasts,
                                std::span<const RobotInput> inputs) const {
-  const double slow2 = robot_.slow_radius_m * robot_.slow_radius_m;
   RobotState x = x0;
   const Vec2 still = x0.head<2>();
   for (std::size_t k = 1; k <= 2 && k <= inputs.size(); ++k) {
-    bool near = false;
-    for (const ForecastPath& f : forecasts)
-      near = near || (f.positions[k - 1] - x.head<2>()).squaredNorm() < slow2;
-    x = robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, inputs[k - 1], s_.dt_s);
+    x = robot_flow(location_for_step(x.head<2>(), forecasts, k), x, inputs[k - 1], s_.dt_s);
     for (const ForecastPath& f : forecasts) {
       const double r = robot_.radius_m + f.radius_m;
       if ((f.positions.front() - still).norm() - r >= kCloseClearanceM) continue;

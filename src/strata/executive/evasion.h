@@ -113,6 +113,10 @@ class EvasionPlanner {
   };
   Scored score(const RobotState& x, std::span<const ForecastPath> forecasts,
                std::span<const RobotInput> inputs, double give_up_below);
+  // The robot's location for step k from `p`: z2 when any hypothesis is
+  // within the slow radius at step k − 1 (the slower prediction is the safe one).
+  RobotLocation location_for_step(const Vec2& p, std::span<const ForecastPath> forecasts,
+                                  std::size_t k) const;
   // The smallest clearance over the next two ticks of `inputs`.
   double near_min(const RobotState& x, std::span<const ForecastPath> forecasts,
                   std::span<const RobotInput> inputs) const;

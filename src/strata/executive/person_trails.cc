@@ -155,26 +155,8 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
     ForecastPath f{.person = person, .radius_m = track.radius_m, .walking = true, .positions = {}};
     f.positions.reserve(static_cast<std::size_t>(steps) + 1);
     f.positions.push_back(track.position);
-    std::size_t seg = w.size() - 1;
-    Vec2 at = track.position;
-    const double step_len = speed * s.dt_s;
-    for (int n = 1; n <= steps; ++n) {
-      double left = step_len;
-      while (left > 0.0 && seg > 0 &&
-             w[seg].time_s - w[seg - 1].time_s <= 3.0 * o_.record_every_s + 1e-9) {
-        const Vec2 next = w[seg - 1].position + offset;
-        const double d = (next - at).norm();
-        if (d > left) {
-          at += (next - at) * (left / d);
-          left = 0.0;
-        } else {
-          at = next;
-          left -= d;
-          --seg;
-        }
-      }
-      f.positions.push_back(at);
-    }
+    follow_trail(w, w.size() - 1, true, 3.0 * o_.record_every_s + 1e-9, offset, speed * s.dt_s,
+                 steps, f.positions);
     if ((f.positions.back() - track.position).norm() > 0.3) out.push_back(std::move(f));
   }
   int made = 0;
@@ -207,25 +189,8 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
     ForecastPath f{.person = person, .radius_m = track.radius_m, .walking = true, .positions = {}};
     f.positions.reserve(static_cast<std::size_t>(steps) + 1);
     f.positions.push_back(track.position);
-    std::size_t seg = static_cast<std::size_t>(best);
-    Vec2 at = track.position;
-    const double step_len = speed * s.dt_s;
-    for (int n = 1; n <= steps; ++n) {
-      double left = step_len;
-      while (left > 0.0 && seg + 1 < w.size()) {
-        const Vec2 next = w[seg + 1].position + offset;
-        const double d = (next - at).norm();
-        if (d > left) {
-          at += (next - at) * (left / d);
-          left = 0.0;
-        } else {
-          at = next;
-          left -= d;
-          ++seg;
-        }
-      }
-      f.positions.push_back(at);
-    }
+    follow_trail(w, static_cast<std::size_t>(best), false, 0.0, offset, speed * s.dt_s, steps,
+                 f.positions);
     // A hypothesis ending near an earlier one adds nothing.
     bool duplicate = false;
     for (std::size_t i = first_new; i < out.size(); ++i) {
@@ -234,6 +199,33 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
     if (duplicate) continue;
     out.push_back(std::move(f));
     ++made;
+  }
+}
+
+void PersonTrails::follow_trail(const std::vector<Sample>& w, std::size_t seg, bool backwards,
+                                double max_gap_s, const Vec2& offset, double step_len, int steps,
+                                std::vector<Vec2>& positions) {
+  Vec2 at = positions.back();
+  auto has_next = [&] {
+    return backwards ? seg > 0 && w[seg].time_s - w[seg - 1].time_s <= max_gap_s
+                     : seg + 1 < w.size();
+  };
+  for (int n = 1; n <= steps; ++n) {
+    double left = step_len;
+    while (left > 0.0 && has_next()) {
+      const std::size_t to = backwards ? seg - 1 : seg + 1;
+      const Vec2 next = w[to].position + offset;
+      const double d = (next - at).norm();
+      if (d > left) {
+        at += (next - at) * (left / d);
+        left = 0.0;
+      } else {
+        at = next;
+        left -= d;
+        seg = to;
+      }
+    }
+    positions.push_back(at);
   }
 }
 

@@ -96,6 +96,14 @@ class PersonTrails {
     double first_s = 1e18;
     double max_speed_m_s = 0.0;
   };
+  // Appends `steps` positions that walk the trail w from sample `seg` (one
+  // step of step_len each), shifted by `offset`: towards newer samples, or
+  // with `backwards` towards older ones while consecutive samples are at most
+  // max_gap_s apart (one walk, not two joined across a gap).
+  static void follow_trail(const std::vector<Sample>& w, std::size_t seg, bool backwards,
+                           double max_gap_s, const Vec2& offset, double step_len, int steps,
+                           std::vector<Vec2>& positions);
+
   PersonTrailsOptions o_;
   std::vector<Trail> trails_;
   std::optional<WayMap> way_map_;
