@@ -109,7 +109,10 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
   do_solve(problem, budget, rng, result);
   double learned_return = std::numeric_limits<double>::quiet_NaN();
   if (keep) {
-    learned_return = evaluate_greedy_return(problem, result.q);
+    // Tracking has evaluated the table after its last episode already.
+    learned_return = budget.track_greedy_return && !result.episodes.empty()
+                         ? result.episodes.back().greedy_return
+                         : evaluate_greedy_return(problem, result.q);
     // NaN (an evaluator that failed) compares false: the learned table stays.
     if (learned_return < result.initial_greedy_return) {
       result.q = std::move(initial);
