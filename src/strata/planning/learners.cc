@@ -41,72 +41,98 @@ inline int index_of(double u, int n) {
   return i < n ? i : n - 1;
 }
 
-// Greedy action of s, ties broken at random. Unavailable actions hold
-// kUnavailableQ (solve_from sets it), so a compile-time action count kM
-// lets the maximum run over the whole row without branches, and a bit mask
-// of the maximising actions resolves the usual single winner without a draw.
-template <int kM>
-inline ActionId greedy(const StepModel& m, const double* qs, StateId s, Rng& rng) {
-  if constexpr (kM > 0) {
-    double best;
-    if constexpr (kM == 5) {  // a tree: the maximum is on the step-to-step dependency chain
-      best = std::max(std::max(qs[0], qs[1]), std::max(std::max(qs[2], qs[3]), qs[4]));
-    } else {
-      best = qs[0];
-      for (int a = 1; a < kM; ++a) best = std::max(best, qs[a]);
-    }
-    // Every available value −∞ (a caller's table): only the general loop
-    // keeps the unavailable actions out of the tie.
-    if (best == kUnavailableQ) return greedy<0>(m, qs, s, rng);
-    unsigned mask = 0;
-    // ≥ is == against the maximum (solve_from leaves no NaN in the table)
-    // and needs one flag test where == needs an ordered-equal pair.
-    for (int a = 0; a < kM; ++a) mask |= static_cast<unsigned>(qs[a] >= best) << a;
-    if ((mask & (mask - 1)) != 0) {  // ties
-      int ties = 0;                  // (std::popcount is a libgcc call without -mpopcnt)
-      for (unsigned t = mask; t != 0; t &= t - 1) ++ties;
-      int pick = index_of(rng.uniform01(), ties);
-      while (pick-- > 0) mask &= mask - 1;
-    }
-    return static_cast<ActionId>(std::countr_zero(mask));
-  } else {
-    const ActionId* first = m.avail + m.avail_begin[s];
-    const int count = m.avail_begin[s + 1] - m.avail_begin[s];
-    ActionId best = first[0];
-    double best_q = qs[best];
-    int ties = 1;
-    for (int i = 1; i < count; ++i) {
-      const double v = qs[first[i]];
-      if (v > best_q) {
-        best_q = v;
-        best = first[i];
-        ties = 1;
-      } else if (v == best_q) {
-        ++ties;
-      }
-    }
-    if (ties > 1) {
-      int pick = index_of(rng.uniform01(), ties);
-      for (int i = 0; i < count; ++i) {
-        if (qs[first[i]] == best_q && pick-- == 0) return first[i];
-      }
-    }
-    return best;
-  }
+// Bit mask of the maximising actions of a row of five (the paper's
+// primitives); 0 when every value is −∞ (a caller's table), where only the
+// general loop keeps the unavailable actions out of the tie. Unavailable
+// actions hold kUnavailableQ (solve_from sets it), so the maximum runs over
+// the whole row without branches.
+inline unsigned argmax_mask5(const double* qs) {
+  // A tree: without ArgmaxMasks the maximum is on the step-to-step chain.
+  const double best = std::max(std::max(qs[0], qs[1]), std::max(std::max(qs[2], qs[3]), qs[4]));
+  if (best == kUnavailableQ) return 0;
+  unsigned mask = 0;
+  // ≥ is == against the maximum (solve_from leaves no NaN in the table)
+  // and needs one flag test where == needs an ordered-equal pair.
+  for (int a = 0; a < 5; ++a) mask |= static_cast<unsigned>(qs[a] >= best) << a;
+  return mask;
 }
 
+// One of the actions of a non-empty mask, ties broken at random; the usual
+// single winner needs no draw.
+inline ActionId pick_from_mask(unsigned mask, Rng& rng) {
+  if ((mask & (mask - 1)) != 0) {  // ties
+    int ties = 0;                  // (std::popcount is a libgcc call without -mpopcnt)
+    for (unsigned t = mask; t != 0; t &= t - 1) ++ties;
+    int pick = index_of(rng.uniform01(), ties);
+    while (pick-- > 0) mask &= mask - 1;
+  }
+  return static_cast<ActionId>(std::countr_zero(mask));
+}
+
+// Greedy action of s over the available actions, ties broken at random.
+inline ActionId greedy_general(const StepModel& m, const double* qs, StateId s, Rng& rng) {
+  const ActionId* first = m.avail + m.avail_begin[s];
+  const int count = m.avail_begin[s + 1] - m.avail_begin[s];
+  ActionId best = first[0];
+  double best_q = qs[best];
+  int ties = 1;
+  for (int i = 1; i < count; ++i) {
+    const double v = qs[first[i]];
+    if (v > best_q) {
+      best_q = v;
+      best = first[i];
+      ties = 1;
+    } else if (v == best_q) {
+      ++ties;
+    }
+  }
+  if (ties > 1) {
+    int pick = index_of(rng.uniform01(), ties);
+    for (int i = 0; i < count; ++i) {
+      if (qs[first[i]] == best_q && pick-- == 0) return first[i];
+    }
+  }
+  return best;
+}
+
+inline void refresh_mask(std::uint8_t* masks, const double* q_layer, StateId s) {
+  masks[s] = static_cast<std::uint8_t>(argmax_mask5(q_layer + 5 * static_cast<std::size_t>(s)));
+}
+
+// The argmax masks of the five-primitive loop without traces, one byte per
+// (layer, state) and kept in step with Q: a step's greedy choice is then one
+// load instead of a row's maximum on the step-to-step dependency chain. Only
+// that loop has them: one TD update changes one row, and re-deriving its
+// mask is off the chain, where a trace's update touches many rows.
+struct ArgmaxMasks {
+  std::vector<std::uint8_t> mask;  // argmax_mask5 of every row of Q
+  void fill(const double* q, std::size_t rows) {
+    mask.resize(rows);
+    for (std::size_t r = 0; r < rows; ++r)
+      mask[r] = static_cast<std::uint8_t>(argmax_mask5(q + 5 * r));
+  }
+};
+
 // ε-greedy choice among the available actions (-1: none available). The
-// draws (ε test, exploratory action, tie-break) and their order are those of
-// the general loop, so both loops give the same curve for a seed.
+// draws (ε test, exploratory action, tie-break) and their order are the same
+// in every loop, so all loops give the same curve for a seed. kM is 5 (the
+// paper's primitives) or 0 (any action count); `masks` is the layer's
+// ArgmaxMasks when the loop keeps them, else null.
 template <int kM>
-inline ActionId choose(const StepModel& m, const double* q, StateId s, double epsilon, Rng& rng) {
+inline ActionId choose(const StepModel& m, const double* q, const std::uint8_t* masks, StateId s,
+                       double epsilon, Rng& rng) {
   const int count = m.avail_begin[s + 1] - m.avail_begin[s];
   if (count == 0) return -1;
   if (epsilon > 0.0 && rng.uniform01() < epsilon) {
     return m.avail[m.avail_begin[s] + index_of(rng.uniform01(), count)];
   }
   const int num_actions = kM > 0 ? kM : m.num_actions;
-  return greedy<kM>(m, q + static_cast<std::size_t>(s) * num_actions, s, rng);
+  const double* qs = q + static_cast<std::size_t>(s) * num_actions;
+  if constexpr (kM == 5) {
+    const unsigned mask = masks ? masks[s] : argmax_mask5(qs);
+    if (mask != 0) return pick_from_mask(mask, rng);
+  }
+  return greedy_general(m, qs, s, rng);
 }
 
 inline double max_q(const StepModel& m, const double* q, StateId s) {
@@ -176,8 +202,9 @@ inline void visit(Traces& tr, std::size_t pair) {
 
 template <TdRule kRule, int kM, bool kTraces>
 EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int max_steps,
-                         const LearnerOptions& options, double epsilon, Rng& caller_rng,
-                         Traces& tr) {
+                         const LearnerOptions& options, double epsilon, Rng& caller_rng, Traces& tr,
+                         std::uint8_t* masks) {
+  constexpr bool kMasks = kM == 5 && !kTraces;
   // Local copies: stores into q (double*) could alias the referenced doubles
   // and would force reloading them after every update; the generator's copy
   // keeps its state in registers, and the caller's continues from it.
@@ -197,15 +224,19 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     return st;
   }
   const int num_actions = kM > 0 ? kM : m.num_actions;
+  if (!kMasks) masks = nullptr;
   StateId s = start;
-  ActionId a = choose<kM>(m, layer(m, q, 0), s, epsilon, rng);
   double* q_now = layer(m, q, 0);
+  std::uint8_t* masks_now = masks;
+  ActionId a = choose<kM>(m, q_now, masks_now, s, epsilon, rng);
   double total = 0.0;
   int k = 0;
   for (; k < max_steps && a >= 0; ++k) {
     const std::size_t sa = static_cast<std::size_t>(s) * num_actions + a;
     const std::size_t pair = static_cast<std::size_t>(q_now - q) + sa;
     double* q_next = k + 1 < m.layers ? q_now + m.layer_size : q_now;
+    std::uint8_t* masks_next =
+        kMasks && k + 1 < m.layers ? masks_now + m.layer_size / kM : masks_now;
     // Successor by one uniform draw: its index is the number of cumulative
     // probabilities at or below the draw (a count, not a data-dependent branch).
     const PackedSuccessor* entries = m.successors + m.begin[sa];
@@ -237,13 +268,15 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     visit<kTraces>(tr, pair);
     if (flags & kGoalFlag) {
       apply_td<kTraces>(q, pair, r - q[pair], o, tr);
+      if constexpr (kMasks) refresh_mask(masks_now, q_now, s);
       st.reached_goal = true;
       ++k;
       break;
     }
-    const ActionId next_a = choose<kM>(m, q_next, next, epsilon, rng);
+    const ActionId next_a = choose<kM>(m, q_next, masks_next, next, epsilon, rng);
     if (next_a < 0) {  // no action available: the episode ends in next
       apply_td<kTraces>(q, pair, r - q[pair], o, tr);
+      if constexpr (kMasks) refresh_mask(masks_now, q_now, s);
       ++k;
       break;
     }
@@ -256,6 +289,7 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
       target = expected_q(m, q_next, next, epsilon);
     }
     apply_td<kTraces>(q, pair, r + o.gamma * target - q[pair], o, tr);
+    if constexpr (kMasks) refresh_mask(masks_now, q_now, s);
     if constexpr (kRule == TdRule::kQLearning) {
       // Watkins: the trace only follows greedy behaviour.
       if (kTraces && q_next[static_cast<std::size_t>(next) * num_actions + next_a] < target) {
@@ -265,6 +299,7 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     s = next;
     a = next_a;
     q_now = q_next;
+    masks_now = masks_next;
   }
   st.total_reward = total;
   st.steps = k;
@@ -308,6 +343,9 @@ class TdPlanner final : public Planner {
       traces.e.assign(result.q.size(), 0.0);
       traces.active.reserve(result.q.size());
     }
+    ArgmaxMasks masks;
+    if (m.num_actions == 5 && !(options_.lambda > 0.0))
+      masks.fill(result.q.data(), result.q.size() / 5);
     result.episodes.reserve(static_cast<std::size_t>(std::min(budget.max_episodes, 1 << 20)));
     // The paper's five primitives get an unrolled argmax, other systems the
     // general loop; one-step learning a loop without the trace code.
@@ -322,7 +360,8 @@ class TdPlanner final : public Planner {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         if (elapsed >= budget.max_wall_time_s) break;
       }
-      EpisodeStats st = run(m, result.q.data(), start, episode_cap, options_, epsilon, rng, traces);
+      EpisodeStats st = run(m, result.q.data(), start, episode_cap, options_, epsilon, rng, traces,
+                            masks.mask.data());
       result.updates += st.steps;
       if (budget.track_greedy_return) st.greedy_return = evaluate_greedy_return(problem, result.q);
       result.episodes.push_back(st);

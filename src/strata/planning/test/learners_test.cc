@@ -98,6 +98,50 @@ TEST(Learners, SameSeedGivesTheSameCurve) {
   }
 }
 
+// Σ with one more action that no state has: the learners then take their
+// general loop instead of the one for the paper's five primitives.
+TransitionSystem with_unavailable_action(const TransitionSystem& ts) {
+  TransitionSystemBuilder b(ts.num_states(), ts.num_actions() + 1);
+  for (StateId s = 0; s < ts.num_states(); ++s) {
+    for (ActionId a : ts.available_actions(s)) {
+      for (const Successor& e : ts.successors(s, a)) b.add(s, a, e.to, e.probability, e.reward);
+    }
+    if (ts.is_goal(s)) b.add_goal(s);
+  }
+  b.set_start(ts.start());
+  return std::move(b).build(1e-9);
+}
+
+// The five-primitive loop keeps the argmax of every row as it updates Q; the
+// general loop takes it from the row each step. Both must make the same
+// choices and draws, ties included (a zero table is all ties).
+TEST(Learners, FivePrimitiveLoopMatchesTheGeneralLoop) {
+  Rng build(11);
+  const TransitionSystem five = testing::random_mdp(40, 5, build);
+  const TransitionSystem six = with_unavailable_action(five);
+  for (const char* name : {"sarsa", "q-learning", "expected-sarsa"}) {
+    const auto planner = make_planner(name, {.alpha = 0.3, .epsilon = 0.2, .epsilon_decay = 0.97});
+    Rng a(3), b(3);
+    const PlanResult r5 =
+        planner->solve({.system = &five, .max_steps = 200}, {.max_episodes = 40}, a);
+    const PlanResult r6 =
+        planner->solve({.system = &six, .max_steps = 200}, {.max_episodes = 40}, b);
+    ASSERT_EQ(r5.episodes.size(), r6.episodes.size()) << name;
+    for (std::size_t i = 0; i < r5.episodes.size(); ++i) {
+      EXPECT_EQ(r5.episodes[i].steps, r6.episodes[i].steps) << name << " episode " << i;
+      EXPECT_EQ(r5.episodes[i].total_reward, r6.episodes[i].total_reward) << name;
+    }
+    for (StateId s = 0; s < five.num_states(); ++s) {
+      for (ActionId act = 0; act < 5; ++act) {
+        EXPECT_EQ(r5.q[static_cast<std::size_t>(s) * 5 + act],
+                  r6.q[static_cast<std::size_t>(s) * 6 + act])
+            << name << " Q(" << s << ", " << act << ")";
+      }
+    }
+    EXPECT_EQ(a.next_u64(), b.next_u64()) << name << ": the loops drew differently";
+  }
+}
+
 TEST(Learners, StaticInitialisationConvergesAtOnce) {
   const TransitionSystem ts = testing::grid_world(6);
   PlanningProblem problem{.system = &ts, .max_steps = 300};
