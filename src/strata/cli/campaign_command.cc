@@ -175,7 +175,9 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file, or `kitchen` (default)");
   cmd->add_option("--seeds", opt->seeds, "number of episodes")->check(CLI::Range(1, 1000000));
   cmd->add_option("--first-seed", opt->first_seed, "seed of the first episode");
-  cmd->add_option("--set", opt->settings, "key=value for any scenario parameter (see `run`)")
+  cmd->add_option(
+         "--set", opt->settings,
+         "key=value for any scenario parameter (see `run`); one per --set,\nrepeat it for more")
       ->allow_extra_args(false);
   cmd->add_flag("--json", opt->json, "print JSON");
   cmd->add_option("--out", opt->out_dir,

@@ -282,7 +282,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--trajectory", args->trajectory_path,
                   "write the plan's reference trajectory y(t) as CSV");
   cmd->add_option("--set", args->settings,
-                  "key=value for any scenario parameter, e.g. planning.alpha=0.5 (see `run`)")
+                  "key=value for any scenario parameter, e.g. planning.alpha=0.5 (see `run`);\n"
+                  "one per --set, repeat it for more")
       ->allow_extra_args(false);
   cmd->callback([args, &exit_code] { exit_code = run_plan(*args); });
 }

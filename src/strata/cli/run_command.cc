@@ -116,7 +116,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option(
          "--set", opt->settings,
          "key=value for any scenario parameter (planning.*, control.*, knowledge_base.*,\n"
-         "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius)")
+         "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius);\n"
+         "one per --set, repeat it for more")
       ->allow_extra_args(false);
   cmd->add_flag("--json", opt->json, "print the summary as JSON");
   cmd->add_flag("--no-figures", opt->no_figures, "write run.json and trajectory.csv only");
