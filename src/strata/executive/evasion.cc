@@ -254,7 +254,13 @@ RobotInput EvasionPlanner::plan(const RobotState& x, std::span<const ForecastPat
   for (const ForecastPath& f : forecasts) {
     now = std::min(now, (f.positions.front() - x.head<2>()).norm() - robot_.radius_m - f.radius_m);
   }
-  if (now < kCloseClearanceM &&
+  // Turning on the spot does not move the robot's disc: it is never the
+  // robot's doing, and it is what a robot facing the wrong way must do
+  // first (braking instead kept it facing the person until walked into).
+  const bool turns_on_spot = std::all_of(
+      chosen->begin(), chosen->begin() + std::min<std::ptrdiff_t>(2, std::ssize(*chosen)),
+      [](const RobotInput& u) { return std::abs(u[0]) < 1e-9; });
+  if (now < kCloseClearanceM && !turns_on_spot &&
       (near_min(x, forecasts, *chosen) < now + 0.02 || closes_in(x, forecasts, *chosen))) {
     previous_.clear();
     last_score_ = chosen_score;

@@ -42,6 +42,12 @@ struct ExecutiveConfig {
   bool pause_for_persons = true;   ///< drive holds y while a walking person crosses the way ahead
   bool evade_towards_goal = true;  ///< yield makes way towards the goal among safe manoeuvres
   int evade_trail_hypotheses = 3;  ///< forecasts along each person's observed ways (0: none)
+  /// A walking person's straight forecast stops where it leaves a way the
+  /// person walked before in that heading by more than this (person_trails.h;
+  /// 0: off). (Persons turn back at the ends of their ways; the straight
+  /// forecast walked them on into the room, and the robot, fleeing from it,
+  /// stepped onto another way and was walked into there.)
+  double forecast_way_bound_m = 0.3;
   /// The plan's reference y is timed for planning.speed_factor_m_s; the
   /// executive runs through it up to this many times faster where the
   /// speed and turn rate it needs stay within reference_limit_fraction of
@@ -59,6 +65,11 @@ struct ExecutiveConfig {
   double way_weight = 30.0;
   double cross_horizon_s = 3.0;
   double cross_speedup = 1.5;
+  /// Once the pause has held the robot this long on a leg (summed), the
+  /// crossing check forecasts each person's present motion only (0: never).
+  /// (Persons who pass often and turn back at once kept the full check from
+  /// clearing for hundreds of seconds; missions timed out at a way.)
+  double cross_patience_s = 35.0;
 
   void visit_params(ParamVisitor& v) {
     v.field("goal_tolerance_m", goal_tolerance_m, "a place is reached within this distance, m",
@@ -104,6 +115,10 @@ struct ExecutiveConfig {
     v.field("evade_trail_hypotheses", evade_trail_hypotheses,
             "forecasts along each person's observed ways (0: constant velocity only)",
             {.min = 0, .max = 20});
+    v.field(
+        "forecast_way_bound_m", forecast_way_bound_m,
+        "a walking person's forecast stops this far off the end of its habitual way (0: off), m",
+        {.min = 0.0, .max = 10.0});
     v.field("reference_speedup", reference_speedup,
             "largest time compression of the plan's reference y", {.min = 1.0, .max = 20.0});
     v.field("reference_limit_fraction", reference_limit_fraction,
@@ -120,6 +135,10 @@ struct ExecutiveConfig {
     v.field("cross_speedup", cross_speedup,
             "the crossing check also forecasts persons this many times faster",
             {.min = 1.0, .max = 5.0});
+    v.field("cross_patience_s", cross_patience_s,
+            "after the pause held the robot this long on a leg, the crossing check forecasts "
+            "constant velocity only (0: never), s",
+            {.min = 0.0, .max = 86400.0});
     v.field("evade_growth_m_s", evade_growth_m_s,
             "growth of the evasion margin per second of lead time, m/s", {.min = 0.0, .max = 10.0});
   }

@@ -138,6 +138,21 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
   const std::vector<Sample>& w = tr.samples;
   const double speed_now = track.velocity.norm();
   const bool walking = speed_now >= s.walking_speed_m_s;
+  if (walking && o_.way_bound_m > 0.0 && way_map_ &&
+      way_map_->distance(person, track.position) < o_.way_bound_m &&
+      passed_alike(tr, track.position, Vec2(track.velocity / speed_now), t_s)) {
+    // A habitual way: the straight forecast ends where the way does (the
+    // constant-velocity forecast walked anna on past the end of her way,
+    // and the robot fled from a person who was about to turn back).
+    std::vector<Vec2>& p = out.back().positions;
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      if (way_map_->distance(person, p[k]) > o_.way_bound_m) {
+        std::fill(p.begin() + static_cast<std::ptrdiff_t>(k), p.end(), p[k - 1]);
+        break;
+      }
+    }
+    walking_trails = true;
+  }
   // A walking person keeps its heading until it stands at a waypoint (the
   // constant-velocity hypothesis); one standing may walk off along any way.
   if (walking && !walking_trails) return;
@@ -200,6 +215,17 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
     out.push_back(std::move(f));
     ++made;
   }
+}
+
+bool PersonTrails::passed_alike(const Trail& tr, const Vec2& at, const Vec2& heading,
+                                double t_s) const {
+  const double r2 = o_.match_radius_m * o_.match_radius_m;
+  for (const Sample& p : tr.samples) {
+    if (p.time_s > t_s - o_.recent_s) break;  // samples are oldest first
+    if ((p.position - at).squaredNorm() < r2 && p.velocity.dot(heading) > 0.5 * p.velocity.norm())
+      return true;
+  }
+  return false;
 }
 
 void PersonTrails::follow_trail(const std::vector<Sample>& w, std::size_t seg, bool backwards,

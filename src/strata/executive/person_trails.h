@@ -37,6 +37,13 @@ struct PersonTrailsOptions {
   int max_hypotheses = 3;             ///< trail hypotheses per person (the newest passes)
   std::size_t max_samples = 4000;     ///< per person; the oldest half is dropped beyond
   bool trails_while_walking = false;  ///< trail hypotheses for walking persons too
+  /// A walking person on a way it has walked before in the same heading
+  /// (a pass older than recent_s) stops, in its constant-velocity forecast,
+  /// where that forecast leaves its observed ways by more than this (persons
+  /// turn or stand at the ends of their ways rather than walk on into the
+  /// room), and also gets the trail hypotheses of those passes (where it
+  /// turned or went on before). 0: off.
+  double way_bound_m = 0.0;
 };
 
 class PersonTrails {
@@ -63,6 +70,7 @@ class PersonTrails {
   void forecasts(int person, double t_s, const EvasionSettings& s, std::vector<ForecastPath>& out,
                  bool walking_trails) const;
   void set_max_hypotheses(int n) { o_.max_hypotheses = n; }
+  void set_way_bound(double m) { o_.way_bound_m = m; }
 
   /// Also records the ways in a WayMap over [lower, lower + extent]: the
   /// segments between consecutive walking samples (at most 3 record
@@ -100,6 +108,9 @@ class PersonTrails {
   // step of step_len each), shifted by `offset`: towards newer samples, or
   // with `backwards` towards older ones while consecutive samples are at most
   // max_gap_s apart (one walk, not two joined across a gap).
+  // Whether a sample older than recent_s lies within the match radius of
+  // `at` with a velocity within 60° of `heading` (a unit vector).
+  bool passed_alike(const Trail& tr, const Vec2& at, const Vec2& heading, double t_s) const;
   static void follow_trail(const std::vector<Sample>& w, std::size_t seg, bool backwards,
                            double max_gap_s, const Vec2& offset, double step_len, int steps,
                            std::vector<Vec2>& positions);

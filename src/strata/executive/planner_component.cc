@@ -169,6 +169,10 @@ constexpr double kOnTheSpotM = 0.02;
 // a person's way than it is now, m.
 constexpr double kDeeperM = 0.1;
 
+// A plan's end this close to the goal is joined to it by a straight
+// final approach (one goal cell and its neighbour), m.
+constexpr double kFinalApproachMaxM = 1.0;
+
 // The persons' observed ways enter planning as standing persons this far
 // apart (their penalty discs, robot + person radius + margin, overlap).
 constexpr double kWaySpacingM = 0.6;
@@ -247,6 +251,7 @@ class PlannerComponent final : public Component {
     // yield) while a walking person's forecast crosses the way ahead.
     const bool paused =
         cfg.pause_for_persons && tracks != nullptr && way_ahead_threatened(*pose, *tracks, rate, t);
+    if (paused) held_s_ += ctx_.scenario->control.dt_s;
 
     if (paused && !turns_on_the_spot(rate)) rate = 0.0;
     ReferenceTrajectory window{.dt_s = ctx_.scenario->control.dt_s, .poses = {}};
@@ -269,8 +274,12 @@ class PlannerComponent final : public Component {
     const double rr = ctx_.scenario->robot.radius_m;
     if (standing_threat(pose.position(), rr, forecasts_, s).threat) return false;
     if (crossing_threatened(pose, tracks, rate, t)) return true;
-    for (const ForecastPath& f : forecasts_) {
+    const bool relaxed = patience_over();
+    for (std::size_t j = 0; j < forecasts_.size(); ++j) {
+      const ForecastPath& f = forecasts_[j];
       if (!f.walking) continue;
+      // After the patience: each person's first hypothesis (constant velocity) only.
+      if (relaxed && j > 0 && forecasts_[j - 1].person == f.person) continue;
       const double now = (f.positions.front() - pose.position()).norm() - f.radius_m - rr;
       for (std::size_t k = 1; k < f.positions.size(); ++k) {
         const auto i =
@@ -346,7 +355,24 @@ class PlannerComponent final : public Component {
             ways->clearance(reference_[cross_index_[k]].position(), rr) < cfg.way_margin_m ? 1 : 0;
       }
     }
-    crossing_forecasts(ctx_, tracks, t, s, cross_forecasts_);
+    if (patience_over()) {
+      // The robot has waited long (persons who pass often and turn back at
+      // once kept every hypothesis of the check from clearing, and missions
+      // timed out at a way): it crosses when the persons' present motion
+      // keeps the crossing clear; person_threat and yield still watch it.
+      cross_forecasts_.clear();
+      for (std::size_t i = 0; i < tracks.size(); ++i) {
+        const MovingDisc* est =
+            ctx_.trails != nullptr ? ctx_.trails->estimate(static_cast<int>(i)) : nullptr;
+        const MovingDisc d = est != nullptr ? *est
+                                            : MovingDisc{.position = tracks[i].position,
+                                                         .velocity = tracks[i].velocity,
+                                                         .radius_m = tracks[i].radius_m};
+        cross_forecasts_.push_back(constant_velocity_forecast(static_cast<int>(i), d, s));
+      }
+    } else {
+      crossing_forecasts(ctx_, tracks, t, s, cross_forecasts_);
+    }
     for (const ForecastPath& f : cross_forecasts_) {
       if (!f.walking) continue;
       const double now = (f.positions.front() - pose.position()).norm() - f.radius_m - rr;
@@ -383,6 +409,12 @@ class PlannerComponent final : public Component {
     if (ds > 1e-12) rate = std::min(rate, v / ds);
     if (dphi > 1e-12) rate = std::min(rate, w / dphi);
     return std::max(1.0, rate);
+  }
+
+  // Whether the pause has held the robot longer than executive.cross_patience_s on this leg.
+  bool patience_over() const {
+    const double p = ctx_.config->cross_patience_s;
+    return p > 0.0 && held_s_ >= p;
   }
 
   std::size_t index() const { return static_cast<std::size_t>(std::floor(progress_ + 1e-9)); }
@@ -426,6 +458,7 @@ class PlannerComponent final : public Component {
     RunTrace& trace = *ctx_.trace;
     const bool fresh = trigger == "new_goal";
     if (fresh) {
+      held_s_ = 0.0;
       goal_ = goal;
       goal_name_ = place_name(goal);
       has_leg_ = true;
@@ -537,6 +570,7 @@ class PlannerComponent final : public Component {
         for (const RobotState& y : reference_trajectory(a, from, g.actions)) {
           reference_.push_back({y[0], y[1], y[2]});
         }
+        append_final_approach(a.params().speed_factor_m_s * a.substep_s());
       } else {
         reason_ = "the greedy plan does not reach the goal: " + g.message;
       }
@@ -549,6 +583,25 @@ class PlannerComponent final : public Component {
     if (!plan_feasible_) trace.event(t, "no_plan", reason_);
     if (trigger == "resume") trace.event(t, "resume", plan_feasible_ ? "plan" : "no plan");
     trace.plans.push_back(std::move(rec));
+  }
+
+  // A plan ends in the goal's cells, which may lie farther from the place
+  // than the executive's goal tolerance: a robot that stopped in such a cell
+  // (a replan starting in the goal set has no action) stood there for good,
+  // replanning the same empty plan (campaign seeds 30 and 76: 0.43 m off).
+  // y then goes on in a straight line to the place, `step` metres a substep.
+  void append_final_approach(double step) {
+    if (reference_.empty() || step <= 0.0) return;
+    const Vec2 end = reference_.back().position();
+    const Vec2 d = goal_.position() - end;
+    const double gap = d.norm();
+    if (gap <= ctx_.config->goal_tolerance_m || gap > kFinalApproachMaxM) return;
+    const double phi = std::atan2(d.x(), d.y());
+    const int n = static_cast<int>(std::ceil(gap / step));
+    for (int i = 1; i <= n; ++i) {
+      const Vec2 q = end + d * (static_cast<double>(i) / n);
+      reference_.push_back({q.x(), q.y(), phi});
+    }
   }
 
   std::string place_name(const Pose2& p) const {
@@ -576,6 +629,7 @@ class PlannerComponent final : public Component {
   bool plan_feasible_ = false;
   std::string reason_;
   double progress_ = 0.0;
+  double held_s_ = 0.0;  // time the pause held the robot on this leg
   double last_plan_s_ = -1e9;
   double ended_s_ = -1.0;
 };

@@ -125,6 +125,49 @@ TEST(PersonTrails, AStandingPersonIsForecastToWalkBackTheWayItCame) {
   EXPECT_FALSE(standing_threat({2.5, 0.2}, 0.3, cv, s).threat);
 }
 
+TEST(PersonTrails, AWalkingPersonOnAHabitualWayIsForecastToStopWhereTheWayEnds) {
+  const EvasionSettings s = settings();
+  auto forecast_near_the_end = [&](double way_bound_m) {
+    PersonTrails trails(PersonTrailsOptions{.way_bound_m = way_bound_m});
+    trails.enable_way_map(Vec2(-1.0, -2.0), Vec2(8.0, 4.0));
+    // Walks from (0, 0) to (4, 0) at 1 m/s and back, twice, then towards
+    // (4, 0) again: at x = 3 the way ends 1 m ahead.
+    double t = 0.0;
+    auto walk = [&](double x0, double x1) {
+      const double dir = x1 > x0 ? 1.0 : -1.0;
+      for (double x = x0; dir * (x1 - x) > 1e-9; x += dir * 0.1, t += 0.1) {
+        trails.observe(0, Vec2(x, 0.0), 0.25, t, s);
+      }
+    };
+    walk(0.0, 4.0);
+    walk(4.0, 0.0);
+    walk(0.0, 4.0);
+    walk(4.0, 0.0);
+    walk(0.0, 3.0);
+    std::vector<ForecastPath> f;
+    trails.forecasts(0, t, s, f);
+    return f;
+  };
+  // Constant velocity alone walks on 2 m past the end into the room.
+  const std::vector<ForecastPath> straight = forecast_near_the_end(0.0);
+  ASSERT_EQ(straight.size(), 1u);
+  EXPECT_NEAR(straight.front().positions.back().x(), 3.0 + s.horizon_s, 0.3);
+  // Bounded by the way: the straight forecast stops within the bound of the
+  // end, and a trail hypothesis turns back there as the person did before.
+  const std::vector<ForecastPath> bounded = forecast_near_the_end(0.3);
+  ASSERT_GE(bounded.size(), 2u);
+  EXPECT_TRUE(bounded.front().walking);
+  EXPECT_LT(bounded.front().positions.back().x(), 4.0 + 0.3 + 0.15);
+  EXPECT_GT(bounded.front().positions.back().x(), 4.0);
+  const bool turns_back =
+      std::any_of(bounded.begin() + 1, bounded.end(),
+                  [](const ForecastPath& p) { return p.positions.back().x() < 3.5; });
+  EXPECT_TRUE(turns_back);
+  // A robot 1.4 m beyond the end of the way is no longer threatened.
+  EXPECT_TRUE(standing_threat({5.4, 0.0}, 0.3, straight, s).threat);
+  EXPECT_FALSE(standing_threat({5.4, 0.0}, 0.3, bounded, s).threat);
+}
+
 // A pick that takes 15 s at `shelf`, and a person who walks straight through
 // the shelf's approach pose (and never yields).
 const char* kHeadOn = R"(name: head_on
