@@ -66,7 +66,13 @@ void PersonTrails::observe(int person, const Vec2& measured, double radius_m, do
   tr.estimate = {.position = pos, .velocity = vel, .radius_m = radius_m};
   tr.has_estimate = true;
   const double speed = vel.norm();
-  if (speed < s.walking_speed_m_s || t_s - tr.last_s < o_.record_every_s - 1e-9) return;
+  // The first fixes of a person fit a velocity over a fraction of the window,
+  // noise enough to pass for walking: a standing person left a speck of way
+  // (and a robot "off the ways" beside it drove on into the real ones).
+  const bool settled = tr.window_t.back() - tr.window_t.front() >= 0.5 * o_.window_s - 1e-9;
+  if (!settled || speed < s.walking_speed_m_s || t_s - tr.last_s < o_.record_every_s - 1e-9) {
+    return;
+  }
   if (tr.samples.size() >= o_.max_samples) {
     tr.samples.erase(tr.samples.begin(),
                      tr.samples.begin() + static_cast<std::ptrdiff_t>(tr.samples.size() / 2));
