@@ -549,9 +549,12 @@ class PlannerComponent final : public Component {
         from = {c.x(), c.y(), pose.phi};
       }
       GroundedPlan g = ground_greedy_plan(a, problem, result.q, from);
-      if (!g.reached_goal && fresh) {
+      if (!g.reached_goal && blocked.empty()) {
         // The static solution never loops; ground it when learning with the
-        // persons' penalties did not reach the goal in the continuous dynamics.
+        // persons' penalties did not reach the goal in the continuous dynamics
+        // — on a new leg and on a replan with no cell blocked by a person (a
+        // robot waiting after a pick replanned "no plan" for 200 s, campaign
+        // seed 2047: the ways' penalties kept the short replans looping).
         PlanningProblem static_problem = problem;
         static_problem.penalties = nullptr;
         g = ground_greedy_plan(a, static_problem, model_->static_solution.q, from);
