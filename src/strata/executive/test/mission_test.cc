@@ -160,6 +160,47 @@ TEST(Mission, KitchenSummaryRobotNeverMovesIntoAnyone) {
   EXPECT_GT(s.mpc_solves, 0);
 }
 
+// The goal cells of a place reach farther than the executive's goal
+// tolerance: a plan ends in the first goal cell it enters, and a replan from
+// there has no action. The reference goes on to the place in a straight line,
+// so the robot gets within the tolerance and delivers (it used to stand in
+// the goal cell for good).
+TEST(Mission, APlanEndingBeyondTheGoalToleranceApproachesThePlace) {
+  const char* kWide = R"(name: wide_goal
+seed: 2
+map: {size: [6.0, 3.0], resolution: 0.05, border_walls: 0.1}
+places:
+  shelf: {x: 1.0, y: 1.5, phi: 1.5707963267948966}
+  desk: {x: 5.0, y: 1.5, phi: 1.5707963267948966}
+robot: {radius: 0.3, speed: [-0.2, 1.0], turn_rate: [-1.0, 1.0], slow_radius: 0.8,
+        start: {x: 1.0, y: 1.5, phi: 1.5707963267948966}}
+persons: []
+tasks:
+  - {object: box, from: shelf, to: desk}
+planning: {cell_size_m: 0.35, heading_bins: 4, primitive_time_s: 2.0, speed_factor_m_s: 0.175,
+           goal_radius_m: 0.7}
+)";
+  const Scenario sc = load_scenario_text(kWide, "wide_goal.yaml");
+  MissionOptions o;
+  o.executive.goal_tolerance_m = 0.15;
+  o.executive.max_mission_s = 120.0;
+  o.record_samples = false;
+  const MissionResult r = run_mission(sc, o);
+  EXPECT_EQ(r.summary.deliveries_done, 1);
+  EXPECT_LT(r.summary.sim_time_s, 60.0);
+  ASSERT_FALSE(r.trace.plans.empty());
+  // The leg to the desk: its greedy plan stops short of the place, its
+  // reference ends at the place.
+  const PlanRecord* leg = nullptr;
+  for (const PlanRecord& p : r.trace.plans) {
+    if (p.goal == "desk" && p.trigger == "new_goal") leg = &p;
+  }
+  ASSERT_NE(leg, nullptr);
+  ASSERT_FALSE(leg->reference.empty());
+  EXPECT_NEAR(leg->reference.back().x, 5.0, 1e-9);
+  EXPECT_NEAR(leg->reference.back().y, 1.5, 1e-9);
+}
+
 TEST(Settings, SetAssignsThroughTheParamVisitor) {
   Scenario sc = load_scenario_file(kPassage);
   ExecutiveConfig cfg;
