@@ -558,6 +558,19 @@ class PlannerComponent final : public Component {
         PlanningProblem static_problem = problem;
         static_problem.penalties = nullptr;
         g = ground_greedy_plan(a, static_problem, model_->static_solution.q, from);
+        if (!g.reached_goal && start != kNoState && from.x == pose.x && from.y == pose.y) {
+          // Grounded from a pose close to a wall, the primitives hit it or
+          // wander (a robot beside the kitchenette waited 500 s with "no
+          // plan", campaign seed 3054): start from its state's centre.
+          const Vec2 c = a.state_center(start);
+          const Pose2 centre{c.x(), c.y(), pose.phi};
+          GroundedPlan from_centre =
+              ground_greedy_plan(a, static_problem, model_->static_solution.q, centre);
+          if (from_centre.reached_goal) {
+            g = std::move(from_centre);
+            from = centre;
+          }
+        }
       }
       if (g.reached_goal) {
         plan_feasible_ = true;
