@@ -4,7 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <queue>
 #include <stdexcept>
+#include <utility>
 
 #include "strata/core/error.h"
 
@@ -352,6 +354,90 @@ std::vector<RobotState> reference_trajectory(const Abstraction& abstraction, con
   return out;
 }
 
+namespace {
+
+// The pose one grounded search node holds, and how it was reached.
+struct SearchNode {
+  Pose2 pose;
+  StateId state = kNoState;
+  int parent = -1;
+  ActionId action = -1;
+  int depth = 0;
+  double cost = 0.0;  // −(reward so far): steps and person penalties
+};
+
+// Best-first search over the continuous poses that primitives reach from
+// `start`, one pose per state (the first expanded), ordered by cost so far
+// plus the table's value-to-go. Following the greedy policy from a pose whose
+// heading lies far from its bin's centre can cycle: the continuous outcome of
+// the greedy primitive is not the successor Σ's values assumed (a turn left
+// and a turn right in turn, for ever). The search tries every primitive
+// instead, and returns the cheapest grounded sequence it finds to a goal.
+GroundedPlan search_grounded_plan(const Abstraction& abstraction, const PlanningProblem& problem,
+                                  std::span<const double> q, const Pose2& start,
+                                  std::span<const std::uint8_t> refused) {
+  GroundedPlan plan;
+  const TransitionSystem& ts = *problem.system;
+  const int na = ts.num_actions();
+  const int layers = static_cast<int>(q.size() / (static_cast<std::size_t>(ts.num_states()) * na));
+  auto value_to_go = [&](StateId s, int k) {
+    const double* qs = q.data() + q_layer_offset(k, layers, ts.num_states(), na) +
+                       static_cast<std::size_t>(s) * na;
+    double best = -std::numeric_limits<double>::infinity();
+    for (ActionId a : ts.available_actions(s)) best = std::max(best, qs[a]);
+    return std::isfinite(best) ? std::max(0.0, -best) : 0.0;
+  };
+  std::vector<SearchNode> nodes;
+  std::vector<std::uint8_t> expanded(static_cast<std::size_t>(ts.num_states()), 0);
+  using Entry = std::pair<double, int>;  // (cost + value-to-go, node): ties by node, deterministic
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  nodes.push_back({.pose = start, .state = abstraction.state_of(start)});
+  open.push({value_to_go(nodes[0].state, 0), 0});
+  int goal_node = -1;
+  while (!open.empty()) {
+    const int i = open.top().second;
+    open.pop();
+    const SearchNode n = nodes[i];
+    if (ts.is_goal(n.state)) {
+      goal_node = i;
+      break;
+    }
+    if (expanded[n.state] || n.depth >= problem.max_steps) continue;
+    expanded[n.state] = 1;
+    for (ActionId a : ts.available_actions(n.state)) {
+      const PrimitiveOutcome o = abstraction.simulate(n.pose, a);
+      if (o.hit || o.state == kNoState || refused[o.state] || expanded[o.state]) continue;
+      const double cost = n.cost - abstraction.params().step_reward +
+                          (problem.penalties ? problem.penalties->at(n.depth + 1, o.state) : 0.0);
+      nodes.push_back({.pose = o.end,
+                       .state = o.state,
+                       .parent = i,
+                       .action = a,
+                       .depth = n.depth + 1,
+                       .cost = cost});
+      open.push({cost + value_to_go(o.state, n.depth + 1), static_cast<int>(nodes.size()) - 1});
+    }
+  }
+  if (goal_node < 0) {
+    plan.message = "no sequence of primitives from the pose reaches the goal within " +
+                   std::to_string(problem.max_steps) + " actions";
+    return plan;
+  }
+  for (int i = goal_node; i >= 0; i = nodes[i].parent) {
+    plan.states.push_back(nodes[i].state);
+    plan.poses.push_back(nodes[i].pose);
+    if (nodes[i].parent >= 0) plan.actions.push_back(nodes[i].action);
+  }
+  std::reverse(plan.states.begin(), plan.states.end());
+  std::reverse(plan.poses.begin(), plan.poses.end());
+  std::reverse(plan.actions.begin(), plan.actions.end());
+  plan.total_reward = -nodes[goal_node].cost;
+  plan.reached_goal = true;
+  return plan;
+}
+
+}  // namespace
+
 GroundedPlan ground_greedy_plan(const Abstraction& abstraction, const PlanningProblem& problem,
                                 std::span<const double> q, const Pose2& start) {
   GroundedPlan plan;
@@ -394,17 +480,16 @@ GroundedPlan ground_greedy_plan(const Abstraction& abstraction, const PlanningPr
       moved = true;
       break;
     }
-    if (!moved) {
-      plan.message = "every primitive from the current pose hits an obstacle or a blocked cell";
-      return plan;
-    }
+    if (!moved) break;
   }
   if (ts.is_goal(s)) {
     plan.reached_goal = true;
-  } else {
-    plan.message = "the greedy policy does not reach the goal within " +
-                   std::to_string(problem.max_steps) + " actions";
+    return plan;
   }
+  // The greedy walk is stuck or cycles (see search_grounded_plan): search.
+  GroundedPlan searched = search_grounded_plan(abstraction, problem, q, start, refused);
+  if (searched.reached_goal) return searched;
+  plan.message = searched.message;
   return plan;
 }
 

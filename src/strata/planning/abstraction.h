@@ -153,7 +153,12 @@ std::vector<RobotState> reference_trajectory(const Abstraction& abstraction, con
 /// state of the current pose, the available actions are tried in order of
 /// decreasing Q and the first whose continuous integration does not hit and
 /// does not enter a refused state is taken; stops at a goal, after
-/// problem.max_steps actions, or when no action is possible.
+/// problem.max_steps actions, or when no action is possible. When that walk
+/// does not reach a goal (it can cycle from a pose whose heading is far from
+/// its bin's centre), a best-first search over the grounded poses, one per
+/// state, ordered by cost so far plus the table's value-to-go, returns the
+/// cheapest primitive sequence it finds instead; the message says why
+/// neither reached a goal.
 GroundedPlan ground_greedy_plan(const Abstraction& abstraction, const PlanningProblem& problem,
                                 std::span<const double> q, const Pose2& start);
 

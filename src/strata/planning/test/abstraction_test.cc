@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <set>
 
 #include "strata/planning/value_iteration.h"
 #include "strata/scenario/scenario.h"
@@ -144,6 +145,36 @@ TEST(Abstraction, GroundedGreedyPlanReachesTheGoal) {
   ASSERT_TRUE(plan.reached_goal) << plan.message;
   EXPECT_EQ(plan.poses.size(), plan.actions.size() + 1);
   EXPECT_TRUE(ts.is_goal(plan.states.back()));
+  EXPECT_DOUBLE_EQ(plan.total_reward, -static_cast<double>(plan.actions.size()));
+}
+
+// From this pose (campaign seed 3054: the robot pushed against the
+// kitchenette, grounded from its cell's centre with its heading 38° off the
+// bin's centre), following the static policy cycles between two turns at
+// (4.30, 3.69); the search behind ground_greedy_plan still finds a plan.
+TEST(Abstraction, GroundedPlanSearchesWhenTheGreedyWalkCycles) {
+  const Scenario sc = builtin_kitchen();
+  const Abstraction ab(sc.distance_field, sc.robot, AbstractionParams::from(sc.planning));
+  const TransitionSystem ts = ab.system().with_goals(
+      ab.states_near(sc.find_place("table")->approach.position(), sc.planning.goal_radius_m));
+  const PlanningProblem problem{.system = &ts, .max_steps = 300};
+  const Pose2 start{1.925, 4.725, 3.81204};
+  const GroundedPlan plan =
+      ground_greedy_plan(ab, problem, value_iteration(problem, 0.99).q, start);
+  ASSERT_TRUE(plan.reached_goal) << plan.message;
+  ASSERT_EQ(plan.poses.size(), plan.actions.size() + 1);
+  ASSERT_EQ(plan.states.size(), plan.poses.size());
+  EXPECT_TRUE(ts.is_goal(plan.states.back()));
+  EXPECT_LE(plan.actions.size(), 30u);
+  std::set<StateId> seen;
+  for (std::size_t i = 0; i < plan.actions.size(); ++i) {
+    const PrimitiveOutcome o = ab.simulate(plan.poses[i], plan.actions[i]);
+    EXPECT_FALSE(o.hit) << "action " << i;
+    EXPECT_EQ(o.state, plan.states[i + 1]);
+    EXPECT_NEAR(o.end.x, plan.poses[i + 1].x, 1e-12);
+    EXPECT_NEAR(o.end.y, plan.poses[i + 1].y, 1e-12);
+    EXPECT_TRUE(seen.insert(plan.states[i]).second) << "state " << plan.states[i] << " twice";
+  }
   EXPECT_DOUBLE_EQ(plan.total_reward, -static_cast<double>(plan.actions.size()));
 }
 
