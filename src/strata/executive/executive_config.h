@@ -48,6 +48,13 @@ struct ExecutiveConfig {
   /// forecast walked them on into the room, and the robot, fleeing from it,
   /// stepped onto another way and was walked into there.)
   double forecast_way_bound_m = 0.3;
+  /// ... only while the cosine between the person's heading and an earlier
+  /// pass there is at least this (0.866: within 30°). (With 60°, ben
+  /// cutting from his niche straight to the far end, 45° off his way south,
+  /// was forecast to stop at the niche, and walked into the robot at the
+  /// kitchenette. Campaign seeds 1-100: 0.79 -> 0.83, contacts 28 -> 23;
+  /// 1000-1099: 0.90 -> 0.91, 14 -> 10; 2000-2099 and 3000-3099 alike.)
+  double forecast_way_bound_min_cos = 0.866;
   /// The plan's reference y is timed for planning.speed_factor_m_s; the
   /// executive runs through it up to this many times faster where the
   /// speed and turn rate it needs stay within reference_limit_fraction of
@@ -119,6 +126,9 @@ struct ExecutiveConfig {
         "forecast_way_bound_m", forecast_way_bound_m,
         "a walking person's forecast stops this far off the end of its habitual way (0: off), m",
         {.min = 0.0, .max = 10.0});
+    v.field("forecast_way_bound_min_cos", forecast_way_bound_min_cos,
+            "the forecast bound applies from this cosine of the heading to an earlier pass",
+            {.min = -1.0, .max = 1.0});
     v.field("reference_speedup", reference_speedup,
             "largest time compression of the plan's reference y", {.min = 1.0, .max = 20.0});
     v.field("reference_limit_fraction", reference_limit_fraction,

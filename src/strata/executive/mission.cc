@@ -134,6 +134,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   PersonTrails trails;
   trails.set_max_hypotheses(opt.executive.evade_trail_hypotheses);
   trails.set_way_bound(opt.executive.forecast_way_bound_m);
+  trails.set_way_bound_min_cos(opt.executive.forecast_way_bound_min_cos);
   {
     const GridOrigin& o = sc.grid.origin();
     const double res = sc.grid.resolution();

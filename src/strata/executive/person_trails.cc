@@ -146,7 +146,8 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
   const bool walking = speed_now >= s.walking_speed_m_s;
   if (walking && o_.way_bound_m > 0.0 && way_map_ &&
       way_map_->distance(person, track.position) < o_.way_bound_m &&
-      passed_alike(tr, track.position, Vec2(track.velocity / speed_now), t_s)) {
+      passed_alike(tr, track.position, Vec2(track.velocity / speed_now), t_s,
+                   o_.way_bound_min_cos)) {
     // A habitual way: the straight forecast ends where the way does (the
     // constant-velocity forecast walked anna on past the end of her way,
     // and the robot fled from a person who was about to turn back).
@@ -223,12 +224,13 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
   }
 }
 
-bool PersonTrails::passed_alike(const Trail& tr, const Vec2& at, const Vec2& heading,
-                                double t_s) const {
+bool PersonTrails::passed_alike(const Trail& tr, const Vec2& at, const Vec2& heading, double t_s,
+                                double min_cos) const {
   const double r2 = o_.match_radius_m * o_.match_radius_m;
   for (const Sample& p : tr.samples) {
     if (p.time_s > t_s - o_.recent_s) break;  // samples are oldest first
-    if ((p.position - at).squaredNorm() < r2 && p.velocity.dot(heading) > 0.5 * p.velocity.norm())
+    if ((p.position - at).squaredNorm() < r2 &&
+        p.velocity.dot(heading) > min_cos * p.velocity.norm())
       return true;
   }
   return false;

@@ -44,6 +44,11 @@ struct PersonTrailsOptions {
   /// room), and also gets the trail hypotheses of those passes (where it
   /// turned or went on before). 0: off.
   double way_bound_m = 0.0;
+  /// The bound applies only while the person's heading has at least this
+  /// cosine with an earlier pass there (0.5: within 60°; a person cutting
+  /// across, e.g. from its niche straight to the far end, walks a new way:
+  /// its forecast is not cut).
+  double way_bound_min_cos = 0.5;
 };
 
 class PersonTrails {
@@ -71,6 +76,7 @@ class PersonTrails {
                  bool walking_trails) const;
   void set_max_hypotheses(int n) { o_.max_hypotheses = n; }
   void set_way_bound(double m) { o_.way_bound_m = m; }
+  void set_way_bound_min_cos(double c) { o_.way_bound_min_cos = c; }
 
   /// Also records the ways in a WayMap over [lower, lower + extent]: the
   /// segments between consecutive walking samples (at most 3 record
@@ -109,8 +115,9 @@ class PersonTrails {
   // with `backwards` towards older ones while consecutive samples are at most
   // max_gap_s apart (one walk, not two joined across a gap).
   // Whether a sample older than recent_s lies within the match radius of
-  // `at` with a velocity within 60° of `heading` (a unit vector).
-  bool passed_alike(const Trail& tr, const Vec2& at, const Vec2& heading, double t_s) const;
+  // `at` with a velocity within acos(min_cos) of `heading` (a unit vector).
+  bool passed_alike(const Trail& tr, const Vec2& at, const Vec2& heading, double t_s,
+                    double min_cos) const;
   static void follow_trail(const std::vector<Sample>& w, std::size_t seg, bool backwards,
                            double max_gap_s, const Vec2& offset, double step_len, int steps,
                            std::vector<Vec2>& positions);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -166,6 +167,43 @@ TEST(PersonTrails, AWalkingPersonOnAHabitualWayIsForecastToStopWhereTheWayEnds) 
   // A robot 1.4 m beyond the end of the way is no longer threatened.
   EXPECT_TRUE(standing_threat({5.4, 0.0}, 0.3, straight, s).threat);
   EXPECT_FALSE(standing_threat({5.4, 0.0}, 0.3, bounded, s).threat);
+}
+
+TEST(PersonTrails, APersonCuttingAcrossItsWayIsNotBoundedByIt) {
+  const EvasionSettings s = settings();
+  // Walks from (-2, 0) to (4, 0) at 1 m/s, back to the origin, stands there,
+  // then sets off 45 degrees off the way: a new way, bounded only when the
+  // bound allows headings 60 degrees off an earlier pass.
+  auto forecast_across = [&](double min_cos) {
+    PersonTrails trails(PersonTrailsOptions{.way_bound_m = 0.3, .way_bound_min_cos = min_cos});
+    trails.enable_way_map(Vec2(-3.0, -4.0), Vec2(8.0, 8.0));
+    double t = 0.0;
+    auto at = [&](const Vec2& p) {
+      trails.observe(0, p, 0.25, t, s);
+      t += 0.1;
+    };
+    for (double x = -2.0; x < 4.0 - 1e-9; x += 0.1) at(Vec2(x, 0.0));
+    for (double x = 4.0; x > 1e-9; x -= 0.1) at(Vec2(x, 0.0));
+    for (int k = 0; k < 50; ++k) at(Vec2::Zero());
+    const Vec2 heading = Vec2(1.0, -1.0).normalized();
+    for (double d = 0.1; d < 0.35; d += 0.1) at(heading * d);
+    std::vector<ForecastPath> f;
+    trails.forecasts(0, t - 0.1, s, f);
+    return f;
+  };
+  const std::vector<ForecastPath> loose = forecast_across(0.5);
+  const std::vector<ForecastPath> tight = forecast_across(0.866);
+  ASSERT_FALSE(loose.empty());
+  ASSERT_FALSE(tight.empty());
+  // The 60-degree bound stops the forecast within 0.3 m of the old way; the
+  // 30-degree one walks on across the room.
+  EXPECT_LT(loose.front().positions.back().norm(), 0.8);
+  EXPECT_GT(tight.front().positions.back().norm(), 1.2);
+  // A robot standing on the new way 1.6 m on is threatened only by the
+  // unbounded straight forecast.
+  const Vec2 robot = Vec2(1.0, -1.0).normalized() * 1.6;
+  EXPECT_FALSE(standing_threat(robot, 0.3, std::span(loose).first(1), s).threat);
+  EXPECT_TRUE(standing_threat(robot, 0.3, std::span(tight).first(1), s).threat);
 }
 
 // A pick that takes 15 s at `shelf`, and a person who walks straight through
