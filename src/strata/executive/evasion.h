@@ -81,7 +81,7 @@ ThreatAssessment standing_threat(const Vec2& at, double robot_radius_m,
 /// previous manoeuvre, shifted by a tick, competes with a small bonus so the
 /// choice does not dither. When even the best manoeuvre comes into contact
 /// within 0.3 s it brakes instead: a contact is then the person's doing.
-/// Within 0.18 m of a person it moves only to gain clearance, and never
+/// Within 0.12 m of a person it moves only to gain clearance, and never
 /// closer to any person that near than standing still would be.
 class EvasionPlanner {
  public:
