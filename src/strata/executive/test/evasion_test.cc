@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <initializer_list>
 #include <span>
 #include <string>
 #include <vector>
@@ -20,6 +21,18 @@ namespace {
 
 EvasionSettings settings() {
   return {};
+}
+
+// Person 0 walks along y = 0 at 1 m/s (0.1 m every 0.1 s), from the first
+// of `xs` to each of the others in turn; t is the clock.
+void walk_along_x(PersonTrails& trails, double& t, std::initializer_list<double> xs,
+                  const EvasionSettings& s) {
+  for (auto it = xs.begin(); it + 1 != xs.end(); ++it) {
+    const double x0 = *it, x1 = *(it + 1), dir = x1 > x0 ? 1.0 : -1.0;
+    for (double x = x0; dir * (x1 - x) > 1e-9; x += dir * 0.1, t += 0.1) {
+      trails.observe(0, Vec2(x, 0.0), 0.25, t, s);
+    }
+  }
 }
 
 TEST(StandingThreat, WalkingAtTheRobotIsAThreatStandingOrWalkingAwayIsNot) {
@@ -97,15 +110,7 @@ TEST(PersonTrails, AStandingPersonIsForecastToWalkBackTheWayItCame) {
   PersonTrails trails;
   // Walks from (0, 0) to (4, 0) at 1 m/s, turns and walks back, and again.
   double t = 0.0;
-  auto walk = [&](double x0, double x1) {
-    const double dir = x1 > x0 ? 1.0 : -1.0;
-    for (double x = x0; dir * (x1 - x) > 1e-9; x += dir * 0.1, t += 0.1) {
-      trails.observe(0, Vec2(x, 0.0), 0.25, t, s);
-    }
-  };
-  walk(0.0, 4.0);
-  walk(4.0, 0.0);
-  walk(0.0, 4.0);
+  walk_along_x(trails, t, {0.0, 4.0, 0.0, 4.0}, s);
   for (int k = 0; k < 15; ++k, t += 0.1) trails.observe(0, Vec2(4.0, 0.0), 0.25, t, s);  // stands
   EXPECT_GT(trails.samples(0), 50u);
   ASSERT_NE(trails.estimate(0), nullptr);
@@ -134,17 +139,7 @@ TEST(PersonTrails, AWalkingPersonOnAHabitualWayIsForecastToStopWhereTheWayEnds) 
     // Walks from (0, 0) to (4, 0) at 1 m/s and back, twice, then towards
     // (4, 0) again: at x = 3 the way ends 1 m ahead.
     double t = 0.0;
-    auto walk = [&](double x0, double x1) {
-      const double dir = x1 > x0 ? 1.0 : -1.0;
-      for (double x = x0; dir * (x1 - x) > 1e-9; x += dir * 0.1, t += 0.1) {
-        trails.observe(0, Vec2(x, 0.0), 0.25, t, s);
-      }
-    };
-    walk(0.0, 4.0);
-    walk(4.0, 0.0);
-    walk(0.0, 4.0);
-    walk(4.0, 0.0);
-    walk(0.0, 3.0);
+    walk_along_x(trails, t, {0.0, 4.0, 0.0, 4.0, 0.0, 3.0}, s);
     std::vector<ForecastPath> f;
     trails.forecasts(0, t, s, f);
     return f;
