@@ -550,8 +550,8 @@ class PlannerComponent final : public Component {
       }
       GroundedPlan g = ground_greedy_plan(a, problem, result.q, from);
       if (!g.reached_goal && blocked.empty()) {
-        // The static solution never loops; ground it when learning with the
-        // persons' penalties did not reach the goal in the continuous dynamics
+        // Ground the static solution when learning with the persons'
+        // penalties did not reach the goal in the continuous dynamics
         // — on a new leg and on a replan with no cell blocked by a person (a
         // robot waiting after a pick replanned "no plan" for 200 s, campaign
         // seed 2047: the ways' penalties kept the short replans looping).
@@ -561,7 +561,7 @@ class PlannerComponent final : public Component {
         if (!g.reached_goal && start != kNoState && from.x == pose.x && from.y == pose.y) {
           // Grounded from a pose close to a wall, the primitives hit it or
           // wander (a robot beside the kitchenette waited 500 s with "no
-          // plan", campaign seed 3054): start from its state's centre.
+          // plan", campaign seed 3065): start from its state's centre.
           const Vec2 c = a.state_center(start);
           const Pose2 centre{c.x(), c.y(), pose.phi};
           GroundedPlan from_centre =
