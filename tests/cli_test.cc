@@ -174,13 +174,24 @@ TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
   ASSERT_EQ(j["per_seed"].size(), 2u);
-  int successes = 0, collisions = 0;
+  int successes = 0, blameless = 0, collisions = 0;
   for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(j["per_seed"][i]["seed"], 5 + i);
-    successes += j["per_seed"][i]["success"].get<bool>() ? 1 : 0;
-    collisions += j["per_seed"][i]["collisions"].get<int>();
+    const nlohmann::json& row = j["per_seed"][i];
+    EXPECT_EQ(row["seed"], 5 + i);
+    successes += row["success"].get<bool>() ? 1 : 0;
+    blameless += row["blameless"].get<bool>() ? 1 : 0;
+    collisions += row["collisions"].get<int>();
+    // A success has no contact at all, so nothing to blame the robot for;
+    // a contact while the robot moved is never blameless.
+    if (row["success"].get<bool>()) {
+      EXPECT_TRUE(row["blameless"].get<bool>());
+    }
+    if (row["collisions_robot_moving"].get<int>() > 0) {
+      EXPECT_FALSE(row["blameless"].get<bool>());
+    }
   }
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), successes / 2.0);
+  EXPECT_DOUBLE_EQ(j["blameless_success_rate"].get<double>(), blameless / 2.0);
   EXPECT_EQ(j["collisions"].get<int>(), collisions);
 
   // An episode re-run alone is the same mission, and --out writes its run folder.

@@ -69,6 +69,11 @@ int run_campaign(const CampaignOptions& opt) {
   PlanningLayer planning(base);  // map, robot and planning block are the same for every episode
   const bool tty = isatty(STDERR_FILENO) != 0;
   int successes = 0;
+  // Missions whose every delivery was done without a contact the robot is to
+  // blame for (a static obstacle, or a person while the robot moved): the
+  // issue's success also fails persons walking into a stopped robot, which
+  // this rate leaves to `collisions`.
+  int blameless = 0;
   std::int64_t collisions = 0, moving = 0, replans = 0, infeasible = 0;
   double min_clearance = std::numeric_limits<double>::infinity();
   std::vector<double> clearances;
@@ -107,6 +112,9 @@ int run_campaign(const CampaignOptions& opt) {
     }
     const MissionSummary& s = r.summary;
     successes += s.success ? 1 : 0;
+    const bool no_blame = s.deliveries_done == s.deliveries_total && s.collisions_static == 0 &&
+                          s.collisions_person_moving == 0;
+    blameless += no_blame ? 1 : 0;
     collisions += s.collisions_person + s.collisions_static;
     moving += s.collisions_person_moving;
     replans += s.replans;
@@ -116,6 +124,7 @@ int run_campaign(const CampaignOptions& opt) {
     mission_time += s.sim_time_s;
     per_seed.push_back({{"seed", seed},
                         {"success", s.success},
+                        {"blameless", no_blame},
                         {"deliveries_done", s.deliveries_done},
                         {"collisions", s.collisions_person + s.collisions_static},
                         {"collisions_robot_moving", s.collisions_person_moving},
@@ -140,6 +149,7 @@ int run_campaign(const CampaignOptions& opt) {
   nlohmann::json j;
   j["episodes"] = opt.seeds;
   j["success_rate"] = opt.seeds > 0 ? static_cast<double>(successes) / opt.seeds : 0.0;
+  j["blameless_success_rate"] = opt.seeds > 0 ? static_cast<double>(blameless) / opt.seeds : 0.0;
   j["collisions"] = collisions;
   j["collisions_robot_moving"] = moving;
   j["min_clearance_m"] =
@@ -167,7 +177,9 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "campaign",
       "Run N seeded missions of a scenario (default: the built-in kitchen) with the persons'\n"
       "routes, speeds and dwell randomised per seed, and print episodes, success_rate (every\n"
-      "delivery done without a contact), collisions (every contact, including persons walking\n"
+      "delivery done without a contact), blameless_success_rate (every delivery done without a\n"
+      "contact the robot is to blame for: none with a static obstacle, none while it moved),\n"
+      "collisions (every contact, including persons walking\n"
       "into a stopped robot), collisions_robot_moving (contacts while the robot moved faster\n"
       "than 0.05 m/s), min_clearance_m, p5_clearance_m (5th percentile of the episodes' smallest\n"
       "clearance), mean_mission_time_s, replans and infeasible_solves; with --json also\n"
