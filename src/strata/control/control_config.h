@@ -107,7 +107,10 @@ struct ControlConfig {
   void visit_params(ParamVisitor& v) {
     v.field("dt_s", dt_s, "control time step Δt, s", {.min = 1e-4, .max = 10.0});
     v.field("horizon", horizon, "prediction horizon H, steps", {.min = 1, .max = 500});
-    v.field("solver", solver, "MPC solver name");
+    // The names of mpc_solver_names() (a test keeps the two lists equal):
+    // an unknown name must fail where the file says it, not fall back to
+    // another solver when the component is created.
+    v.choice("solver", solver, "MPC solver name", {"ipopt", "mppi", "native"});
     v.field("person_margin_m", person_margin_m, "separation margin around persons, m",
             {.min = 0.0, .max = 10.0});
     v.field("static_margin_m", static_margin_m, "clearance margin from static obstacles, m",

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "alloc_counter.h"
 #include "test_problems.h"
@@ -126,6 +129,30 @@ TEST(MpcSolverRegistry, UnknownNameThrowsNamingTheKnownOnes) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("ipopt, mppi, native"), std::string::npos);
   }
+}
+
+// The scenario's `control.solver` accepts exactly the registered names, so
+// that a misspelt name is rejected where the file says it.
+TEST(MpcSolverRegistry, ControlConfigAcceptsExactlyTheRegisteredNames) {
+  struct SolverChoice final : ParamVisitor {
+    std::vector<std::string> options;
+    void field(const char*, double&, const char*, ParamRange) override {}
+    void field(const char*, int&, const char*, ParamRange) override {}
+    void field(const char*, bool&, const char*) override {}
+    void field(const char*, std::string&, const char*) override {}
+    void choice(const char* name, std::string&, const char*,
+                const std::vector<std::string>& o) override {
+      if (depth == 0 && std::string(name) == "solver") options = o;
+    }
+    void enter_block(const char*, const char*) override { ++depth; }
+    void leave_block() override { --depth; }
+    int depth = 0;
+  } visitor;
+  ControlConfig config;
+  config.visit_params(visitor);
+  std::vector<std::string> accepted = visitor.options;
+  std::sort(accepted.begin(), accepted.end());
+  EXPECT_EQ(accepted, mpc_solver_names());
 }
 
 TEST(NativeSolver, SolveDoesNotAllocate) {
