@@ -166,6 +166,21 @@ TEST(Cli, PlanSetOverridesAPlanningParameterAndRejectsAnUnknownKey) {
   const Outcome bad = run_strata(base + " --set planning.alfa=0.5", tmp.path());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(first_line(bad.err).find("planning.alfa"), std::string::npos) << bad.err;
+
+  // Checked across fields once every --set is applied, in either order.
+  const Outcome steps = run_strata(
+      base + " --set planning.integration_dt_s=0.0001 --set planning.primitive_time_s=60",
+      tmp.path());
+  EXPECT_EQ(steps.exit_code, 2);
+  EXPECT_EQ(first_line(steps.err),
+            "--set: planning.integration_dt_s: 600000 integration steps per primitive "
+            "(planning.primitive_time_s / planning.integration_dt_s), more than 10000");
+  const Outcome fine = run_strata(
+      base +
+          " --set planning.integration_dt_s=0.0001 --set planning.primitive_time_s=1 --set "
+          "planning.speed_factor_m_s=0.35 --set planning.turn_rate_factor_rad_s=6.283185307",
+      tmp.path());
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
 }
 
 TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {

@@ -17,6 +17,14 @@ Scenario load_with_settings(const std::string& path, const std::vector<std::stri
                             ExecutiveConfig& executive) {
   Scenario sc = path.empty() || path == "kitchen" ? builtin_kitchen() : load_scenario_file(path);
   for (const std::string& s : settings) apply_setting(s, sc, executive);
+  // Checked once all are applied: one --set may fix what another spoilt.
+  if (!settings.empty() && sc.planning.integration_steps() > kMaxIntegrationStepsPerPrimitive) {
+    throw InputError(
+        {"--set", 0, 0}, "planning.integration_dt_s",
+        fmt::format("{:.0f} integration steps per primitive (planning.primitive_time_s "
+                    "/ planning.integration_dt_s), more than {:.0f}",
+                    sc.planning.integration_steps(), kMaxIntegrationStepsPerPrimitive));
+  }
   return sc;
 }
 

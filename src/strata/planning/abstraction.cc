@@ -48,7 +48,12 @@ void AbstractionParams::check() const {
        "primitive_time_s must be positive");
   need(integration_dt_s > 0 && std::isfinite(integration_dt_s),
        "integration_dt_s must be positive");
-  need(primitive_time_s / integration_dt_s <= 10000, "too many integration steps per primitive");
+  if (!(primitive_time_s / integration_dt_s <= kMaxIntegrationStepsPerPrimitive)) {
+    throw InputError({}, "planning.integration_dt_s",
+                     "more than " +
+                         std::to_string(static_cast<int>(kMaxIntegrationStepsPerPrimitive)) +
+                         " integration steps per primitive (primitive_time_s / integration_dt_s)");
+  }
   need(std::isfinite(speed_factor_m_s) && std::isfinite(turn_rate_factor_rad_s),
        "speed and turn-rate factors must be finite");
   need(position_samples >= 1 && position_samples <= 16, "position_samples must lie in [1, 16]");

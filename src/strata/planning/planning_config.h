@@ -13,6 +13,11 @@
 
 namespace strata {
 
+/// The abstraction integrates a primitive in primitive_time_s /
+/// integration_dt_s steps from every sample point; more steps than this are
+/// refused (a build of hours, not a useful model).
+inline constexpr double kMaxIntegrationStepsPerPrimitive = 10000.0;
+
 struct PlanningConfig {
   // Abstraction Σ (SPEC §1.2): states = drivable cells x heading bins.
   // Kitchen: 231 drivable cells x 4 headings = 924 states; u1 drives one cell
@@ -59,6 +64,9 @@ struct PlanningConfig {
   /// policy on Σ without persons, soft_value_iteration in value_iteration.h).
   std::string static_init_policy = "optimal";
 
+  /// Integration steps per primitive (see kMaxIntegrationStepsPerPrimitive).
+  double integration_steps() const { return primitive_time_s / integration_dt_s; }
+
   void visit_params(ParamVisitor& v) {
     v.field("cell_size_m", cell_size_m, "edge of an abstraction cell, m",
             {.min = 0.01, .max = 10.0});
@@ -75,8 +83,10 @@ struct PlanningConfig {
             {.min = 1, .max = 16});
     v.field("heading_samples", heading_samples, "sample headings per heading bin",
             {.min = 1, .max = 16});
-    v.field("step_reward", step_reward, "reward of every primitive");
-    v.field("obstacle_reward", obstacle_reward, "reward of a primitive that hits an obstacle");
+    // Bounded so that a return of max_steps rewards stays finite.
+    v.field("step_reward", step_reward, "reward of every primitive", {.min = -1e6, .max = 1e6});
+    v.field("obstacle_reward", obstacle_reward, "reward of a primitive that hits an obstacle",
+            {.min = -1e6, .max = 1e6});
     v.field("goal_radius_m", goal_radius_m, "goal cells lie this close to the place, m",
             {.min = 0.0, .max = 100.0});
     v.field("person_penalty", person_penalty, "cost of entering a cell a person occupies then",

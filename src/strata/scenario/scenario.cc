@@ -115,6 +115,14 @@ class Loader {
     if (root["duration_s"].present()) sc_.duration_s = positive(root["duration_s"], 86400.0);
     if (root["seed"].present()) sc_.seed = root["seed"].as_uint64();
     read_params(root["planning"], sc_.planning);
+    if (sc_.planning.integration_steps() > kMaxIntegrationStepsPerPrimitive) {
+      const YamlField planning = root["planning"];
+      const YamlField dt = planning["integration_dt_s"];
+      (dt.present() ? dt : planning["primitive_time_s"])
+          .fail(fmt::format("{:.0f} integration steps per primitive (primitive_time_s / "
+                            "integration_dt_s), more than {:.0f}",
+                            sc_.planning.integration_steps(), kMaxIntegrationStepsPerPrimitive));
+    }
     read_params(root["control"], sc_.control);
     read_params(root["knowledge_base"], sc_.knowledge_base);
     if (sc_.duration_s / sc_.control.dt_s > kMaxSimulationSteps) {
