@@ -11,7 +11,7 @@ strata_add_library(planning
     transition_system.cc
     value_iteration.cc
   PUBLIC_DEPS strata_core strata_world strata_hybrid strata_knowledge
-  PRIVATE_DEPS yaml-cpp)
+  PRIVATE_DEPS yaml-cpp nlohmann_json::nlohmann_json)
 
 strata_add_test(strata_planning_test
   SOURCES

@@ -2,9 +2,11 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -48,6 +50,8 @@ class Reader {
     } catch (const YAML::Exception&) {
       fail(node, field, "expected a number, got '" + node.Scalar() + "'");
     }
+    if (node.Tag() == "!")
+      fail(node, field, "expected a number, got the string \"" + node.Scalar() + "\"");
     if (!std::isfinite(v)) fail(node, field, "must be finite");
     return v;
   }
@@ -84,8 +88,14 @@ YAML::Node require(const Reader& rd, const YAML::Node& map, const char* key,
 
 void reject_unknown_keys(const Reader& rd, const YAML::Node& map,
                          std::initializer_list<const char*> known, const std::string& where) {
+  // yaml-cpp keeps every entry of a repeated key and lookups see the first:
+  // a second `reward:` would be ignored without a word.
+  std::set<std::string> seen;
   for (auto it = map.begin(); it != map.end(); ++it) {
     const std::string key = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
+    if (!seen.insert(key).second) {
+      rd.fail(it->first, where.empty() ? key : where + "." + key, "duplicate key");
+    }
     bool ok = false;
     for (const char* k : known) ok = ok || key == k;
     if (!ok) {
@@ -160,7 +170,11 @@ TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
     const YAML::Node pn = require(rd, e, "p", f);
     const double p = rd.number(pn, f + ".p");
     if (!(p > 0.0 && p <= 1.0)) rd.fail(pn, f + ".p", "probability must lie in (0, 1]");
-    const double reward = rd.number(require(rd, e, "reward", f), f + ".reward");
+    const YAML::Node rn = require(rd, e, "reward", f);
+    const double reward = rd.number(rn, f + ".reward");
+    if (std::abs(reward) > kMdpMaxRewardMagnitude) {
+      rd.fail(rn, f + ".reward", "must lie in [-1e9, 1e9] so that returns stay finite");
+    }
     if (!seen.insert({from, ait->second, to}).second) {
       rd.fail(e, f,
               "duplicate entry for (" + states[from] + ", " + aname + ", " + states[to] + ")");
@@ -186,13 +200,52 @@ TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
   return std::move(b).build(kMdpProbabilityTolerance);
 }
 
+// JSON is read by the YAML parser (it is YAML's flow style, and the marks
+// give lines), but that parser also takes what JSON forbids: trailing
+// commas, unquoted words, text after the document. A `.json` file must be
+// strict JSON first.
+void check_strict_json(const std::string& text, const std::string& source_name) {
+  try {
+    const nlohmann::json parsed = nlohmann::json::parse(text);
+    (void)parsed;
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is 1-based, at or just past the offending character.
+    const std::size_t at = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+    int line = 1, column = 1;
+    for (std::size_t i = 0; i < at; ++i) {
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
+    }
+    std::string what = e.what();
+    // "[json.exception.parse_error.101] parse error at line L, column C: <what>"
+    if (const auto at_column = what.find("column "); at_column != std::string::npos) {
+      if (const auto colon = what.find(": ", at_column); colon != std::string::npos) {
+        what = what.substr(colon + 2);
+      }
+    }
+    throw InputError({source_name, line, column}, "", "invalid JSON: " + what);
+  }
+}
+
 }  // namespace
 
 TransitionSystem load_mdp_text(const std::string& text, const std::string& source_name) {
   Reader rd(source_name);
+  if (source_name.size() >= 5 && source_name.compare(source_name.size() - 5, 5, ".json") == 0) {
+    check_strict_json(text, source_name);
+  }
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    if (docs.size() > 1) {
+      throw InputError({source_name, docs[1].Mark().line + 1, docs[1].Mark().column + 1}, "",
+                       "an MDP file holds one document, this is a second");
+    }
+    if (!docs.empty()) root = docs.front();
   } catch (const YAML::ParserException& e) {
     throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "",
                      "syntax error: " + e.msg);

@@ -24,6 +24,8 @@
 namespace strata {
 
 inline constexpr double kMdpProbabilityTolerance = 1e-9;
+/// Largest |reward| of a transition: a million steps of it stay far from overflow.
+inline constexpr double kMdpMaxRewardMagnitude = 1e9;
 
 /// Throws InputError.
 TransitionSystem load_mdp_file(const std::string& path);

@@ -47,6 +47,32 @@ TEST(MdpFile, LoadsJson) {
   EXPECT_TRUE(ts.available(0, 0));
 }
 
+// A .json file is strict JSON: the YAML parser that reads it (for the
+// positions) would also take a trailing comma or text after the document.
+TEST(MdpFile, JsonFileMustBeStrictJson) {
+  const std::string good =
+      R"({"states": ["s0", "s1"], "actions": ["go"], "start": "s0", "goals": ["s1"],)"
+      "\n"
+      R"( "transitions": [{"from": "s0", "action": "go", "to": "s1", "p": 1.0, "reward": -1}]})";
+  EXPECT_EQ(load_mdp_text(good, "m.json").num_states(), 2);
+  auto error = [](const std::string& text) {
+    try {
+      load_mdp_text(text, "m.json");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  std::string trailing_comma = good;
+  trailing_comma.insert(trailing_comma.rfind(']'), ",");
+  EXPECT_EQ(error(trailing_comma).rfind("m.json:2:85: invalid JSON: syntax error", 0), 0u)
+      << error(trailing_comma);
+  EXPECT_EQ(error(good + " trailing").rfind("m.json:2:89: invalid JSON: ", 0), 0u)
+      << error(good + " trailing");
+  // The same text is YAML: as a .yaml file it loads.
+  EXPECT_EQ(load_mdp_text(trailing_comma, "m.yaml").num_states(), 2);
+}
+
 TEST(MdpFile, ReportsEveryProblemWithFileLineAndColumn) {
   std::string bad = kGood;
   bad.replace(bad.find("p: 0.5, reward: -2"), 6, "p: 0.4");
