@@ -48,6 +48,26 @@ PredicateSyntaxError to_syntax_error(const mu::Parser::exception_type& e) {
   return {.message = message, .column = static_cast<int>(e.GetPos())};
 }
 
+// A predicate reads the active components' inputs and must not change
+// them: muparser's assignments (`=`, `+=`, ...) bind to the same storage,
+// and `tasks_left = 0` (a typo of `==`) would silently be false. Returns the
+// 0-based column of the first assignment, or -1.
+int assignment_column(const std::string& text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '=') continue;
+    const char before = i > 0 ? text[i - 1] : ' ';
+    const char after = i + 1 < text.size() ? text[i + 1] : ' ';
+    if (after == '=') {  // `==`: skip both
+      ++i;
+      continue;
+    }
+    if (before == '<' || before == '>' || before == '!') continue;
+    const bool compound = before == '+' || before == '-' || before == '*' || before == '/';
+    return static_cast<int>(compound ? i - 1 : i);
+  }
+  return -1;
+}
+
 }  // namespace
 
 struct Predicate::Impl {
@@ -59,6 +79,9 @@ Predicate::Predicate(std::string text) : text_(std::move(text)), impl_(std::make
   if (text_.find_first_not_of(" \t") == std::string::npos) {
     throw PredicateError({.message = "empty expression", .column = 0});
   }
+  if (const int at = assignment_column(text_); at >= 0) {
+    throw PredicateError({.message = "assignment in a predicate (compare with ==)", .column = at});
+  }
   try {
     variables_ = used_variables(text_);
     impl_->values.assign(variables_.size(), 0.0);
@@ -67,10 +90,14 @@ Predicate::Predicate(std::string text) : text_(std::move(text)), impl_(std::make
       impl_->parser.DefineVar(variables_[i], &impl_->values[i]);
     }
     impl_->parser.SetExpr(text_);
-    impl_->parser.Eval();  // compiles to bytecode now, so evaluate() cannot fail on syntax
+    // Compiles to bytecode now, so evaluate() cannot fail on syntax.
+    const double constant = impl_->parser.Eval();
     if (impl_->parser.GetNumResults() != 1) {
       throw PredicateError(
           {.message = "expected one expression, not a comma-separated list", .column = 0});
+    }
+    if (variables_.empty() && !std::isfinite(constant)) {
+      throw PredicateError({.message = "the expression is not a finite number", .column = 0});
     }
   } catch (const mu::Parser::exception_type& e) {
     throw PredicateError(to_syntax_error(e));
@@ -102,7 +129,9 @@ std::optional<bool> Predicate::evaluate(const VariableMap& values) const {
   } catch (const mu::Parser::exception_type&) {
     return false;  // a run-time evaluation error (none known after compiling) counts as false
   }
-  return !std::isnan(result) && result != 0.0;
+  // NaN and ±inf (a division by zero of the inputs) count as false: a
+  // transition must not fire on an undefined value.
+  return std::isfinite(result) && result != 0.0;
 }
 
 }  // namespace strata

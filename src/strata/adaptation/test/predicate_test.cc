@@ -58,6 +58,21 @@ TEST(Predicate, SyntaxErrorsGiveTheColumn) {
   EXPECT_THROW(Predicate("(a"), PredicateError);
 }
 
+TEST(Predicate, AssignmentsAreRejectedAndInfinityIsFalse) {
+  const auto e = Predicate::check_syntax("tasks_left = 0");
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->column, 11);
+  EXPECT_EQ(e->message, "assignment in a predicate (compare with ==)");
+  const auto compound = Predicate::check_syntax("a > 1 && b += 1");
+  ASSERT_TRUE(compound.has_value());
+  EXPECT_EQ(compound->column, 11);
+  EXPECT_FALSE(Predicate::check_syntax("a == 0 && b <= 1 && c >= 2 && d != 3").has_value());
+  EXPECT_TRUE(Predicate::check_syntax("1/0").has_value());
+  const Predicate p("1 / x");
+  EXPECT_EQ(p.evaluate({{"x", 0.0}}), false);
+  EXPECT_EQ(p.evaluate({{"x", 2.0}}), true);
+}
+
 TEST(Predicate, SurvivesMoves) {
   Predicate p("x > 1");
   Predicate q = std::move(p);
