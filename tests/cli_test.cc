@@ -137,10 +137,14 @@ TEST(Cli, RunWritesTheDefaultFolderAndTheSameSeedGivesTheSameBytes) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_EQ(read_file(tmp.path() / "again" / "trajectory.csv"), a);
 
-  const Outcome other =
-      run_strata("run --seed 2 --out '" + (tmp.path() / "other").string() + "'", tmp.path());
+  const Outcome other = run_strata(
+      "run --seed 2 --no-figures --out '" + (tmp.path() / "other").string() + "'", tmp.path());
   ASSERT_EQ(other.exit_code, 0) << other.err;
   EXPECT_NE(read_file(tmp.path() / "other" / "trajectory.csv"), a);
+  // --no-figures leaves out the PNGs only.
+  EXPECT_TRUE(fs::exists(tmp.path() / "other" / "run.json"));
+  EXPECT_FALSE(fs::exists(tmp.path() / "other" / "trajectory.png"));
+  EXPECT_TRUE(fs::exists(tmp.path() / "runs" / "kitchen-1" / "trajectory.png"));
 }
 
 TEST(Cli, RunOfABadScenarioIsBadInput) {

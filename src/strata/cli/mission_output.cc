@@ -29,7 +29,7 @@ Scenario load_with_settings(const std::string& path, const std::vector<std::stri
 }
 
 std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResult& r,
-                                          const std::string& dir) {
+                                          const std::string& dir, bool figures) {
   std::vector<std::string> files;
   const std::filesystem::path d(dir);
   {
@@ -40,6 +40,7 @@ std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResul
     if (!out) throw InputError({p, 0, 0}, "--out", "write failed");
     files.push_back(p);
   }
+  if (!figures) return files;
   // Fig. 4: the learning curve of each leg (its first plan).
   std::vector<LearningCurve> curves;
   int last_leg = -1;

@@ -55,10 +55,8 @@ int run(const RunOptions& opt) {
   file.close();
   if (!file) throw InputError({csv_path.string(), 0, 0}, "--out", "write failed");
   std::vector<std::string> files = {csv_path.string()};
-  if (!opt.no_figures) {
-    for (std::string& f : write_run_folder(scenario, r, out_dir.string()))
-      files.push_back(std::move(f));
-  }
+  for (std::string& f : write_run_folder(scenario, r, out_dir.string(), !opt.no_figures))
+    files.push_back(std::move(f));
 
   const MissionSummary& s = r.summary;
   if (opt.json) {
