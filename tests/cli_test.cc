@@ -147,6 +147,21 @@ TEST(Cli, RunWritesTheDefaultFolderAndTheSameSeedGivesTheSameBytes) {
   EXPECT_TRUE(fs::exists(tmp.path() / "runs" / "kitchen-1" / "trajectory.png"));
 }
 
+TEST(Cli, NegativeSeedsAreBadInputNotWrappedAround) {
+  TempDir tmp;
+  for (const char* args : {"run --seed -1", "campaign --first-seed -1 --seeds 1",
+                           "plan kitchen --from kitchenette --to table --seed -1"}) {
+    const Outcome o = run_strata(args, tmp.path());
+    EXPECT_EQ(o.exit_code, 2) << args;
+    EXPECT_NE(first_line(o.err).find("must be a non-negative integer, got '-1'"), std::string::npos)
+        << args << ": " << o.err;
+  }
+  const Outcome wrap =
+      run_strata("campaign --first-seed 18446744073709551615 --seeds 2", tmp.path());
+  EXPECT_EQ(wrap.exit_code, 2);
+  EXPECT_EQ(first_line(wrap.err), "--first-seed: the seeds would wrap around past 2^64 - 1");
+}
+
 TEST(Cli, RunOfABadScenarioIsBadInput) {
   TempDir tmp;
   const Outcome o = run_strata(

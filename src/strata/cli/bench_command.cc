@@ -227,7 +227,9 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       "novel situations, in the policy's similarity ball knowledge_base.max_distance) and\n"
       "mission replay");
   mpc->add_option("--problems", args->problems, "number of random problems")->capture_default_str();
-  mpc->add_option("--seed", args->seed, "seed of the problem generator")->capture_default_str();
+  mpc->add_option("--seed", args->seed, "seed of the problem generator")
+      ->check(kSeedValidator)
+      ->capture_default_str();
   mpc->add_flag("--json", args->json, "print the results as JSON");
   mpc->add_option("--scenario", args->scenario, "scenario file, or 'kitchen' (built in)")
       ->capture_default_str();

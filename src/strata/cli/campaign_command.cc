@@ -64,6 +64,9 @@ Scenario randomise(const Scenario& base, Rng rng) {
 }
 
 int run_campaign(const CampaignOptions& opt) {
+  if (opt.first_seed > std::numeric_limits<std::uint64_t>::max() - (opt.seeds - 1)) {
+    throw InputError({}, "--first-seed", "the seeds would wrap around past 2^64 - 1");
+  }
   ExecutiveConfig exec;
   const Scenario base = load_with_settings(opt.scenario, opt.settings, exec);
   PlanningLayer planning(base);  // map, robot and planning block are the same for every episode
@@ -186,7 +189,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "per_seed, one row per episode (re-run one with --first-seed N --seeds 1).");
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file, or `kitchen` (default)");
   cmd->add_option("--seeds", opt->seeds, "number of episodes")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--first-seed", opt->first_seed, "seed of the first episode");
+  cmd->add_option("--first-seed", opt->first_seed, "seed of the first episode")
+      ->check(kSeedValidator);
   cmd->add_option(
          "--set", opt->settings,
          "key=value for any scenario parameter (see `run`); one per --set,\nrepeat it for more")

@@ -5,6 +5,7 @@
 /// `exit_code` (0 ok, 2 bad input, 1 internal error) or throws InputError.
 
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace strata::cli {
 
@@ -17,5 +18,16 @@ void add_mdp_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_kb_command(CLI::App& app, int& exit_code);
 void add_campaign_command(CLI::App& app, int& exit_code);
+
+/// Check of a seed option: digits only. An unsigned option would otherwise
+/// take "-1" and wrap it to 2^64 - 1.
+inline const CLI::Validator kSeedValidator(
+    [](const std::string& text) -> std::string {
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) {
+        return "must be a non-negative integer, got '" + text + "'";
+      }
+      return {};
+    },
+    "SEED");
 
 }  // namespace strata::cli

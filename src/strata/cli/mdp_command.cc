@@ -115,7 +115,7 @@ void add_mdp_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--gamma", args->gamma, "discount γ")->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--max-steps", args->max_steps, "steps per episode and return horizon")
       ->check(CLI::Range(1, 100000000));
-  cmd->add_option("--seed", args->seed, "random seed");
+  cmd->add_option("--seed", args->seed, "random seed")->check(kSeedValidator);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args, &exit_code] { exit_code = run_mdp(*args); });
 }

@@ -266,7 +266,8 @@ void add_plan_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--init", args->init,
                   "Q initialisation: static (value iteration without persons) or zero")
       ->check(CLI::IsMember({"static", "zero"}));
-  cmd->add_option("--seed", args->seed, "random seed (default: the scenario's seed)");
+  cmd->add_option("--seed", args->seed, "random seed (default: the scenario's seed)")
+      ->check(kSeedValidator);
   cmd->add_option("--episodes", args->episodes, "learning episodes (default: planning.episodes)")
       ->check(CLI::Range(0, 10000000));
   cmd->add_flag("--json", args->json, "print JSON");

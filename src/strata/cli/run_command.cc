@@ -109,7 +109,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       "mpc_median_us, mpc_p99_us, kb_hits, kb_lookups, ...).");
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file (default: the built-in kitchen)");
   cmd->add_option_function<std::uint64_t>(
-      "--seed", [opt](std::uint64_t s) { opt->seed = s; }, "override the scenario's seed");
+         "--seed", [opt](std::uint64_t s) { opt->seed = s; }, "override the scenario's seed")
+      ->check(kSeedValidator);
   cmd->add_option("--out", opt->out_dir, "output folder (default: runs/<scenario>-<seed>/)");
   cmd->add_option(
          "--set", opt->settings,
