@@ -6,4 +6,4 @@ strata_add_library(knowledge
 
 strata_add_test(strata_knowledge_test
   SOURCES test/experience_store_test.cc test/knowledge_base_test.cc test/nearest_neighbors_test.cc
-  DEPS strata_knowledge)
+  DEPS strata_knowledge SQLite::SQLite3)

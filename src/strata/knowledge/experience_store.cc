@@ -52,6 +52,8 @@ ExperienceStore::ExperienceStore(const std::string& path) : path_(path) {
     exec(
         "CREATE TABLE IF NOT EXISTS blobs (kind TEXT NOT NULL, key TEXT NOT NULL, "
         "value BLOB NOT NULL, PRIMARY KEY (kind, key))");
+    // A table of that name from another program: its columns are not ours.
+    exec("SELECT kind, key, value FROM blobs LIMIT 0");
   } catch (const std::runtime_error& e) {
     sqlite3_close(db_);
     db_ = nullptr;
@@ -59,7 +61,9 @@ ExperienceStore::ExperienceStore(const std::string& path) : path_(path) {
   }
 }
 
-ExperienceStore::~ExperienceStore() { sqlite3_close(db_); }
+ExperienceStore::~ExperienceStore() {
+  sqlite3_close(db_);
+}
 
 void ExperienceStore::exec(const std::string& sql) {
   char* err = nullptr;
@@ -84,7 +88,7 @@ void ExperienceStore::put_blob(std::string_view kind, std::string_view key,
 }
 
 std::optional<std::vector<std::uint8_t>> ExperienceStore::get_blob(std::string_view kind,
-                                                                  std::string_view key) const {
+                                                                   std::string_view key) const {
   Statement st(db_, "SELECT value FROM blobs WHERE kind = ? AND key = ?");
   st.bind_text(1, kind);
   st.bind_text(2, key);

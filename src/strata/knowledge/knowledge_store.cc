@@ -120,6 +120,12 @@ KnowledgeStore::KnowledgeStore(ExperienceStore& store) : store_(&store) {
   store_->exec(
       "CREATE TABLE IF NOT EXISTS kb_situations (id INTEGER PRIMARY KEY, cost REAL NOT NULL, "
       "record BLOB NOT NULL)");
+  try {
+    store_->exec("SELECT id, cost, record FROM kb_situations LIMIT 0");
+  } catch (const std::runtime_error& e) {
+    throw InputError({store_->path(), 0, 0}, "kb_situations",
+                     std::string("not a Strata knowledge table (") + e.what() + ")");
+  }
 }
 
 void KnowledgeStore::append(std::span<const Situation> situations) {

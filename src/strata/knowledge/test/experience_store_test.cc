@@ -1,10 +1,14 @@
 #include "strata/knowledge/experience_store.h"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include <filesystem>
+#include <functional>
+#include <string>
 
 #include "strata/core/error.h"
+#include "strata/knowledge/knowledge_store.h"
 
 namespace strata {
 namespace {
@@ -61,6 +65,42 @@ TEST(ExperienceStore, RejectsAFileThatIsNotAStore) {
     std::fclose(f);
   }
   EXPECT_THROW(ExperienceStore{path.string()}, InputError);
+}
+
+// A valid SQLite file with the store's table names but another program's
+// columns is bad input, not an internal error.
+void make_foreign_database(const std::filesystem::path& path, const char* sql) {
+  std::filesystem::create_directories(path.parent_path());
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK);
+  sqlite3_close(db);
+}
+
+std::string input_error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+TEST(ExperienceStore, RejectsForeignTablesOfTheSameNames) {
+  const auto blobs = temp_store("foreign_blobs.sqlite");
+  make_foreign_database(blobs, "CREATE TABLE blobs (x INTEGER)");
+  EXPECT_EQ(input_error_of([&] {
+              ExperienceStore s(blobs.string());
+            }).rfind(blobs.string() + ": not a usable experience store: ", 0),
+            0u);
+
+  const auto kb = temp_store("foreign_kb.sqlite");
+  make_foreign_database(kb, "CREATE TABLE kb_situations (id INTEGER PRIMARY KEY, foo TEXT)");
+  ExperienceStore store(kb.string());
+  EXPECT_EQ(input_error_of([&] {
+              KnowledgeStore k(store);
+            }).rfind(kb.string() + ": kb_situations: not a Strata knowledge table", 0),
+            0u);
 }
 
 }  // namespace
