@@ -1,13 +1,46 @@
 #include <fmt/format.h>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "strata/cli/commands.h"
+#include "strata/core/error.h"
+#include "strata/executive/planning_layer.h"
 #include "strata/scenario/scenario.h"
 
 namespace strata::cli {
+namespace {
+
+// What `run` builds before its first tick and the file alone cannot show:
+// Σ from the map, robot and planning block, and every task's places
+// reachable in it from the robot's start (else `run` ends at once with the
+// deliveries unreachable).
+void check_planning_abstraction(const Scenario& sc, const std::string& path) {
+  std::unique_ptr<PlanningLayer> planning;
+  try {
+    planning = std::make_unique<PlanningLayer>(sc);
+  } catch (const InputError& e) {
+    if (!e.location().file.empty()) throw;
+    throw InputError({path, 0, 0}, e.field(), e.message());
+  }
+  for (std::size_t i = 0; i < sc.tasks.size(); ++i) {
+    for (const auto& [field, name] :
+         {std::pair{"from", sc.tasks[i].from}, {"to", sc.tasks[i].to}}) {
+      const PlaceSpec* place = sc.find_place(name);
+      if (place == nullptr || std::isfinite(planning->path_cost(sc.robot_start, place->approach)))
+        continue;
+      throw InputError({path, 0, 0}, fmt::format("tasks[{}].{}", i, field),
+                       fmt::format("place '{}' cannot be reached from the robot's start in the "
+                                   "planning abstraction (planning.cell_size_m {} m)",
+                                   name, sc.planning.cell_size_m));
+    }
+  }
+}
+
+}  // namespace
 
 // `strata validate SCENARIO`: loads the file with every check of
 // scenario/scenario.h. On success prints `ok: <file>: <summary>`; the first
@@ -15,10 +48,13 @@ namespace strata::cli {
 void add_validate_command(CLI::App& app, int& exit_code) {
   auto path = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "validate", "Check a scenario file: keys, types, ranges, map, places, reachability");
+      "validate",
+      "Check a scenario file: keys, types, ranges, map, places, reachability, and\n"
+      "the planning abstraction Σ built from it (every task's places reachable in it)");
   cmd->add_option("SCENARIO", *path, "scenario YAML file")->required();
   cmd->callback([path, &exit_code] {
     const Scenario scenario = load_scenario_file(*path);
+    check_planning_abstraction(scenario, *path);
     std::cout << fmt::format("ok: {}: {}\n", *path, scenario_summary(scenario));
     exit_code = 0;
   });

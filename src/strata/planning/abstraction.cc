@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <queue>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "strata/core/error.h"
@@ -37,6 +39,17 @@ AbstractionParams AbstractionParams::from(const PlanningConfig& c) {
   p.obstacle_reward = c.obstacle_reward;
   return p;
 }
+
+namespace {
+
+// A number as a user wrote it (%g: 0.35, 2, 1e+06), not std::to_string's 0.350000.
+std::string plain_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
 
 void AbstractionParams::check() const {
   auto need = [](bool ok, const char* what) {
@@ -72,8 +85,9 @@ Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
                rows = std::floor(g.height_m() / c + 1e-9);
   if (cols < 1 || rows < 1 || cols * rows > 64.0 * 1024 * 1024) {
     throw InputError({}, "planning.cell_size_m",
-                     "cell size does not fit the map (" + std::to_string(cols) + " x " +
-                         std::to_string(rows) + " cells)");
+                     "cell size " + plain_number(c) + " m does not fit the " +
+                         plain_number(g.width_m()) + " x " + plain_number(g.height_m()) +
+                         " m map (" + plain_number(cols) + " x " + plain_number(rows) + " cells)");
   }
   columns_ = static_cast<int>(cols);
   rows_ = static_cast<int>(rows);
@@ -96,7 +110,7 @@ Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
   if (cell_index_.empty()) {
     throw InputError({}, "planning",
                      "no abstraction cell is drivable for a robot of radius " +
-                         std::to_string(robot_.radius_m) + " m");
+                         plain_number(robot_.radius_m) + " m");
   }
   if (static_cast<double>(cell_index_.size()) * params_.heading_bins * kPrimitives.size() *
           params_.position_samples * params_.position_samples * params_.heading_samples >
