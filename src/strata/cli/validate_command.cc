@@ -8,6 +8,7 @@
 
 #include "strata/cli/commands.h"
 #include "strata/core/error.h"
+#include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/scenario/scenario.h"
 
@@ -18,7 +19,8 @@ namespace {
 // Σ from the map, robot and planning block, and every task's places
 // reachable in it from the robot's start (else `run` ends at once with the
 // deliveries unreachable).
-void check_planning_abstraction(const Scenario& sc, const std::string& path) {
+std::unique_ptr<PlanningLayer> check_planning_abstraction(const Scenario& sc,
+                                                          const std::string& path) {
   std::unique_ptr<PlanningLayer> planning;
   try {
     planning = std::make_unique<PlanningLayer>(sc);
@@ -38,6 +40,19 @@ void check_planning_abstraction(const Scenario& sc, const std::string& path) {
                                    name, sc.planning.cell_size_m));
     }
   }
+  return planning;
+}
+
+// The adaptation block (components, channels, modes, predicates) is checked
+// when the executive builds its system, so validate lets it do that and run
+// one control tick: the same code and the same messages as `run`.
+void check_executive(const Scenario& sc, PlanningLayer& planning) {
+  Scenario one_tick = sc;
+  one_tick.duration_s = sc.control.dt_s;
+  MissionOptions mo;
+  mo.planning = &planning;
+  mo.record_samples = false;
+  (void)run_mission(one_tick, mo);
 }
 
 }  // namespace
@@ -50,11 +65,13 @@ void add_validate_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "validate",
       "Check a scenario file: keys, types, ranges, map, places, reachability, and\n"
-      "the planning abstraction Σ built from it (every task's places reachable in it)");
+      "the planning abstraction Σ built from it (every task's places reachable in it),\n"
+      "then builds the executive's components and modes and runs one control tick");
   cmd->add_option("SCENARIO", *path, "scenario YAML file")->required();
   cmd->callback([path, &exit_code] {
     const Scenario scenario = load_scenario_file(*path);
-    check_planning_abstraction(scenario, *path);
+    const std::unique_ptr<PlanningLayer> planning = check_planning_abstraction(scenario, *path);
+    check_executive(scenario, *planning);
     std::cout << fmt::format("ok: {}: {}\n", *path, scenario_summary(scenario));
     exit_code = 0;
   });
