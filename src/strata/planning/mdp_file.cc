@@ -3,7 +3,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -108,8 +110,14 @@ void reject_unknown_keys(const Reader& rd, const YAML::Node& map,
 }
 
 TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
-  if (!root.IsMap())
-    rd.fail(root, "", "an MDP file is a map with states, actions, start, goals, transitions");
+  if (!root.IsMap()) {
+    // An empty document has no mark: its problem is at the file's start.
+    YAML::Mark start;
+    start.line = 0;
+    start.column = 0;
+    rd.fail(root.IsDefined() && !root.IsNull() ? root.Mark() : start, "",
+            "an MDP file is a map with states, actions, start, goals, transitions");
+  }
   reject_unknown_keys(rd, root, {"states", "actions", "start", "goals", "forbidden", "transitions"},
                       "");
   const std::vector<std::string> states =
@@ -132,17 +140,27 @@ TransitionSystem parse(const YAML::Node& root, const Reader& rd) {
     b.set_state_name(static_cast<StateId>(i), states[i]);
   for (std::size_t i = 0; i < actions.size(); ++i)
     b.set_action_name(static_cast<ActionId>(i), actions[i]);
-  b.set_start(lookup_state(require(rd, root, "start", ""), "start"));
+  const StateId start = lookup_state(require(rd, root, "start", ""), "start");
+  b.set_start(start);
   const YAML::Node goals = require(rd, root, "goals", "");
   rd.names(goals, "goals", true);
+  std::set<StateId> goal_ids;
   for (std::size_t i = 0; i < goals.size(); ++i) {
-    b.add_goal(lookup_state(goals[i], "goals[" + std::to_string(i) + "]"));
+    const StateId g = lookup_state(goals[i], "goals[" + std::to_string(i) + "]");
+    goal_ids.insert(g);
+    b.add_goal(g);
   }
   if (const YAML::Node forbidden = root["forbidden"];
       forbidden.IsDefined() && !forbidden.IsNull()) {
     rd.names(forbidden, "forbidden", true);
     for (std::size_t i = 0; i < forbidden.size(); ++i) {
-      b.add_forbidden(lookup_state(forbidden[i], "forbidden[" + std::to_string(i) + "]"));
+      const std::string f = "forbidden[" + std::to_string(i) + "]";
+      const StateId s = lookup_state(forbidden[i], f);
+      // Entering a forbidden state is refused, so a forbidden goal could
+      // never be reached and a forbidden start contradicts the episode.
+      if (goal_ids.count(s) != 0) rd.fail(forbidden[i], f, "'" + states[s] + "' is also a goal");
+      if (s == start) rd.fail(forbidden[i], f, "'" + states[s] + "' is the start state");
+      b.add_forbidden(s);
     }
   }
 
@@ -228,6 +246,10 @@ void check_strict_json(const std::string& text, const std::string& source_name) 
       }
     }
     throw InputError({source_name, line, column}, "", "invalid JSON: " + what);
+  } catch (const nlohmann::json::exception&) {
+    // Not a syntax error but a value JSON cannot hold here (a number like
+    // 1e999 overflows a double): the YAML reading below reports it at its
+    // field, as in a .yaml file.
   }
 }
 
@@ -235,7 +257,9 @@ void check_strict_json(const std::string& text, const std::string& source_name) 
 
 TransitionSystem load_mdp_text(const std::string& text, const std::string& source_name) {
   Reader rd(source_name);
-  if (source_name.size() >= 5 && source_name.compare(source_name.size() - 5, 5, ".json") == 0) {
+  std::string extension = std::filesystem::path(source_name).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (extension == ".json") {
     check_strict_json(text, source_name);
   }
   YAML::Node root;
@@ -260,6 +284,17 @@ TransitionSystem load_mdp_text(const std::string& text, const std::string& sourc
 TransitionSystem load_mdp_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError({path, 0, 0}, "", "cannot open the MDP file");
+  // A device or a pipe may never end (/dev/zero); a regular file is read
+  // whole only below the cap.
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError({path, 0, 0}, "", "cannot open the MDP file: not a regular file");
+  }
+  if (const auto bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMdpMaxFileBytes) {
+    throw InputError({path, 0, 0}, "",
+                     "file too large (" + std::to_string(bytes) + " bytes, at most " +
+                         std::to_string(kMdpMaxFileBytes) + ")");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   return load_mdp_text(ss.str(), path);

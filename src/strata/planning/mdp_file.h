@@ -17,6 +17,7 @@
 /// names, duplicate (from, action, to) entries, p outside (0, 1], non-finite
 /// numbers, and pairs whose probabilities do not sum to 1 within 1e-9.
 
+#include <cstdint>
 #include <string>
 
 #include "strata/planning/transition_system.h"
@@ -26,6 +27,8 @@ namespace strata {
 inline constexpr double kMdpProbabilityTolerance = 1e-9;
 /// Largest |reward| of a transition: a million steps of it stay far from overflow.
 inline constexpr double kMdpMaxRewardMagnitude = 1e9;
+/// Largest MDP file read (a million transitions are about 60 MB of YAML).
+inline constexpr std::uintmax_t kMdpMaxFileBytes = 256u << 20;
 
 /// Throws InputError.
 TransitionSystem load_mdp_file(const std::string& path);

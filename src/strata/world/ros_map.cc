@@ -324,6 +324,10 @@ RosMap load_ros_map(const std::string& yaml_path) {
   if (!in) {
     throw InputError({yaml_path}, "", std::string("cannot open map file: ") + std::strerror(errno));
   }
+  // A device or a pipe has no size to check and may never end (/dev/zero).
+  if (!std::filesystem::is_regular_file(yaml_path, ec)) {
+    throw InputError({yaml_path}, "", "cannot open map file: not a regular file");
+  }
   const auto size = std::filesystem::file_size(yaml_path, ec);
   if (!ec && size > kMaxYamlBytes) {
     throw InputError({yaml_path}, "",

@@ -73,6 +73,28 @@ TEST(MdpFile, JsonFileMustBeStrictJson) {
   EXPECT_EQ(load_mdp_text(trailing_comma, "m.yaml").num_states(), 2);
 }
 
+TEST(MdpFile, AJsonNumberTooLargeForADoubleIsReportedAtItsField) {
+  const std::string text =
+      R"({"states": ["s0", "s1"], "actions": ["go"], "start": "s0", "goals": ["s1"],)"
+      "\n"
+      R"( "transitions": [{"from": "s0", "action": "go", "to": "s1", "p": 1e999, "reward": -1}]})";
+  try {
+    load_mdp_text(text, "m.JSON");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "m.JSON:2:66: transitions[0].p: expected a number, got '1e999'");
+  }
+}
+
+TEST(MdpFile, ADeviceIsNotReadAsAFile) {
+  try {
+    load_mdp_file("/dev/zero");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/dev/zero: cannot open the MDP file: not a regular file");
+  }
+}
+
 TEST(MdpFile, ReportsEveryProblemWithFileLineAndColumn) {
   std::string bad = kGood;
   bad.replace(bad.find("p: 0.5, reward: -2"), 6, "p: 0.4");

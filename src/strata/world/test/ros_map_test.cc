@@ -453,5 +453,15 @@ TEST(RosMapBadFiles, ShippedBadMapsGiveTheirExpectedMessage) {
   EXPECT_GE(checked, 10);
 }
 
+// A device has no size to check and may never end: it is refused at once.
+TEST(RosMapBadFiles, ADeviceIsNotReadAsAMapFile) {
+  try {
+    load_ros_map("/dev/zero");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/dev/zero: cannot open map file: not a regular file");
+  }
+}
+
 }  // namespace
 }  // namespace strata
