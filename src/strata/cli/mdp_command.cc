@@ -67,6 +67,7 @@ int run_mdp(const MdpArgs& args) {
   std::vector<std::string> path;
   for (StateId s : result.path) path.push_back(system.state_name(s));
   out["greedy_path"] = path;
+  out["greedy_path_cycle"] = result.plan_cycles;
   out["greedy_reaches_goal"] = result.ok();
   out["greedy_return"] = number_or_null(result.greedy_return);
   out["greedy_path_return"] = number_or_null(result.plan_return);
@@ -97,9 +98,10 @@ void add_mdp_command(CLI::App& app, int& exit_code) {
       "mdp",
       "Learn on a finite MDP file (YAML or JSON: states, actions, start, goals, transitions).\n"
       "Prints returns (total reward of every episode), greedy_path (most likely states under the\n"
-      "greedy policy, to a goal or --max-steps), greedy_return and optimal_return (expected total\n"
+      "greedy policy, to a goal or --max-steps; cut where it starts to repeat, with\n"
+      "greedy_path_cycle true), greedy_return and optimal_return (expected total\n"
       "reward within --max-steps of the greedy and of the optimal policy; greedy_path_return is\n"
-      "the total reward along greedy_path) and, for value-iteration,\n"
+      "the total reward along greedy_path over --max-steps) and, for value-iteration,\n"
       "state_values (V* discounted by --gamma).");
   cmd->add_option("FILE", args->file, "MDP file")->required();
   cmd->add_option("--learner", args->learner,

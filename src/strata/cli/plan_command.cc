@@ -209,6 +209,7 @@ int run_plan(const PlanArgs& args) {
   // initial table (PlanningBudget::keep_better_initial); the curve shows both.
   out["policy"] = result.kept_initial ? "initial" : "learned";
   out["plan_return"] = number_or_null(result.plan_return);
+  out["plan_cycles"] = result.plan_cycles;
   out["optimal_return"] = optimal;
   out["static_optimal_return"] = static_optimal;
   out["updates"] = result.updates;

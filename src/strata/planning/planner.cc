@@ -140,8 +140,8 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
   } else {
     result.convergence_episode = 0;
   }
-  const bool reached =
-      greedy_path(problem, result.q, &result.plan, &result.path, &result.plan_return);
+  const bool reached = greedy_path(problem, result.q, &result.plan, &result.path,
+                                   &result.plan_return, &result.plan_cycles);
   if (reached) {
     result.status = PlanStatus::kOk;
   } else {

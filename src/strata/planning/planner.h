@@ -167,6 +167,9 @@ struct PlanResult {
   double initial_greedy_return = std::numeric_limits<double>::quiet_NaN();
   /// The return along `path` (the plan's most likely outcome).
   double plan_return = std::numeric_limits<double>::quiet_NaN();
+  /// The greedy walk loops for ever; plan and path stop where it repeats
+  /// (greedy_path in value_iteration.h).
+  bool plan_cycles = false;
   /// The learned table was worse than the initial one, which q holds instead
   /// (PlanningBudget::keep_better_initial).
   bool kept_initial = false;

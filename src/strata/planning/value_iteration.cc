@@ -300,7 +300,8 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
 }
 
 bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
-                 std::vector<ActionId>* plan, std::vector<StateId>* path, double* total_reward) {
+                 std::vector<ActionId>* plan, std::vector<StateId>* path, double* total_reward,
+                 bool* cycles) {
   const TransitionSystem& ts = *problem.system;
   const std::vector<std::uint8_t> mask = refused_mask(problem);
   const auto to = ts.successor_states();
@@ -308,14 +309,26 @@ bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
   const auto rew = ts.successor_rewards();
   double total = 0.0;
   if (total_reward) *total_reward = 0.0;
+  if (cycles) *cycles = false;
   plan->clear();
   path->clear();
   StateId s = problem.start_state();
   path->push_back(s);
+  const std::size_t layer_size = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
+  const int layers = static_cast<int>(q.size() / layer_size);
+  std::vector<std::uint8_t> seen_stationary;  // states met in the last (stationary) layer
+  bool looping = false;
   for (int k = 0; k < problem.max_steps; ++k) {
     if (ts.is_goal(s)) return true;
-    const std::size_t layer_size = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
-    const int layers = static_cast<int>(q.size() / layer_size);
+    if (!looping && k >= layers - 1) {
+      if (seen_stationary.empty())
+        seen_stationary.assign(static_cast<std::size_t>(ts.num_states()), 0);
+      if (seen_stationary[s] != 0) {
+        looping = true;  // the rest repeats: count it, keep it out of plan and path
+        if (cycles) *cycles = true;
+      }
+      seen_stationary[s] = 1;
+    }
     const ActionId a = greedy_action(
         ts, q.subspan(q_layer_offset(k, layers, ts.num_states(), ts.num_actions()), layer_size), s);
     if (a < 0) return false;
@@ -327,10 +340,12 @@ bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
     s = refused ? s : to[best];
     total += (refused ? problem.blocked_reward : rew[best]) - penalty(problem.penalties, k + 1, s);
     if (total_reward) *total_reward = total;
-    plan->push_back(a);
-    path->push_back(s);
+    if (!looping) {
+      plan->push_back(a);
+      path->push_back(s);
+    }
   }
-  return ts.is_goal(s);
+  return !looping && ts.is_goal(s);
 }
 
 }  // namespace strata

@@ -51,10 +51,14 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
 /// The greedy policy of `q` from the start, following each action's most
 /// likely successor, until a goal or max_steps. `path` gets plan.size() + 1 states.
 /// Returns true if it ends in a goal.
-/// `total_reward` (optional) gets the return along the path, penalties included.
+/// `total_reward` (optional) gets the return along the path over max_steps,
+/// penalties included. Once the walk is in the stationary time layer it is
+/// deterministic, so a state seen again there means it loops for ever: plan
+/// and path then stop at that state (`cycles`, optional, is set), and the
+/// return still counts every step up to max_steps.
 bool greedy_path(const PlanningProblem& problem, std::span<const double> q,
                  std::vector<ActionId>* plan, std::vector<StateId>* path,
-                 double* total_reward = nullptr);
+                 double* total_reward = nullptr, bool* cycles = nullptr);
 
 /// The return along greedy_path (cut after max_steps if it loops).
 double greedy_path_return(const PlanningProblem& problem, std::span<const double> q);

@@ -96,6 +96,34 @@ TEST(ValueIteration, GridShortestPath) {
   EXPECT_DOUBLE_EQ(ret, -6.0);
 }
 
+// A greedy walk that loops stops where it repeats, and its return still
+// counts every step of the horizon.
+TEST(GreedyPath, StopsWhereALoopRepeats) {
+  TransitionSystemBuilder b(3, 1);
+  b.add(0, 0, 1, 1.0, -1.0);
+  b.add(1, 0, 0, 1.0, -1.0);
+  b.set_start(0);
+  b.add_goal(2);  // never reached
+  const TransitionSystem ts = std::move(b).build();
+  const PlanningProblem problem{.system = &ts, .max_steps = 1000000};
+  const std::vector<double> q(3, 0.0);
+  std::vector<ActionId> plan;
+  std::vector<StateId> path;
+  double ret = 0;
+  bool cycles = false;
+  EXPECT_FALSE(greedy_path(problem, q, &plan, &path, &ret, &cycles));
+  EXPECT_TRUE(cycles);
+  EXPECT_EQ(path, (std::vector<StateId>{0, 1, 0}));
+  EXPECT_EQ(plan.size(), 2u);
+  EXPECT_DOUBLE_EQ(ret, -1000000.0);
+
+  // The grid's optimal walk never repeats a state.
+  const TransitionSystem grid = testing::grid_world(4);
+  const PlanningProblem gp{.system = &grid, .max_steps = 50};
+  EXPECT_TRUE(greedy_path(gp, value_iteration(gp, 1.0).q, &plan, &path, &ret, &cycles));
+  EXPECT_FALSE(cycles);
+}
+
 TEST(ValueIteration, BlockedStatesAreRefused) {
   // 3 x 3 grid, block the middle column except the top: the path goes around.
   const TransitionSystem ts = testing::grid_world(3);
