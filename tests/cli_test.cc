@@ -147,6 +147,15 @@ TEST(Cli, RunWritesTheDefaultFolderAndTheSameSeedGivesTheSameBytes) {
   EXPECT_TRUE(fs::exists(tmp.path() / "runs" / "kitchen-1" / "trajectory.png"));
 }
 
+TEST(Cli, AFullDiskIsAWriteFailureNotASuccess) {
+  TempDir tmp;
+  const Outcome o = run_strata(
+      "plan kitchen --from kitchenette --to table --no-experience --episodes 2 --curve /dev/full",
+      tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(first_line(o.err), "/dev/full: --curve: write failed");
+}
+
 TEST(Cli, NegativeSeedsAreBadInputNotWrappedAround) {
   TempDir tmp;
   for (const char* args : {"run --seed -1", "campaign --first-seed -1 --seeds 1",

@@ -107,6 +107,7 @@ void add_kb_command(CLI::App& app, int& exit_code) {
     std::ofstream out(args->file);
     if (!out) throw InputError({args->file, 0, 0}, "FILE", "cannot write the export file");
     out << j.dump(1) << "\n";
+    out.close();  // a full disk shows only when the buffer is written
     if (!out) throw InputError({args->file, 0, 0}, "FILE", "write failed");
     std::cout << "exported " << j["situations"].size() << " situations to " << args->file << "\n";
     exit_code = 0;

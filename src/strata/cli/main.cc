@@ -74,5 +74,12 @@ int main(int argc, char** argv) {
     std::cerr << "internal error: " << e.what() << "\n";
     return kExitInternal;
   }
+  // Results on stdout that never arrived (a full disk, a closed pipe) are
+  // not a success.
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "stdout: write failed\n";
+    return kExitBadInput;
+  }
   return exit_code;
 }

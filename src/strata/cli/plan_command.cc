@@ -169,6 +169,8 @@ int run_plan(const PlanArgs& args) {
     if (!csv)
       throw InputError({args.curve_path, 0, 0}, "--curve", "cannot write the learning curve");
     write_learning_curve_csv(csv, result.episodes);
+    csv.close();  // a full disk shows only when the buffer is written
+    if (!csv) throw InputError({args.curve_path, 0, 0}, "--curve", "write failed");
   }
   if (!args.trajectory_path.empty()) {
     std::ofstream csv(args.trajectory_path);
@@ -180,6 +182,8 @@ int run_plan(const PlanArgs& args) {
       csv << i * abstraction.substep_s() << ',' << y[i][0] << ',' << y[i][1] << ',' << y[i][2]
           << '\n';
     }
+    csv.close();
+    if (!csv) throw InputError({args.trajectory_path, 0, 0}, "--trajectory", "write failed");
   }
 
   nlohmann::json out;
