@@ -136,10 +136,10 @@ TEST(Mission, SameSeedSameRunJson) {
   EXPECT_NE(a.dump(), c.dump());
 }
 
-// The built-in kitchen's mission. Its persons walk through the kitchenette
-// and fridge approach poses and do not yield, so contacts with the robot
-// standing there still happen (see the campaign); the robot itself must
-// never move into a person or an obstacle.
+// The built-in kitchen's mission (`strata run`), held to issue 5's figures:
+// every delivery, no contact of either kind, clearance to persons of at
+// least 0.2 m. Persons do not yield; in the randomised campaign some still
+// walk into the standing robot, but not in this one.
 TEST(Mission, KitchenSummaryRobotNeverMovesIntoAnyone) {
   const Scenario sc = builtin_kitchen();
   MissionOptions o;
@@ -147,9 +147,12 @@ TEST(Mission, KitchenSummaryRobotNeverMovesIntoAnyone) {
   const MissionResult r = run_mission(sc, o);
   const MissionSummary& s = r.summary;
   EXPECT_EQ(s.deliveries_total, static_cast<int>(sc.tasks.size()));
-  EXPECT_GE(s.deliveries_done, 1);
+  EXPECT_EQ(s.deliveries_done, s.deliveries_total);
   EXPECT_EQ(s.collisions_static, 0);
+  EXPECT_EQ(s.collisions_person, 0);
   EXPECT_EQ(s.collisions_person_moving, 0);
+  EXPECT_GE(s.min_person_clearance_m, 0.2);
+  EXPECT_LT(s.sim_time_s, 300.0);
   int picks = 0;
   for (const TraceEvent& e : r.trace.events) picks += e.kind == "pick" ? 1 : 0;
   EXPECT_GE(picks, s.deliveries_done);
