@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace strata {
 namespace {
@@ -72,6 +73,82 @@ int cells_for(double length_m, double resolution_m, const char* what) {
   return static_cast<int>(n);
 }
 
+// polygon_contains over the cells [x0, x1] x [y0, y1] by scanlines: per
+// row the edge crossings are found once and sorted, so the cost is
+// rows x edges + cells, where testing every cell was cells x edges (a
+// 1000-vertex polygon on a large map took minutes). The same rule holds:
+// the crossing parity of a ray towards +x, computed in the grid's frame,
+// and then every cell whose centre is within kBoundaryEps of an edge, found
+// near each edge and checked in the world frame as polygon_contains does.
+void rasterize_polygon(const Polygon& poly, OccupancyGrid& grid, CellState state, int x0, int y0,
+                       int x1, int y1) {
+  const auto& v = poly.vertices;
+  const std::size_t n = v.size();
+  const GridOrigin& o = grid.origin();
+  const double c = std::cos(o.yaw), sn = std::sin(o.yaw), res = grid.resolution();
+  // Vertices in cell units of the grid frame: cell (ix, iy) has its centre at (ix + ½, iy + ½).
+  std::vector<Vec2> u(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 d = v[i] - Vec2(o.x, o.y);
+    u[i] = Vec2(c * d.x() + sn * d.y(), -sn * d.x() + c * d.y()) / res;
+  }
+  if (n >= 3) {
+    std::vector<double> xs;
+    for (int iy = y0; iy <= y1; ++iy) {
+      const double yc = iy + 0.5;
+      xs.clear();
+      for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+        const Vec2& a = u[i];
+        const Vec2& b = u[j];
+        if ((a.y() > yc) != (b.y() > yc)) {
+          xs.push_back(a.x() + (yc - a.y()) * (b.x() - a.x()) / (b.y() - a.y()));
+        }
+      }
+      std::sort(xs.begin(), xs.end());
+      std::size_t passed = 0;  // crossings at or left of the centre
+      for (int ix = x0; ix <= x1; ++ix) {
+        const double xc = ix + 0.5;
+        while (passed < xs.size() && xs[passed] <= xc) ++passed;
+        if ((xs.size() - passed) % 2 == 1) grid.set(ix, iy, state);
+      }
+    }
+  }
+  // The boundary: the centres near each edge (a margin far above the
+  // rounding of the frame change), then the exact test.
+  constexpr double kNear = 1e-6;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = u[j];
+    const Vec2& b = u[i];
+    const double ylo = std::min(a.y(), b.y()) - kNear, yhi = std::max(a.y(), b.y()) + kNear;
+    const int r0 = std::max(y0, static_cast<int>(std::ceil(ylo - 0.5)));
+    const int r1 = std::min(y1, static_cast<int>(std::floor(yhi - 0.5)));
+    for (int iy = r0; iy <= r1; ++iy) {
+      const double yc = iy + 0.5;
+      double xlo, xhi;
+      if (std::abs(b.y() - a.y()) <= kNear) {
+        xlo = std::min(a.x(), b.x());
+        xhi = std::max(a.x(), b.x());
+      } else {
+        // x of the edge for y in [yc − kNear, yc + kNear], clipped to the edge.
+        auto x_at = [&](double y) {
+          const double t = std::clamp((y - a.y()) / (b.y() - a.y()), 0.0, 1.0);
+          return a.x() + t * (b.x() - a.x());
+        };
+        const double xa = x_at(yc - kNear), xb = x_at(yc + kNear);
+        xlo = std::min(xa, xb);
+        xhi = std::max(xa, xb);
+      }
+      const int c0 = std::max(x0, static_cast<int>(std::ceil(xlo - kNear - 0.5)));
+      const int c1 = std::min(x1, static_cast<int>(std::floor(xhi + kNear - 0.5)));
+      for (int ix = c0; ix <= c1; ++ix) {
+        if (distance_point_segment(grid.cell_center(ix, iy), v[j], v[i]) <= kBoundaryEps) {
+          grid.set(ix, iy, state);
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 bool shape_contains(const Shape& shape, const Vec2& p) {
@@ -105,6 +182,10 @@ void rasterize(const Shape& shape, OccupancyGrid& grid, CellState state) {
   y0 = std::max(y0 - 1, 0);
   x1 = std::min(x1 + 1, grid.width() - 1);
   y1 = std::min(y1 + 1, grid.height() - 1);
+  if (const auto* poly = std::get_if<Polygon>(&shape)) {
+    rasterize_polygon(*poly, grid, state, x0, y0, x1, y1);
+    return;
+  }
   for (int iy = y0; iy <= y1; ++iy) {
     for (int ix = x0; ix <= x1; ++ix) {
       if (shape_contains(shape, grid.cell_center(ix, iy))) grid.set(ix, iy, state);

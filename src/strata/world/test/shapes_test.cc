@@ -6,6 +6,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "strata/core/rng.h"
+
 namespace strata {
 namespace {
 
@@ -83,6 +85,46 @@ TEST(Shapes, ConcavePolygonEqualsUnionOfRectangles) {
   EXPECT_TRUE(shape_contains(ccw, {0.5, 2.5}));
   EXPECT_FALSE(shape_contains(ccw, {2.0, 2.0}));  // the notch
   EXPECT_TRUE(shape_contains(ccw, {2.0, 1.0}));   // on the boundary
+}
+
+// Polygons are rasterised by scanlines; the cells must be exactly those
+// whose centre shape_contains accepts, edges through cell centres included.
+TEST(Shapes, PolygonScanlinesEqualTheCellByCellTest) {
+  Rng rng(7);
+  int boundary_cells = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double yaw = trial % 3 == 0 ? 0.0 : rng.uniform(-3.0, 3.0);
+    OccupancyGrid g(37, 29, 0.1, {rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), yaw});
+    Polygon poly;
+    const int n = 3 + static_cast<int>(rng.uniform_index(12));
+    for (int k = 0; k < n; ++k) {
+      // Every other trial puts the vertices on cell centres of the grid, so
+      // that edges run along rows, columns and diagonals through centres.
+      if (trial % 2 == 0) {
+        poly.vertices.push_back(g.cell_center(static_cast<int>(rng.uniform_index(37)),
+                                              static_cast<int>(rng.uniform_index(29))));
+      } else {
+        poly.vertices.push_back(g.cell_center(0, 0) +
+                                Vec2(rng.uniform(-1.0, 4.0), rng.uniform(-1.0, 3.5)));
+      }
+    }
+    OccupancyGrid raster = g;
+    rasterize(poly, raster);
+    for (int iy = 0; iy < g.height(); ++iy) {
+      for (int ix = 0; ix < g.width(); ++ix) {
+        const bool in = shape_contains(poly, g.cell_center(ix, iy));
+        ASSERT_EQ(raster.at(ix, iy), in ? CellState::kOccupied : CellState::kFree)
+            << "trial " << trial << " cell " << ix << "," << iy;
+        bool on_edge = false;
+        for (std::size_t i = 0, j = poly.vertices.size() - 1; i < poly.vertices.size(); j = i++) {
+          on_edge = on_edge || distance_point_segment(g.cell_center(ix, iy), poly.vertices[j],
+                                                      poly.vertices[i]) < 1e-12;
+        }
+        boundary_cells += on_edge ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(boundary_cells, 100);  // the snapped trials did exercise the boundary rule
 }
 
 TEST(Shapes, RasterisationFollowsARotatedGrid) {
