@@ -112,6 +112,17 @@ Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
                      "no abstraction cell is drivable for a robot of radius " +
                          plain_number(robot_.radius_m) + " m");
   }
+  // Each state keeps its successors, the learners a row of Q per time
+  // layer: beyond a million states a build takes gigabytes.
+  if (const double states = static_cast<double>(cell_index_.size()) * params_.heading_bins;
+      states > kMaxAbstractionStates) {
+    throw InputError({}, "planning.cell_size_m",
+                     std::to_string(static_cast<long long>(states)) + " states (" +
+                         std::to_string(cell_index_.size()) + " drivable cells x " +
+                         std::to_string(params_.heading_bins) + " heading bins), more than " +
+                         std::to_string(static_cast<long long>(kMaxAbstractionStates)) +
+                         "; use larger cells or fewer heading bins");
+  }
   if (static_cast<double>(cell_index_.size()) * params_.heading_bins * kPrimitives.size() *
           params_.position_samples * params_.position_samples * params_.heading_samples >
       2.0e9) {

@@ -36,6 +36,9 @@
 
 namespace strata {
 
+/// Most states Σ may have (drivable cells x heading bins).
+inline constexpr double kMaxAbstractionStates = 1.0e6;
+
 struct AbstractionParams {
   double cell_size_m = 0.35;
   int heading_bins = 4;

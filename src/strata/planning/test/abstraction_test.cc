@@ -206,6 +206,18 @@ TEST(Abstraction, RejectsBadParameters) {
   RobotParams huge;
   huge.radius_m = 5.0;
   EXPECT_THROW(Abstraction(df, huge, small_params()), InputError);
+  // More states than the cap (a 0.01 m cell on the kitchen): refused before
+  // anything large is allocated.
+  const Scenario kitchen = builtin_kitchen();
+  AbstractionParams fine = AbstractionParams::from(kitchen.planning);
+  fine.cell_size_m = 0.01;
+  try {
+    Abstraction too_big(kitchen.distance_field, kitchen.robot, fine);
+    FAIL() << "built " << too_big.system().num_states() << " states";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "planning.cell_size_m");
+    EXPECT_NE(e.message().find("more than 1000000"), std::string::npos) << e.message();
+  }
 }
 
 }  // namespace
