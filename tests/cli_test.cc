@@ -235,6 +235,7 @@ TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
   }
   EXPECT_DOUBLE_EQ(j["success_rate"].get<double>(), successes / 2.0);
   EXPECT_DOUBLE_EQ(j["blameless_success_rate"].get<double>(), blameless / 2.0);
+  EXPECT_EQ(j["scenario_seed"], 1);  // the built-in kitchen's seed
   EXPECT_EQ(j["collisions"].get<int>(), collisions);
 
   // An episode re-run alone is the same mission, and --out writes its run folder.

@@ -151,6 +151,9 @@ int run_campaign(const CampaignOptions& opt) {
                                              0.05 * static_cast<double>(clearances.size() - 1)))];
   nlohmann::json j;
   j["episodes"] = opt.seeds;
+  // The root of every episode's randomisation (`--set seed=N` changes it):
+  // an episode is re-run by this and its per_seed seed together.
+  j["scenario_seed"] = base.seed;
   j["success_rate"] = opt.seeds > 0 ? static_cast<double>(successes) / opt.seeds : 0.0;
   j["blameless_success_rate"] = opt.seeds > 0 ? static_cast<double>(blameless) / opt.seeds : 0.0;
   j["collisions"] = collisions;
@@ -186,7 +189,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "into a stopped robot), collisions_robot_moving (contacts while the robot moved faster\n"
       "than 0.05 m/s), min_clearance_m, p5_clearance_m (5th percentile of the episodes' smallest\n"
       "clearance), mean_mission_time_s, replans and infeasible_solves; with --json also\n"
-      "per_seed, one row per episode (re-run one with --first-seed N --seeds 1).");
+      "per_seed, one row per episode (re-run one with --first-seed N --seeds 1, and the same\n"
+      "--set seed if one was given: scenario_seed is the root of the randomisation).");
   cmd->add_option("SCENARIO", opt->scenario, "scenario YAML file, or `kitchen` (default)");
   cmd->add_option("--seeds", opt->seeds, "number of episodes")->check(CLI::Range(1, 1000000));
   cmd->add_option("--first-seed", opt->first_seed, "seed of the first episode")
