@@ -50,6 +50,7 @@ void check_executive(const Scenario& sc, PlanningLayer& planning) {
   Scenario one_tick = sc;
   one_tick.duration_s = sc.control.dt_s;
   MissionOptions mo;
+  mo.executive.max_mission_s = sc.control.dt_s;  // a mission with tasks runs to this limit
   mo.planning = &planning;
   mo.record_samples = false;
   (void)run_mission(one_tick, mo);
