@@ -1,6 +1,7 @@
 #include "strata/cli/mission_output.h"
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -16,6 +17,7 @@ namespace strata::cli {
 Scenario load_with_settings(const std::string& path, const std::vector<std::string>& settings,
                             ExecutiveConfig& executive) {
   Scenario sc = path.empty() || path == "kitchen" ? builtin_kitchen() : load_scenario_file(path);
+  for (const std::string& w : sc.warnings) spdlog::warn("{}", w);
   for (const std::string& s : settings) apply_setting(s, sc, executive);
   // Checked once all are applied: one --set may fix what another spoilt.
   if (!settings.empty() && sc.planning.integration_steps() > kMaxIntegrationStepsPerPrimitive) {

@@ -1,4 +1,5 @@
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <iostream>
@@ -71,6 +72,7 @@ void add_validate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("SCENARIO", *path, "scenario YAML file")->required();
   cmd->callback([path, &exit_code] {
     const Scenario scenario = load_scenario_file(*path);
+    for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
     const std::unique_ptr<PlanningLayer> planning = check_planning_abstraction(scenario, *path);
     check_executive(scenario, *planning);
     std::cout << fmt::format("ok: {}: {}\n", *path, scenario_summary(scenario));

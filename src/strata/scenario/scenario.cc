@@ -407,7 +407,9 @@ class Loader {
   void build_world(const YamlField& map) {
     if (!sc_.map_yaml_path.empty()) {
       // Problems inside the map file are reported at their place in that file.
-      sc_.grid = load_ros_map(sc_.map_yaml_path).grid;
+      RosMap ros = load_ros_map(sc_.map_yaml_path);
+      for (std::string& w : ros.warnings) sc_.warnings.push_back(std::move(w));
+      sc_.grid = std::move(ros.grid);
     } else {
       std::vector<Shape> shapes;
       for (const ShapeSpec& s : sc_.shapes) shapes.push_back(s.shape);

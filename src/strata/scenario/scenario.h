@@ -93,8 +93,11 @@ struct ShapeSpec {
 };
 
 struct Scenario {
-  std::string name;               ///< "kitchen"
-  std::string source;             ///< file path, or "<builtin kitchen>"
+  std::string name;    ///< "kitchen"
+  std::string source;  ///< file path, or "<builtin kitchen>"
+  /// What the loader accepted but a user may not mean (a map_server key it
+  /// does not know, as map_server ignores it), one line each.
+  std::vector<std::string> warnings;
   OccupancyGrid grid;             ///< the static map
   DistanceField distance_field;   ///< of `grid`
   std::vector<ShapeSpec> shapes;  ///< the obstacles of a geometric map, border walls first

@@ -232,8 +232,20 @@ TEST(Scenario, RosMapIsResolvedRelativeToTheScenarioFile) {
   EXPECT_EQ(s.grid.state_at(Vec2(2.05, 1.5)), CellState::kFree);
   EXPECT_TRUE(s.shapes.empty());
   EXPECT_NE(s.map_yaml_path.find("maps/room.yaml"), std::string::npos);
+  EXPECT_TRUE(s.warnings.empty());
 
   EXPECT_EQ(s.grid.state_at(Vec2(3.5, 0.2)), CellState::kUnknown);
+
+  // A map_server key the loader does not know is ignored, as map_server
+  // does, and said: `mod: scale` would otherwise read the map as trinary.
+  {
+    std::ofstream(dir / "open" / "maps" / "room.yaml", std::ios::app) << "mod: scale\n";
+    const Scenario typo = load_scenario_file(open_room.string());
+    ASSERT_EQ(typo.warnings.size(), 1u);
+    EXPECT_NE(typo.warnings[0].find("mod: not a map_server key, ignored (did you mean 'mode'?)"),
+              std::string::npos)
+        << typo.warnings[0];
+  }
 
   std::string text;
   {
