@@ -24,8 +24,14 @@ namespace fs = std::filesystem;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kMaxLengthM = 1000.0;  // any map side, shape or route coordinate span
 
+// Two decimals for lengths of a room; magnitudes no map has (a resolution of
+// 1e300) in short scientific form rather than hundreds of digits.
+std::string metres(double v) {
+  return std::abs(v) < 1e9 ? fmt::format("{:.2f}", v) : fmt::format("{:.3g}", v);
+}
+
 std::string point_text(const Vec2& p) {
-  return fmt::format("({:.2f}, {:.2f})", p.x(), p.y());
+  return fmt::format("({}, {})", metres(p.x()), metres(p.y()));
 }
 
 // A positive number no larger than `max` (zero and negative sizes are rejected).
@@ -462,8 +468,8 @@ class Loader {
     }
     const double clearance = sc_.distance_field.clearance(p, radius);
     if (clearance < 0.0) {
-      f.fail(fmt::format("{} (radius {} m) at {} overlaps an obstacle (clearance {:.2f} m)", what,
-                         format_number(radius), point_text(p), clearance));
+      f.fail(fmt::format("{} (radius {} m) at {} overlaps an obstacle (clearance {} m)", what,
+                         format_number(radius), point_text(p), metres(clearance)));
     }
   }
 
