@@ -63,6 +63,10 @@ constexpr double kUnknownWalkSpeedMS = 0.7;
 constexpr std::size_t kKnownWalkSamples = 10;
 // How long after a person came into view it gets the fan of unknown ways, s.
 constexpr double kFanS = 5.0;
+// A person turns back this far (beyond its radius) before a wall, m, after
+// standing there this long, s (the shortest dwell of the kitchen's persons).
+constexpr double kWallGapM = 0.1;
+constexpr double kTurnDwellS = 0.5;
 
 void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, double t,
                         const EvasionSettings& s, std::vector<ForecastPath>& out) {
@@ -93,6 +97,42 @@ void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, d
       }
     }
     if (!out[first].walking) continue;
+    if (ctx.config->cross_turn_back_at_walls) {
+      // Persons turn back before a wall: the straight forecast, walked into
+      // one, stands there a moment and walks back (on the first leg no way
+      // is known yet, and the robot crossed in front of anna's stand at
+      // the west wall just before she turned back).
+      const ForecastPath& cv = out[first];
+      const DistanceField& field = ctx.scenario->distance_field;
+      const double need = cv.radius_m + kWallGapM;
+      std::size_t stop = 0;
+      for (std::size_t k = 1; k < cv.positions.size() && stop == 0; ++k) {
+        if (field.distance(cv.positions[k]) < need) stop = k - 1;
+      }
+      if (stop > 0) {
+        ForecastPath back{.person = person,
+                          .radius_m = cv.radius_m,
+                          .walking = true,
+                          .positions = {},
+                          .primary = false};
+        const auto dwell = static_cast<std::size_t>(std::lround(kTurnDwellS / s.dt_s));
+        // Back the way it came, up to where it is now (walking on past it
+        // held the robot longer, with more contacts elsewhere: campaign
+        // seeds 1-100 and 1000-5099, 0.865 and 92 contacts rather than
+        // 0.878 and 83, and a mission timed out).
+        const Vec2 turn = cv.positions[stop];
+        for (std::size_t k = 0; k < cv.positions.size(); ++k) {
+          if (k <= stop) {
+            back.positions.push_back(cv.positions[k]);
+          } else if (k <= stop + dwell) {
+            back.positions.push_back(turn);
+          } else {
+            back.positions.push_back(cv.positions[stop - std::min(stop, k - stop - dwell)]);
+          }
+        }
+        out.push_back(std::move(back));
+      }
+    }
     // Persons change their pace mid-way: a faster and a slower one.
     const double fastest = ctx.trails != nullptr ? ctx.trails->max_speed(person) : 0.0;
     const double faster = std::max(v * ctx.config->cross_speedup, std::min(fastest, 2.0 * v));
@@ -474,7 +514,9 @@ class EvadeComponent final : public Component {
   explicit EvadeComponent(MissionContext& ctx)
       : Component(evader_ports()),
         ctx_(ctx),
-        planner_(ctx.scenario->robot, evasion_settings(ctx), &ctx.scenario->distance_field) {}
+        planner_(ctx.scenario->robot, evasion_settings(ctx), &ctx.scenario->distance_field) {
+    planner_.set_primary_fallback(ctx.config->evade_primary_fallback);
+  }
 
  private:
   void do_activate(std::string_view) override { planner_.reset(); }

@@ -104,7 +104,8 @@ EvasionPlanner::Scored EvasionPlanner::score(const RobotState& x0,
   const int early = static_cast<int>(std::ceil(kEarlyWindowS / s_.dt_s - 1e-9));
   const double static_floor =
       map_ ? std::min(0.0, map_->distance(x0.head<2>()) - r - s_.static_margin_m) : 0.0;
-  Scored out{.score = kInf, .effort = 0.0, .early_min = kInf, .end = x0};
+  Scored out{.score = kInf, .effort = 0.0, .early_min = kInf, .primary = kInf, .end = x0};
+  const double primary_level = s_.margin_m + kSafeBuffer;
   RobotState x = x0;
   for (int k = 1; k <= steps_; ++k) {
     const auto kk = static_cast<std::size_t>(k);
@@ -121,10 +122,16 @@ EvasionPlanner::Scored EvasionPlanner::score(const RobotState& x0,
     const double t = k * s_.dt_s;
     for (const ForecastPath& fp : forecasts) {
       const double c = (fp.positions[kk] - p).norm() - r - fp.radius_m;
-      out.score = std::min(out.score, fp.walking ? c - s_.growth_m_s * t : c);
+      const double adjusted = fp.walking ? c - s_.growth_m_s * t : c;
+      out.score = std::min(out.score, adjusted);
+      if (fp.primary) out.primary = std::min(out.primary, adjusted);
       if (k <= early) out.early_min = std::min(out.early_min, c);
     }
-    if (k > early && out.score < give_up_below) return out;  // can be neither safe nor best
+    // Can be neither safe nor best, nor safe against the primary hypotheses.
+    if (k > early && out.score < give_up_below &&
+        (!primary_fallback_ || out.primary < primary_level)) {
+      return out;
+    }
   }
   out.end = x;
   return out;
@@ -209,6 +216,10 @@ RobotInput EvasionPlanner::plan(const RobotState& x, std::span<const ForecastPat
   double best_any_value = still.score;
   const std::vector<RobotInput>* best_early = &stand_still_;
   double best_early_value = still.early_min;
+  // Safe against the primary hypotheses: the largest clearance to all.
+  const std::vector<RobotInput>* best_primary = nullptr;
+  Scored best_primary_scored = still;
+  if (primary_fallback_ && still.primary >= safe_level) best_primary = &stand_still_;
   auto consider = [&](const std::vector<RobotInput>& seq, bool previous) {
     const double bonus = previous ? kPreviousBonus : 0.0;
     const Scored sc = score(x, forecasts, seq, std::min(safe_level, best_any_value - bonus));
@@ -231,10 +242,20 @@ RobotInput EvasionPlanner::plan(const RobotState& x, std::span<const ForecastPat
       best_early_value = sc.early_min;
       best_early = &seq;
     }
+    if (primary_fallback_ && sc.primary >= safe_level &&
+        (best_primary == nullptr || sc.score + bonus > best_primary_scored.score)) {
+      best_primary = &seq;
+      best_primary_scored = sc;
+      best_primary_scored.score += bonus;
+    }
   };
   if (!shifted.empty()) consider(shifted, true);
   for (const std::vector<RobotInput>& c : candidates_) consider(c, false);
 
+  if (best_safe == nullptr && best_primary != nullptr) {
+    best_any = best_primary;
+    best_any_scored = best_primary_scored;
+  }
   const std::vector<RobotInput>* chosen = best_safe != nullptr ? best_safe : best_any;
   double chosen_score = best_safe != nullptr ? safe_score : best_any_scored.score;
   if (best_safe == nullptr && best_any_scored.early_min < 0.02) {

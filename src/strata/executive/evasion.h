@@ -56,6 +56,10 @@ struct ForecastPath {
   double radius_m = 0.25;
   bool walking = false;  ///< the margin grows with lead time (a standing person's does not)
   std::vector<Vec2> positions{};
+  /// The person's own motion (constant velocity, standing when it stands)
+  /// rather than an alternative (a way it may take instead): when no escape
+  /// is clear of every hypothesis, the one clear of the primary ones wins.
+  bool primary = true;
 };
 
 /// The constant-velocity hypothesis of a tracked person (standing when
@@ -79,7 +83,11 @@ ThreatAssessment standing_threat(const Vec2& at, double robot_radius_m,
 /// margin + 0.05 m it takes the one that moves least (standing still when
 /// that is safe), else the one with the largest adjusted clearance; the
 /// previous manoeuvre, shifted by a tick, competes with a small bonus so the
-/// choice does not dither. When even the best manoeuvre comes into contact
+/// choice does not dither. When no manoeuvre is safe against every
+/// hypothesis, the one safe against the primary hypotheses (the persons'
+/// own motion) with the largest clearance to the others is taken, if any
+/// (the robot, trapped between a walking person and the ways a standing one
+/// might take, stood still and was walked into). When even the best manoeuvre comes into contact
 /// within 0.3 s it brakes instead: a contact is then the person's doing.
 /// Within 0.12 m of a person it moves only to gain clearance, and never
 /// closer to any person that near than standing still would be.
@@ -88,6 +96,9 @@ class EvasionPlanner {
   /// `map` is borrowed (nullptr: no static obstacles).
   EvasionPlanner(const RobotParams& robot, const EvasionSettings& settings,
                  const DistanceField* map);
+  /// Whether an unsafe situation falls back on the escapes safe against the
+  /// primary hypotheses (on by default).
+  void set_primary_fallback(bool on) { primary_fallback_ = on; }
 
   /// Every forecast must have settings.steps() + 1 positions.
   RobotInput plan(const RobotState& x, std::span<const ForecastPath> forecasts);
@@ -109,6 +120,7 @@ class EvasionPlanner {
     double score;      // smallest adjusted clearance (−inf: hits a static obstacle)
     double effort;     // distance driven plus turning
     double early_min;  // smallest raw clearance over the first 0.3 s
+    double primary;    // smallest adjusted clearance to the primary hypotheses
     RobotState end;    // the state after the manoeuvre
   };
   Scored score(const RobotState& x, std::span<const ForecastPath> forecasts,
@@ -135,6 +147,7 @@ class EvasionPlanner {
   std::vector<RobotInput> previous_;
   double last_score_ = 0.0;
   bool last_braked_ = false;
+  bool primary_fallback_ = true;
 };
 
 }  // namespace strata

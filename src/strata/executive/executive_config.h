@@ -41,6 +41,9 @@ struct ExecutiveConfig {
   bool avoid_person_ways = true;
   bool pause_for_persons = true;   ///< drive holds y while a walking person crosses the way ahead
   bool evade_towards_goal = true;  ///< yield makes way towards the goal among safe manoeuvres
+  /// With no manoeuvre safe against every hypothesis, yield takes one safe
+  /// against the persons' own motion (evasion.h).
+  bool evade_primary_fallback = true;
   int evade_trail_hypotheses = 3;  ///< forecasts along each person's observed ways (0: none)
   /// A walking person's straight forecast stops where it leaves a way the
   /// person walked before in that heading by more than this (person_trails.h;
@@ -77,6 +80,9 @@ struct ExecutiveConfig {
   /// (Persons who pass often and turn back at once kept the full check from
   /// clearing for hundreds of seconds; missions timed out at a way.)
   double cross_patience_s = 35.0;
+  /// The crossing check also forecasts a walking person to turn back where
+  /// its straight forecast meets a wall.
+  bool cross_turn_back_at_walls = true;
 
   void visit_params(ParamVisitor& v) {
     v.field("goal_tolerance_m", goal_tolerance_m, "a place is reached within this distance, m",
@@ -117,6 +123,9 @@ struct ExecutiveConfig {
             "planning penalises the persons' observed ways like standing persons");
     v.field("evade_towards_goal", evade_towards_goal,
             "yield makes way towards the goal among the safe manoeuvres");
+    v.field("evade_primary_fallback", evade_primary_fallback,
+            "with no manoeuvre safe against every forecast, yield takes one safe against the "
+            "persons' own motion");
     v.field("pause_for_persons", pause_for_persons,
             "drive holds y while a walking person's forecast crosses the way ahead");
     v.field("evade_trail_hypotheses", evade_trail_hypotheses,
@@ -149,6 +158,8 @@ struct ExecutiveConfig {
             "after the pause held the robot this long on a leg, the crossing check forecasts "
             "constant velocity only (0: never), s",
             {.min = 0.0, .max = 86400.0});
+    v.field("cross_turn_back_at_walls", cross_turn_back_at_walls,
+            "the crossing check forecasts walking persons to turn back before walls");
     v.field("evade_growth_m_s", evade_growth_m_s,
             "growth of the evasion margin per second of lead time, m/s", {.min = 0.0, .max = 10.0});
   }

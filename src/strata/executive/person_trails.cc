@@ -174,7 +174,11 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
     // Most often a person at the end of a way walks back the way it came:
     // its newest approach, reversed (up to where it stood before).
     const Vec2 offset = track.position - w.back().position;
-    ForecastPath f{.person = person, .radius_m = track.radius_m, .walking = true, .positions = {}};
+    ForecastPath f{.person = person,
+                   .radius_m = track.radius_m,
+                   .walking = true,
+                   .positions = {},
+                   .primary = false};
     f.positions.reserve(static_cast<std::size_t>(steps) + 1);
     f.positions.push_back(track.position);
     follow_trail(w, w.size() - 1, true, 3.0 * o_.record_every_s + 1e-9, offset, speed * s.dt_s,
@@ -208,7 +212,11 @@ void PersonTrails::forecasts(int person, double t_s, const EvasionSettings& s,
     if (best < 0) continue;
     // Walk the trail on from `best`, shifted to start at the person, at `speed`.
     const Vec2 offset = track.position - w[static_cast<std::size_t>(best)].position;
-    ForecastPath f{.person = person, .radius_m = track.radius_m, .walking = true, .positions = {}};
+    ForecastPath f{.person = person,
+                   .radius_m = track.radius_m,
+                   .walking = true,
+                   .positions = {},
+                   .primary = false};
     f.positions.reserve(static_cast<std::size_t>(steps) + 1);
     f.positions.push_back(track.position);
     follow_trail(w, static_cast<std::size_t>(best), false, 0.0, offset, speed * s.dt_s, steps,

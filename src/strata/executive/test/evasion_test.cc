@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "strata/executive/components.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/person_trails.h"
 #include "strata/scenario/scenario.h"
@@ -220,6 +221,33 @@ tasks:
   - {object: box, from: shelf, to: desk}
 planning: {cell_size_m: 0.25, heading_bins: 8, primitive_time_s: 1.0, speed_factor_m_s: 0.25}
 )";
+
+TEST(CrossingForecasts, APersonWalkingAtAWallIsForecastToTurnBackBeforeIt) {
+  const Scenario sc = builtin_kitchen();
+  // Walks west at 1 m/s, 1.1 m short of the kitchen's west wall (x = 0.1).
+  const PersonTracks tracks = {
+      {.name = "anna", .position = {1.2, 3.7}, .velocity = {-1.0, 0.0}, .radius_m = 0.25}};
+  const EvasionSettings s = settings();
+  auto farthest_east_at_the_end = [&](bool turn_back) {
+    ExecutiveConfig cfg;
+    cfg.cross_turn_back_at_walls = turn_back;
+    const MissionContext ctx{.scenario = &sc, .config = &cfg};
+    std::vector<ForecastPath> f;
+    crossing_forecasts(ctx, tracks, 0.0, s, f);
+    double east = -1e9;
+    for (const ForecastPath& p : f) {
+      EXPECT_EQ(static_cast<int>(p.positions.size()), s.steps() + 1);
+      east = std::max(east, p.positions.back().x());
+    }
+    return east;
+  };
+  // Straight on, at any pace, she walks on into the wall.
+  EXPECT_LT(farthest_east_at_the_end(false), 0.0);
+  // Turning back 0.1 m before the wall and standing 0.5 s, she is back
+  // where she is now by the end of the 3 s horizon: a robot about to cross
+  // her way there must wait.
+  EXPECT_NEAR(farthest_east_at_the_end(true), 1.2, 1e-9);
+}
 
 TEST(EvasionMission, APersonWalkingStraightAtAStandingRobotMakesNoContact) {
   const Scenario sc = load_scenario_text(kHeadOn, "head_on.yaml");
