@@ -20,8 +20,9 @@ constexpr Rgb kPalette[] = {{0.12, 0.47, 0.71}, {1.00, 0.50, 0.05}, {0.17, 0.63,
                             {0.84, 0.15, 0.16}, {0.58, 0.40, 0.74}, {0.55, 0.34, 0.29},
                             {0.89, 0.47, 0.76}, {0.50, 0.50, 0.50}, {0.74, 0.74, 0.13},
                             {0.09, 0.75, 0.81}};
+constexpr std::size_t kPaletteSize = sizeof(kPalette) / sizeof(kPalette[0]);
 Rgb palette(std::size_t i) {
-  return kPalette[i % (sizeof(kPalette) / sizeof(kPalette[0]))];
+  return kPalette[i % kPaletteSize];
 }
 
 struct Chart {
@@ -125,15 +126,29 @@ void write_learning_curves_png(const std::vector<LearningCurve>& curves, const s
   }
   if (!std::isfinite(lo)) lo = -1, hi = 0;
   if (hi - lo < 1) hi = lo + 1;
-  ch.x0 = 1;
-  ch.x1 = static_cast<double>(std::max<std::size_t>(runs, 2));
-  ch.y0 = lo - 0.05 * (hi - lo);
-  ch.y1 = hi + 0.05 * (hi - lo);
-  ch.axes(title, "run (episode)", "total reward per run", 10, 8);
+  // Round ticks: runs in tenths of a multiple of 10, rewards in steps of
+  // 1, 2 or 5 times a power of ten.
+  ch.x0 = 0;
+  ch.x1 = 10.0 * std::ceil(static_cast<double>(std::max<std::size_t>(runs, 2)) / 10.0);
+  const double span = 1.1 * (hi - lo);
+  const double magnitude = std::pow(10.0, std::floor(std::log10(span / 8.0)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * magnitude;
+    if (span / step <= 8.0) break;
+  }
+  ch.y0 = step * std::floor((lo - 0.05 * (hi - lo)) / step);
+  ch.y1 = step * std::ceil((hi + 0.05 * (hi - lo)) / step);
+  const int y_ticks = std::max(1, static_cast<int>(std::lround((ch.y1 - ch.y0) / step)));
+  ch.axes(title, "run (episode)", "total reward per run", 10, y_ticks);
   cairo_t* c = ch.cr.get();
   cairo_set_line_width(c, 1.5);
   for (std::size_t i = 0; i < curves.size(); ++i) {
     ch.colour(palette(i));
+    // The palette's colours come round again after kPaletteSize legs: the
+    // second round is dashed, so that no two legs look the same.
+    const double dash[] = {6.0, 4.0};
+    cairo_set_dash(c, dash, (i / kPaletteSize) % 2 == 1 ? 2 : 0, 0.0);
     bool started = false;
     for (std::size_t e = 0; e < curves[i].returns.size(); ++e) {
       const double r = curves[i].returns[e];
@@ -147,8 +162,13 @@ void write_learning_curves_png(const std::vector<LearningCurve>& curves, const s
     }
     cairo_stroke(c);
     const double ly = ch.top + 18.0 * static_cast<double>(i) + 10;
-    cairo_rectangle(c, ch.width - ch.right + 12, ly - 8, 14, 4);
-    cairo_fill(c);
+    // The legend's swatch is a stroke of the curve's own colour and dash.
+    cairo_set_line_width(c, 3.0);
+    cairo_move_to(c, ch.width - ch.right + 8, ly - 6);
+    cairo_line_to(c, ch.width - ch.right + 28, ly - 6);
+    cairo_stroke(c);
+    cairo_set_line_width(c, 1.5);
+    cairo_set_dash(c, nullptr, 0, 0.0);
     ch.colour({0, 0, 0});
     ch.text(ch.width - ch.right + 32, ly, curves[i].label, 12);
   }
@@ -231,8 +251,12 @@ void write_histogram_png(const std::vector<double>& values_us, const std::string
   ch.x0 = lo;
   ch.x1 = hi;
   ch.y0 = 0;
-  ch.y1 = *std::max_element(counts.begin(), counts.end()) * 1.08 + 1;
-  ch.axes(title, "log10(solve time / us)", "solves", 10, 8);
+  // Whole counts per tick: the axis ends at 8 equal integer steps.
+  const int y_ticks = 8;
+  const int top_count = *std::max_element(counts.begin(), counts.end());
+  const int step = std::max(1, static_cast<int>(std::ceil(top_count * 1.08 / y_ticks)));
+  ch.y1 = static_cast<double>(step * y_ticks);
+  ch.axes(title, "log10(solve time / us)", "solves", 10, y_ticks);
   cairo_t* c = ch.cr.get();
   ch.colour({0.25, 0.45, 0.75});
   for (int b = 0; b < bins; ++b) {
@@ -248,7 +272,12 @@ void write_histogram_png(const std::vector<double>& values_us, const std::string
     cairo_move_to(c, x, ch.top);
     cairo_line_to(c, x, ch.py(0));
     cairo_stroke(c);
-    ch.text(x + 4, ch.top + dy, name, 12);
+    // Right of the line, or left of it where the label would leave the plot.
+    cairo_set_font_size(c, 12);
+    cairo_text_extents_t e;
+    cairo_text_extents(c, name.c_str(), &e);
+    const double tx = x + 4 + e.x_advance <= ch.width - ch.right ? x + 4 : x - 4 - e.x_advance;
+    ch.text(tx, ch.top + dy, name, 12);
   };
   marker(median, {0.85, 0.1, 0.1}, fmt::format("median {:.1f} us", median), 16);
   marker(p99, {0.1, 0.6, 0.1}, fmt::format("p99 {:.1f} us", p99), 32);
