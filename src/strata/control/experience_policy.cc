@@ -18,12 +18,17 @@ const char* to_string(KbOutcome o) {
 }
 
 Situation situation_of(const MpcProblem& p, std::span<const RobotInput> inputs, double cost) {
+  // Positions relative to the map's origin: the keys are floats, and at a
+  // map far from zero (UTM northings) their resolution would be gone.
+  Vec2 origin = Vec2::Zero();
+  if (p.map != nullptr) origin = Vec2(p.map->grid().origin().x, p.map->grid().origin().y);
   Situation s;
   s.robot = p.x0;
+  s.robot.head<2>() -= origin;
   const double dt = p.config.dt_s;
   for (const PersonForecast& f : p.persons) {
     PersonSnapshot ps;
-    ps.position = f.positions.front();
+    ps.position = f.positions.front() - origin;
     ps.velocity =
         f.positions.size() > 1 ? Vec2((f.positions[1] - f.positions[0]) / dt) : Vec2::Zero();
     ps.radius_m = f.radius_m;
@@ -33,7 +38,7 @@ Situation situation_of(const MpcProblem& p, std::span<const RobotInput> inputs, 
     s.reference.emplace_back(y[0] - p.x0[0], y[1] - p.x0[1], wrap_angle(y[2] - p.x0[2]));
   }
   s.has_goal = p.has_goal;
-  s.goal = p.goal.center;
+  s.goal = p.goal.center - origin;
   s.inputs.assign(inputs.begin(), inputs.end());
   s.cost = cost;
   canonicalize(s);

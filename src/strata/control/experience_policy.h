@@ -33,6 +33,8 @@ struct KbStepResult {
 };
 
 /// The situation θ of a problem and the inputs that solved it with cost J.
+/// Positions (robot, persons, goal) are taken relative to the origin of
+/// p.map's grid when there is one; the reference relative to the robot.
 Situation situation_of(const MpcProblem& p, std::span<const RobotInput> inputs, double cost);
 
 class ExperienceGuidedMpc {

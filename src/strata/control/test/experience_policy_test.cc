@@ -10,6 +10,34 @@
 namespace strata {
 namespace {
 
+// The same situation on a map far from the origin (UTM-sized coordinates)
+// has the same key: positions are taken relative to the map.
+TEST(ExperienceGuidedMpc, SituationKeysDoNotDependOnWhereTheMapLies) {
+  const OccupancyGrid near(40, 40, 0.1, {0.0, 0.0, 0.0});
+  const OccupancyGrid far(40, 40, 0.1, {5.0e6, 4.0e6, 0.0});
+  const DistanceField near_field(near), far_field(far);
+  MpcProblem a = test::random_problem(3);
+  a.map = &near_field;
+  a.has_goal = true;
+  a.goal.center = Vec2(1.5, 2.5);
+  MpcProblem b = a;
+  b.map = &far_field;
+  const Vec2 shift(5.0e6, 4.0e6);
+  b.x0.head<2>() += shift;
+  for (RobotState& y : b.reference) y.head<2>() += shift;
+  for (PersonForecast& f : b.persons) {
+    for (Vec2& q : f.positions) q += shift;
+  }
+  b.goal.center += shift;
+  KnowledgeBase kb(KnowledgeConfig{});
+  const SituationKey ka = kb.key_of(situation_of(a, {}, 0.0));
+  const SituationKey kb_far = kb.key_of(situation_of(b, {}, 0.0));
+  EXPECT_LT(key_distance(ka, kb_far), 1e-6);
+  const Situation s = situation_of(b, {}, 0.0);
+  EXPECT_NEAR(s.robot[0], a.x0[0], 1e-9);
+  EXPECT_NEAR(s.goal[1], 2.5, 1e-9);
+}
+
 TEST(ExperienceGuidedMpc, SecondPassHitsWithoutOptimising) {
   auto native = make_mpc_solver("native", ControlConfig{});
   KnowledgeBase kb(KnowledgeConfig{});
