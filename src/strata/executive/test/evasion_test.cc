@@ -57,90 +57,68 @@ TEST(StandingThreat, WalkingAtTheRobotIsAThreatStandingOrWalkingAwayIsNot) {
 
 // Closed loop without the executive: the true person at constant velocity,
 // the robot driven by the planner's first input every tick through the flow
-// with the z2 slow-down.
-double evade_in_open_room(const Vec2& person_start, const Vec2& person_velocity, double phi0,
-                          bool* moved_at_contact) {
+// with the z2 slow-down. With `unavoidable_alternative`, the planner also
+// gets an alternative hypothesis (not primary) of a second person standing
+// 0.15 m beside the robot wherever it is, so that no manoeuvre is safe
+// against every hypothesis; `unsafe` tells whether that happened.
+struct OpenRoomRun {
+  double min_clearance = 1e9;
+  bool moved_at_contact = false;
+  bool unsafe = false;
+};
+OpenRoomRun evade_in_open_room(const Vec2& person_start, const Vec2& person_velocity, double phi0,
+                               bool unavoidable_alternative = false) {
   const RobotParams robot;
   const EvasionSettings s = settings();
   EvasionPlanner planner(robot, s, nullptr);
   RobotState x(0.0, 0.0, phi0);
   Vec2 q = person_start;
-  double min_clearance = 1e9;
-  *moved_at_contact = false;
+  OpenRoomRun run;
   for (int k = 0; k < 80; ++k) {
     const MovingDisc p{.position = q, .velocity = person_velocity, .radius_m = 0.25};
-    const std::vector<ForecastPath> f = {constant_velocity_forecast(0, p, s)};
+    std::vector<ForecastPath> f = {constant_velocity_forecast(0, p, s)};
+    if (unavoidable_alternative) {
+      ForecastPath beside{
+          .person = 1, .radius_m = 0.25, .walking = false, .positions = {}, .primary = false};
+      beside.positions.assign(static_cast<std::size_t>(s.steps()) + 1,
+                              Vec2(x.head<2>() + Vec2(-0.7, 0.0)));
+      f.push_back(std::move(beside));
+    }
     const RobotInput u = planner.plan(x, f);
     EXPECT_LE(u[0], robot.speed_max_m_s);
     EXPECT_GE(u[0], robot.speed_min_m_s);
+    run.unsafe = run.unsafe || planner.last_score() < s.margin_m;
     const bool near = (q - x.head<2>()).norm() < robot.slow_radius_m;
     const RobotState next = robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, u, 0.1);
     const Vec2 q1 = q + person_velocity * 0.1;
     const double c = min_distance_linear_motion(x.head<2>(), next.head<2>(), q, q1) - 0.55;
-    if (c < 0 && (next - x).head<2>().norm() > 0.005) *moved_at_contact = true;
-    min_clearance = std::min(min_clearance, c);
+    if (c < 0 && (next - x).head<2>().norm() > 0.005) run.moved_at_contact = true;
+    run.min_clearance = std::min(run.min_clearance, c);
     x = next;
     q = q1;
   }
-  return min_clearance;
+  return run;
 }
 
 TEST(EvasionPlanner, StepsOutOfTheWayOfAPersonWalkingStraightAtTheRobot) {
   // Facing across the person's way, facing along it towards the person, and
   // with the person coming from behind.
   for (double phi : {0.0, 1.5707963267948966, -1.5707963267948966}) {
-    bool moved = false;
-    const double c = evade_in_open_room({4.5, 0.0}, {-1.0, 0.0}, phi, &moved);
-    EXPECT_GT(c, 0.0) << "phi " << phi;
-    EXPECT_FALSE(moved) << "phi " << phi;
+    const OpenRoomRun run = evade_in_open_room({4.5, 0.0}, {-1.0, 0.0}, phi);
+    EXPECT_GT(run.min_clearance, 0.0) << "phi " << phi;
+    EXPECT_FALSE(run.moved_at_contact) << "phi " << phi;
   }
-}
-
-// As evade_in_open_room, with an alternative hypothesis (not primary) of a
-// second person standing 0.15 m beside the robot wherever it is: no
-// manoeuvre is safe against every hypothesis.
-double evade_with_an_unavoidable_alternative(bool primary_fallback, bool* moved_at_contact,
-                                             bool* unsafe) {
-  const RobotParams robot;
-  const EvasionSettings s = settings();
-  EvasionPlanner planner(robot, s, nullptr);
-  planner.set_primary_fallback(primary_fallback);
-  RobotState x(0.0, 0.0, 0.0);
-  Vec2 q(4.5, 0.0);
-  const Vec2 v(-1.0, 0.0);
-  double min_clearance = 1e9;
-  *moved_at_contact = false;
-  *unsafe = false;
-  for (int k = 0; k < 80; ++k) {
-    const MovingDisc p{.position = q, .velocity = v, .radius_m = 0.25};
-    ForecastPath beside{
-        .person = 1, .radius_m = 0.25, .walking = false, .positions = {}, .primary = false};
-    beside.positions.assign(static_cast<std::size_t>(s.steps()) + 1,
-                            Vec2(x.head<2>() + Vec2(-0.7, 0.0)));
-    const std::vector<ForecastPath> f = {constant_velocity_forecast(0, p, s), beside};
-    const RobotInput u = planner.plan(x, f);
-    *unsafe = *unsafe || planner.last_score() < s.margin_m;
-    const bool near = (q - x.head<2>()).norm() < robot.slow_radius_m;
-    const RobotState next = robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, u, 0.1);
-    const Vec2 q1 = q + v * 0.1;
-    const double c = min_distance_linear_motion(x.head<2>(), next.head<2>(), q, q1) - 0.55;
-    if (c < 0 && (next - x).head<2>().norm() > 0.005) *moved_at_contact = true;
-    min_clearance = std::min(min_clearance, c);
-    x = next;
-    q = q1;
-  }
-  return min_clearance;
 }
 
 TEST(EvasionPlanner, WithNoEscapeSafeAgainstEveryHypothesisItKeepsClearOfThePrimaryOnes) {
   // The walking person (primary) comes straight at the robot; the
   // alternative beside it keeps every manoeuvre below the safe level, yet
   // the robot steps out of the walking person's way, never moving into it.
-  bool moved = false, unsafe = false;
-  const double c = evade_with_an_unavoidable_alternative(true, &moved, &unsafe);
-  EXPECT_TRUE(unsafe);
-  EXPECT_GT(c, settings().margin_m);
-  EXPECT_FALSE(moved);
+  // (The planner's primary fallback is on by default, as in the executive.)
+  const OpenRoomRun run = evade_in_open_room({4.5, 0.0}, {-1.0, 0.0}, 0.0, true);
+  EXPECT_TRUE(run.unsafe);
+  EXPECT_GT(run.min_clearance, settings().margin_m);
+  EXPECT_FALSE(run.moved_at_contact);
 }
 
 TEST(EvasionPlanner, StandsStillWhenNobodyComes) {
