@@ -18,9 +18,9 @@ transitions:
   - {from: b, action: stay, to: b, p: 1, reward: 0}
 )";
 
-std::string error_of(const std::string& text) {
+std::string error_of(const std::string& text, const std::string& source = "m.yaml") {
   try {
-    load_mdp_text(text, "m.yaml");
+    load_mdp_text(text, source);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -47,43 +47,32 @@ TEST(MdpFile, LoadsJson) {
   EXPECT_TRUE(ts.available(0, 0));
 }
 
+// A two-state MDP as JSON, with the probability of its one transition as given.
+std::string json_mdp(const std::string& p) {
+  return R"({"states": ["s0", "s1"], "actions": ["go"], "start": "s0", "goals": ["s1"],)"
+         "\n"
+         R"( "transitions": [{"from": "s0", "action": "go", "to": "s1", "p": )" +
+         p + R"(, "reward": -1}]})";
+}
+
 // A .json file is strict JSON: the YAML parser that reads it (for the
 // positions) would also take a trailing comma or text after the document.
 TEST(MdpFile, JsonFileMustBeStrictJson) {
-  const std::string good =
-      R"({"states": ["s0", "s1"], "actions": ["go"], "start": "s0", "goals": ["s1"],)"
-      "\n"
-      R"( "transitions": [{"from": "s0", "action": "go", "to": "s1", "p": 1.0, "reward": -1}]})";
+  const std::string good = json_mdp("1.0");
   EXPECT_EQ(load_mdp_text(good, "m.json").num_states(), 2);
-  auto error = [](const std::string& text) {
-    try {
-      load_mdp_text(text, "m.json");
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
   std::string trailing_comma = good;
   trailing_comma.insert(trailing_comma.rfind(']'), ",");
-  EXPECT_EQ(error(trailing_comma).rfind("m.json:2:85: invalid JSON: syntax error", 0), 0u)
-      << error(trailing_comma);
-  EXPECT_EQ(error(good + " trailing").rfind("m.json:2:89: invalid JSON: ", 0), 0u)
-      << error(good + " trailing");
+  const std::string comma_error = error_of(trailing_comma, "m.json");
+  EXPECT_EQ(comma_error.rfind("m.json:2:85: invalid JSON: syntax error", 0), 0u) << comma_error;
+  const std::string trailing_error = error_of(good + " trailing", "m.json");
+  EXPECT_EQ(trailing_error.rfind("m.json:2:89: invalid JSON: ", 0), 0u) << trailing_error;
   // The same text is YAML: as a .yaml file it loads.
   EXPECT_EQ(load_mdp_text(trailing_comma, "m.yaml").num_states(), 2);
 }
 
 TEST(MdpFile, AJsonNumberTooLargeForADoubleIsReportedAtItsField) {
-  const std::string text =
-      R"({"states": ["s0", "s1"], "actions": ["go"], "start": "s0", "goals": ["s1"],)"
-      "\n"
-      R"( "transitions": [{"from": "s0", "action": "go", "to": "s1", "p": 1e999, "reward": -1}]})";
-  try {
-    load_mdp_text(text, "m.JSON");
-    FAIL() << "accepted";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "m.JSON:2:66: transitions[0].p: expected a number, got '1e999'");
-  }
+  EXPECT_EQ(error_of(json_mdp("1e999"), "m.JSON"),
+            "m.JSON:2:66: transitions[0].p: expected a number, got '1e999'");
 }
 
 TEST(MdpFile, ADeviceIsNotReadAsAFile) {
