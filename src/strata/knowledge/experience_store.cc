@@ -45,7 +45,7 @@ ExperienceStore::ExperienceStore(const std::string& path) : path_(path) {
     db_ = nullptr;
     throw InputError({path, 0, 0}, "", "cannot open experience store: " + why);
   }
-  sqlite3_busy_timeout(db_, 5000);
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
   try {
     exec("PRAGMA journal_mode=WAL");
     exec("PRAGMA synchronous=FULL");
@@ -54,6 +54,11 @@ ExperienceStore::ExperienceStore(const std::string& path) : path_(path) {
         "value BLOB NOT NULL, PRIMARY KEY (kind, key))");
     // A table of that name from another program: its columns are not ours.
     exec("SELECT kind, key, value FROM blobs LIMIT 0");
+    check_schema_version();
+  } catch (const InputError&) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
   } catch (const std::runtime_error& e) {
     sqlite3_close(db_);
     db_ = nullptr;
@@ -65,11 +70,34 @@ ExperienceStore::~ExperienceStore() {
   sqlite3_close(db_);
 }
 
+void ExperienceStore::check_schema_version() {
+  Statement st(db_, "PRAGMA user_version");
+  const int version = sqlite3_step(st.get()) == SQLITE_ROW ? sqlite3_column_int(st.get(), 0) : 0;
+  if (version > kExperienceSchemaVersion) {
+    throw InputError({path_, 0, 0}, "",
+                     "experience store has schema version " + std::to_string(version) +
+                         ", newer than this strata's (" + std::to_string(kExperienceSchemaVersion) +
+                         "): use the strata that wrote it, or another store");
+  }
+  // Stores from before versioning (0) hold the same tables: mark them current.
+  if (version < kExperienceSchemaVersion) {
+    exec("PRAGMA user_version = " + std::to_string(kExperienceSchemaVersion));
+  }
+}
+
 void ExperienceStore::exec(const std::string& sql) {
   char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+  const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
+  if (rc != SQLITE_OK) {
     std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
+    // The busy timeout has run out: another process holds the write lock.
+    if ((rc & 0xff) == SQLITE_BUSY) {
+      throw InputError({path_, 0, 0}, "",
+                       "experience store is busy: another strata process has held its write "
+                       "lock for more than " +
+                           std::to_string(kBusyTimeoutMs / 1000) + " s");
+    }
     throw std::runtime_error("experience store: " + msg);
   }
 }

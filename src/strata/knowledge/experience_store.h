@@ -16,19 +16,31 @@ struct sqlite3;
 
 namespace strata {
 
+/// The layout of the store's tables, kept in SQLite's `user_version`. A store
+/// with a higher version was written by a newer Strata and is refused.
+inline constexpr int kExperienceSchemaVersion = 1;
+
 class ExperienceStore {
  public:
+  /// How long a write waits for another process's transaction to end.
+  static constexpr int kBusyTimeoutMs = 5000;
+
   /// Opens (creating if needed) the store at `path`; ":memory:" for a private
   /// in-memory store. Throws InputError if the file cannot be opened or is not
-  /// a Strata store.
+  /// a Strata store, or if its schema version is newer than
+  /// kExperienceSchemaVersion. Two processes may share one store: their
+  /// writes serialise; one that waits longer than kBusyTimeoutMs for the
+  /// other's lock throws InputError ("busy").
   explicit ExperienceStore(const std::string& path);
   ~ExperienceStore();
   ExperienceStore(const ExperienceStore&) = delete;
   ExperienceStore& operator=(const ExperienceStore&) = delete;
 
   /// Stores `bytes` under (kind, key), replacing an older value, in one transaction.
-  void put_blob(std::string_view kind, std::string_view key, const std::vector<std::uint8_t>& bytes);
-  std::optional<std::vector<std::uint8_t>> get_blob(std::string_view kind, std::string_view key) const;
+  void put_blob(std::string_view kind, std::string_view key,
+                const std::vector<std::uint8_t>& bytes);
+  std::optional<std::vector<std::uint8_t>> get_blob(std::string_view kind,
+                                                    std::string_view key) const;
   /// Number of blobs of a kind; all kinds for an empty kind.
   std::int64_t count_blobs(std::string_view kind = {}) const;
   /// Removes every blob of a kind (all kinds for an empty kind).
@@ -58,6 +70,8 @@ class ExperienceStore {
   const std::string& path() const { return path_; }
 
  private:
+  void check_schema_version();
+
   std::string path_;
   sqlite3* db_ = nullptr;
 };
