@@ -1,5 +1,5 @@
 # The two set-up commands of the README. Both install the Debian packages first.
-.PHONY: demo test deps build asan clean format
+.PHONY: demo test deps build asan fuzz clean format
 
 PRESET ?= release
 
@@ -23,6 +23,10 @@ test: build
 
 asan:
 	$(MAKE) test PRESET=asan
+
+# libFuzzer targets, FUZZ_S seconds each (default 60): scripts/fuzz.sh.
+fuzz: deps
+	bash scripts/fuzz.sh
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')

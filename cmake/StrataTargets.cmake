@@ -9,6 +9,11 @@ if(STRATA_SANITIZE)
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   target_link_options(strata_sanitizers INTERFACE -fsanitize=address,undefined)
 endif()
+if(STRATA_FUZZ)
+  # Coverage instrumentation for libFuzzer in every library; the fuzz targets
+  # alone link libFuzzer's main (tests/fuzz/CMakeLists.txt).
+  target_compile_options(strata_sanitizers INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 
 # Code that only drives the libraries (test bodies, the CLI's option handling)
 # is built at -O1 in optimised builds: most of its compile time is GCC's

@@ -9,6 +9,7 @@ packages=(
   libspdlog-dev libfmt-dev libnanoflann-dev libsqlite3-dev libmuparser-dev
   libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libtbb-dev
+  clang libclang-rt-14-dev
 )
 
 missing=()

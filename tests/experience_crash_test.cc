@@ -30,8 +30,11 @@ namespace {
 constexpr int kStates = 40;
 constexpr int kActions = 5;
 
+// A folder of this process's own: two test runs at once (two build trees)
+// must not remove each other's stores.
 std::filesystem::path fresh_store(const char* name) {
-  const auto dir = std::filesystem::temp_directory_path() / "strata-crash-test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("strata-crash-test-" + std::to_string(static_cast<long>(getpid())));
   std::filesystem::create_directories(dir);
   const auto p = dir / name;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {

@@ -722,6 +722,7 @@ ModeSwitchDiagram parse_document(const YAML::Node& doc, const std::string& sourc
 ModeSwitchDiagram parse_mode_switch_diagram_text(const std::string& yaml,
                                                  const std::string& source_name,
                                                  const ComponentRegistry& registry) {
+  check_yaml_characters(yaml, source_name);
   YAML::Node doc;
   try {
     doc = YAML::Load(yaml);

@@ -16,7 +16,6 @@ DenseQp::DenseQp(int n, int max_constraints)
       b(max_constraints),
       unit(static_cast<std::size_t>(max_constraints), 0),
       n_(n),
-      max_m_(max_constraints),
       llt_(n),
       j_(n, n),
       r_(n, n),

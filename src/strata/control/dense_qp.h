@@ -57,7 +57,6 @@ class DenseQp {
   void drop_constraint(int l);
 
   int n_;
-  int max_m_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   Eigen::MatrixXd j_;   // J = L⁻ᵀ Q
   Eigen::MatrixXd r_;   // upper triangular, first q columns used

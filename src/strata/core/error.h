@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace strata {
 
@@ -35,5 +36,11 @@ class InputError : public std::runtime_error {
 /// Formats `file:line:column: field: message` the way InputError::what() does.
 std::string format_input_error(const SourceLocation& location, const std::string& field,
                                const std::string& message);
+
+/// Throws InputError at the first character that YAML 1.2 does not allow in a
+/// stream: the C0 controls other than tab, line feed and carriage return, and
+/// DEL. Every YAML loader calls it before yaml-cpp, which (0.7) can loop
+/// without end on a NUL inside a flow collection of a multi-document stream.
+void check_yaml_characters(std::string_view text, const std::string& file);
 
 }  // namespace strata

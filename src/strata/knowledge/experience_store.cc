@@ -108,7 +108,13 @@ void ExperienceStore::put_blob(std::string_view kind, std::string_view key,
   Statement st(db_, "INSERT OR REPLACE INTO blobs (kind, key, value) VALUES (?, ?, ?)");
   st.bind_text(1, kind);
   st.bind_text(2, key);
-  sqlite3_bind_blob64(st.get(), 3, bytes.data(), bytes.size(), SQLITE_TRANSIENT);
+  // An empty vector's data() may be null, which SQLite binds as NULL, not as
+  // an empty blob.
+  if (bytes.empty()) {
+    sqlite3_bind_zeroblob(st.get(), 3, 0);
+  } else {
+    sqlite3_bind_blob64(st.get(), 3, bytes.data(), bytes.size(), SQLITE_TRANSIENT);
+  }
   if (sqlite3_step(st.get()) != SQLITE_DONE) {
     throw std::runtime_error(std::string("experience store: ") + sqlite3_errmsg(db_));
   }

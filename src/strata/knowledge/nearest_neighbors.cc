@@ -3,7 +3,9 @@
 // nanoflann 1.4.3 copies a partly initialised bounding box when it builds its
 // sub-trees; GCC's -Wmaybe-uninitialized flags that inside the library.
 #pragma GCC diagnostic push
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -262,6 +262,7 @@ TransitionSystem load_mdp_text(const std::string& text, const std::string& sourc
   if (extension == ".json") {
     check_strict_json(text, source_name);
   }
+  check_yaml_characters(text, source_name);
   YAML::Node root;
   try {
     std::vector<YAML::Node> docs = YAML::LoadAll(text);

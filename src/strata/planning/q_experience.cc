@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -100,6 +101,8 @@ std::optional<std::vector<double>> load_q_table(const ExperienceStore& store,
     std::uint64_t bits = 0;
     for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(p[12 + i * 8 + b]) << (8 * b);
     q[i] = std::bit_cast<double>(bits);
+    // A non-finite value would poison every update that reads it.
+    if (!std::isfinite(q[i])) return std::nullopt;
   }
   return q;
 }

@@ -114,6 +114,7 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string>& 
 }
 
 YAML::Node parse_yaml_document(const std::string& text, const std::string& file) {
+  check_yaml_characters(text, file);
   try {
     return YAML::Load(text);
   } catch (const YAML::Exception& e) {

@@ -156,6 +156,7 @@ std::string_view to_string(MapMode mode) {
 
 RosMapMetadata parse_ros_map_yaml(const std::string& yaml_text, const std::string& yaml_path,
                                   std::vector<std::string>* warnings) {
+  check_yaml_characters(yaml_text, yaml_path);
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);

@@ -1,0 +1,9 @@
+# expect: tests/data/bad/mdp_duplicate_entry.yaml:8:5: transitions[1]: duplicate entry for (s0, right, s1)
+states: [s0, s1, s2]
+actions: [left, right]
+start: s0
+goals: [s2]
+transitions:
+  - {from: s0, action: right, to: s1, p: 0.5, reward: -1}
+  - {from: s0, action: right, to: s1, p: 0.5, reward: -2}
+  - {from: s1, action: right, to: s2, p: 1.0, reward: -1}
