@@ -6,7 +6,8 @@ add_executable(strata
   validate_command.cc
   map_command.cc
   bench_command.cc kb_command.cc
-  campaign_command.cc mission_output.cc)
+  campaign_command.cc mission_output.cc
+  forecast_command.cc)
 target_link_libraries(strata PRIVATE strata_control strata_knowledge strata_planning)
 target_link_libraries(strata PRIVATE
   strata_core strata_world

@@ -1,6 +1,7 @@
 strata_add_library(control
   SOURCES mpc_problem.cc mpc_derivatives.cc mpc_solver.cc dense_qp.cc native_solver.cc
-          mppi_solver.cc ipopt_solver.cc person_prediction.cc experience_policy.cc mpc_bench.cc
+          mppi_solver.cc ipopt_solver.cc person_prediction.cc person_prediction_score.cc experience_policy.cc
+          mpc_bench.cc
   PUBLIC_DEPS strata_knowledge strata_hybrid strata_world strata_core Eigen3::Eigen
   PRIVATE_DEPS PkgConfig::IPOPT)
 

@@ -26,7 +26,7 @@ Situation situation_of(const MpcProblem& p, std::span<const RobotInput> inputs, 
   s.robot = p.x0;
   s.robot.head<2>() -= origin;
   const double dt = p.config.dt_s;
-  for (const PersonForecast& f : p.persons) {
+  for (const PredictedDisc& f : p.persons) {
     PersonSnapshot ps;
     ps.position = f.positions.front() - origin;
     ps.velocity =

@@ -77,7 +77,7 @@ std::vector<MpcProblem> random_mpc_problems(const MpcBenchSetup& s, int n, Rng& 
     fill_reference(s, path, k, p);
     bool ok = true;
     for (int i = 0; i < s.persons && ok; ++i) {
-      PersonForecast f;
+      PredictedDisc f;
       f.radius_m = s.person_radius_m;
       const double ahead_m = rng.uniform(0.5, 3.0);
       // Path samples are Δt apart; walk along until `ahead_m` is covered.
@@ -239,7 +239,7 @@ MissionRecord record_mission(const MpcBenchSetup& s, Rng& rng, int max_ticks) {
       p.z0 = z;
       fill_reference(s, path, k, p);
       for (const Walker& w : walkers) {
-        PersonForecast f;
+        PredictedDisc f;
         f.radius_m = s.person_radius_m;
         Walker ahead = w;
         for (int j = 0; j <= s.control.horizon; ++j) {

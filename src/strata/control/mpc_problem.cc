@@ -66,7 +66,7 @@ std::string validate_problem(const MpcProblem& p) {
   if (r.speed_min_m_s > r.speed_max_m_s || r.turn_rate_min_rad_s > r.turn_rate_max_rad_s) {
     return "empty input bounds";
   }
-  for (const PersonForecast& f : p.persons) {
+  for (const PredictedDisc& f : p.persons) {
     if (static_cast<int>(f.positions.size()) != h + 1) return "prediction must have H+1 entries";
     if (!std::isfinite(f.radius_m) || f.radius_m < 0.0) return "bad person radius";
     for (const Vec2& q : f.positions) {
@@ -81,7 +81,7 @@ std::string validate_problem(const MpcProblem& p) {
 
 RobotLocation location_at_step(const MpcProblem& p, const Vec2& pos, int step) {
   const double r2 = p.robot.slow_radius_m * p.robot.slow_radius_m;
-  for (const PersonForecast& f : p.persons) {
+  for (const PredictedDisc& f : p.persons) {
     if ((f.positions[static_cast<std::size_t>(step)] - pos).squaredNorm() < r2) {
       return RobotLocation::kZ2;
     }
@@ -108,7 +108,7 @@ double constraint_value(const MpcProblem& p, std::span<const RobotState> states,
   const Vec2 pos = states[static_cast<std::size_t>(j)].head<2>();
   if (step) *step = j;
   if (i < p.num_persons()) {
-    const PersonForecast& f = p.persons[static_cast<std::size_t>(i)];
+    const PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
     const Vec2 d = pos - f.positions[static_cast<std::size_t>(j)];
     const double n = d.norm();
     if (grad_pos) *grad_pos = n > 1e-12 ? Vec2(d / n) : Vec2(1.0, 0.0);
@@ -139,7 +139,7 @@ MpcEvaluation evaluate(const MpcProblem& p, std::span<const RobotInput> inputs,
   auto check_state = [&](const RobotState& x, int j) {
     const Vec2 pos = x.head<2>();
     for (int i = 0; i < p.num_persons(); ++i) {
-      const PersonForecast& f = p.persons[static_cast<std::size_t>(i)];
+      const PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
       const double slack = (pos - f.positions[static_cast<std::size_t>(j)]).norm() -
                            (p.robot.radius_m + f.radius_m + p.config.person_margin_m);
       note(-slack, ConstraintKind::kPerson, i, j);

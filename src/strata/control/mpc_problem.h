@@ -30,8 +30,11 @@
 
 namespace strata {
 
-/// A person's predicted positions at t_k .. t_{k+H} (H + 1 entries).
-struct PersonForecast {
+/// One forbidden disc moving over the horizon: a person's positions at
+/// t_k .. t_{k+H} (H + 1 entries) under one hypothesis of its motion. A
+/// person with several hypotheses (control/person_prediction.h,
+/// PersonForecast::append_discs) contributes one disc per hypothesis.
+struct PredictedDisc {
   double radius_m = 0.25;
   std::vector<Vec2> positions;
 };
@@ -48,7 +51,7 @@ struct MpcProblem {
   RobotState x0 = RobotState::Zero();
   RobotLocation z0 = RobotLocation::kZ1;
   std::vector<RobotState> reference;  ///< y(t_{k+1}) .. y(t_{k+H}), H entries
-  std::vector<PersonForecast> persons;
+  std::vector<PredictedDisc> persons;
   const DistanceField* map = nullptr;  ///< borrowed; nullptr: no static constraint
   bool has_goal = false;               ///< enforce the goal region on x_H
   GoalRegion goal;

@@ -82,7 +82,7 @@ class MppiSolver final : public MpcSolver {
         }
       }
       ws.factor = 1.0;
-      for (const PersonForecast& f : p.persons) {
+      for (const PredictedDisc& f : p.persons) {
         const Vec2& q = f.positions[static_cast<std::size_t>(j + 1)];
         ws.tmp = (ws.px.col(j + 1) - q[0]).square() + (ws.py.col(j + 1) - q[1]).square();
         ws.factor = (ws.tmp < slow2).select(0.5, ws.factor);

@@ -1,6 +1,8 @@
 #include "strata/control/person_prediction.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -89,7 +91,7 @@ void PersonTracker::refit() {
   ++refits_;
 }
 
-void PersonTracker::predict(int horizon, double dt_s, PersonForecast& out) const {
+void PersonTracker::predict(int horizon, double dt_s, PredictedDisc& out) const {
   out.radius_m = radius_m_;
   out.positions.resize(static_cast<std::size_t>(std::max(horizon, 0)) + 1);
   for (int j = 0; j <= horizon; ++j) {
@@ -97,10 +99,249 @@ void PersonTracker::predict(int horizon, double dt_s, PersonForecast& out) const
   }
 }
 
-PersonForecast PersonTracker::predict(int horizon, double dt_s) const {
-  PersonForecast f;
+PredictedDisc PersonTracker::predict(int horizon, double dt_s) const {
+  PredictedDisc f;
   predict(horizon, dt_s, f);
   return f;
+}
+
+}  // namespace strata
+
+namespace strata {
+
+const char* to_string(HypothesisKind k) {
+  switch (k) {
+    case HypothesisKind::kConstantVelocity:
+      return "constant_velocity";
+    case HypothesisKind::kStop:
+      return "stop";
+    case HypothesisKind::kAlongWay:
+      return "along_way";
+    case HypothesisKind::kVeerLeft:
+      return "veer_left";
+    case HypothesisKind::kVeerRight:
+      return "veer_right";
+    case HypothesisKind::kSlowDown:
+      return "slow_down";
+  }
+  return "unknown";
+}
+
+Vec2 PersonForecast::position_at(std::size_t h, double t_s) const {
+  const std::vector<Vec2>& p = hypotheses[h].positions;
+  const double s = (t_s - t0_s) / step_s;
+  if (!(s > 0.0)) return p.front();
+  const double last = static_cast<double>(p.size() - 1);
+  if (s >= last) return p.back();
+  const std::size_t i = static_cast<std::size_t>(s);
+  const double f = s - static_cast<double>(i);
+  return (1.0 - f) * p[i] + f * p[i + 1];
+}
+
+void PersonForecast::append_discs(double min_weight, double dt_s, int horizon,
+                                  std::vector<PredictedDisc>& out) const {
+  for (std::size_t h = 0; h < hypotheses.size(); ++h) {
+    if (hypotheses[h].weight < min_weight) continue;
+    PredictedDisc d;
+    d.radius_m = radius_m;
+    d.positions.resize(static_cast<std::size_t>(std::max(horizon, 0)) + 1);
+    for (int j = 0; j <= horizon; ++j) {
+      d.positions[static_cast<std::size_t>(j)] = position_at(h, t0_s + j * dt_s);
+    }
+    out.push_back(std::move(d));
+  }
+}
+
+namespace {
+
+// A heading is only read from a walk: at 0.2 m/s a 0.4 s frame moves 8 cm,
+// well above the few centimetres of annotation or measurement noise.
+constexpr double kHeadingSpeed = 0.2;
+
+// Least-squares slope of positions over times for indices [first, n).
+Vec2 ls_velocity(std::span<const Vec2> p, std::span<const double> t, std::size_t first) {
+  const std::size_t n = p.size();
+  const double m = static_cast<double>(n - first);
+  double tm = 0.0;
+  Vec2 pm = Vec2::Zero();
+  for (std::size_t i = first; i < n; ++i) {
+    tm += t[i];
+    pm += p[i];
+  }
+  tm /= m;
+  pm /= m;
+  double stt = 0.0;
+  Vec2 stp = Vec2::Zero();
+  for (std::size_t i = first; i < n; ++i) {
+    stt += (t[i] - tm) * (t[i] - tm);
+    stp += (t[i] - tm) * (p[i] - pm);
+  }
+  return stt > 1e-12 ? Vec2(stp / stt) : Vec2(Vec2::Zero());
+}
+
+// First index of the newest `window_s` (at least two observations).
+std::size_t window_start(std::span<const double> t, std::size_t end, double window_s) {
+  std::size_t first = end - 1;
+  while (first > 0 && t[end - 1] - t[first - 1] <= window_s + 1e-9) --first;
+  return std::min(first, end >= 2 ? end - 2 : 0);
+}
+
+}  // namespace
+
+// How many of the newest observations the velocity is fitted to, chosen by
+// how well each choice would have forecast the person's own last few
+// observations from the ones before (smooth tracks want the newest step
+// alone, jittery ones an average: identification, SPEC §1.3).
+std::size_t PersonForecaster::velocity_points(std::span<const Vec2> p,
+                                              std::span<const double> t) const {
+  const int n = static_cast<int>(p.size());
+  const int most = std::min(c_.velocity_points_max, n - 2);
+  if (most <= 2) return static_cast<std::size_t>(std::min(n, 2));
+  int best_m = 2;
+  double best = 1e300;
+  for (int m = 2; m <= most; ++m) {
+    double err = 0.0;
+    int folds = 0;
+    // Fits ending at e, scored on the next kBacktestSteps observations.
+    for (int fold = 0; fold < kBacktestFolds; ++fold) {
+      const int e = n - 2 - fold;
+      if (e - m + 1 < 0) break;
+      const std::size_t ue = static_cast<std::size_t>(e);
+      const Vec2 v =
+          ls_velocity(p.first(ue + 1), t.first(ue + 1), ue + 1 - static_cast<std::size_t>(m));
+      for (int j = e + 1; j < n && j <= e + kBacktestSteps; ++j) {
+        const std::size_t uj = static_cast<std::size_t>(j);
+        err += (p[ue] + (t[uj] - t[ue]) * v - p[uj]).squaredNorm();
+      }
+      ++folds;
+    }
+    if (folds == 0) break;
+    err /= folds;
+    // A longer fit must do clearly better than the newest step alone: on a
+    // smooth track it only adds lag.
+    if (err < (m == 2 ? 1.0 : c_.longer_fit_gain) * best) {
+      best = err;
+      best_m = m;
+    }
+  }
+  return static_cast<std::size_t>(best_m);
+}
+
+namespace {
+
+Vec2 rotate(const Vec2& v, double a) {
+  const double c = std::cos(a), s = std::sin(a);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+}  // namespace
+
+void PersonForecaster::forecast(std::span<const Vec2> positions, std::span<const double> times_s,
+                                int steps, double step_s, PersonForecast& out) const {
+  const std::size_t n = positions.size();
+  const Vec2 p0 = positions[n - 1];
+  out.t0_s = times_s[n - 1];
+  out.step_s = step_s;
+  const std::size_t np = static_cast<std::size_t>(std::max(steps, 0)) + 1;
+
+  Vec2 v = Vec2::Zero();
+  double turn_rate = 0.0;
+  if (n >= 2) {
+    const std::size_t first = n - velocity_points(positions, times_s);
+    v = ls_velocity(positions, times_s, first);
+    // The turn seen: heading of the newest window against the window before.
+    if (first >= 1) {
+      const std::size_t end0 = first + 1;  // the windows share one observation
+      const std::size_t first0 = window_start(times_s, end0, c_.velocity_window_s);
+      const Vec2 v0 = ls_velocity(positions.first(end0), times_s.first(end0), first0);
+      const double dt =
+          0.5 * ((times_s[n - 1] + times_s[first]) - (times_s[end0 - 1] + times_s[first0]));
+      if (dt > 1e-9 && v0.norm() >= kHeadingSpeed && v.norm() >= kHeadingSpeed) {
+        const double a = std::atan2(v0.x() * v.y() - v0.y() * v.x(), v0.dot(v));
+        turn_rate = std::clamp(a / dt, -c_.max_turn_rate_rad_s, c_.max_turn_rate_rad_s);
+      }
+    }
+  }
+  const double speed = v.norm();
+  const bool standing = speed < c_.standing_speed_m_s;
+
+  struct Spec {
+    HypothesisKind kind;
+    double weight;
+  };
+  std::array<Spec, 6> spec{};
+  std::size_t k = 0;
+  if (standing) {
+    spec[k++] = {HypothesisKind::kStop, c_.weight_stop_standing};
+    spec[k++] = {HypothesisKind::kConstantVelocity, 1.0 - c_.weight_stop_standing};
+  } else {
+    spec[k++] = {HypothesisKind::kConstantVelocity, c_.weight_cv};
+    spec[k++] = {HypothesisKind::kAlongWay, c_.weight_along_way};
+    spec[k++] = {HypothesisKind::kVeerLeft, c_.weight_veer};
+    spec[k++] = {HypothesisKind::kVeerRight, c_.weight_veer};
+    spec[k++] = {HypothesisKind::kSlowDown, c_.weight_slow_down};
+    spec[k++] = {HypothesisKind::kStop, c_.weight_stop};
+  }
+  k = std::min<std::size_t>(k, static_cast<std::size_t>(std::max(c_.max_hypotheses, 1)));
+  std::stable_sort(spec.begin(), spec.begin() + static_cast<std::ptrdiff_t>(k),
+                   [](const Spec& a, const Spec& b) { return a.weight > b.weight; });
+  double total = 0.0;
+  for (std::size_t i = 0; i < k; ++i) total += spec[i].weight;
+
+  out.hypotheses.resize(k);
+  const double fade = c_.speed_fade_s;
+  for (std::size_t i = 0; i < k; ++i) {
+    ForecastHypothesis& h = out.hypotheses[i];
+    h.kind = spec[i].kind;
+    h.weight = total > 0.0 ? spec[i].weight / total : 1.0 / static_cast<double>(k);
+    h.positions.resize(np);
+    h.positions[0] = p0;
+    switch (h.kind) {
+      case HypothesisKind::kStop:
+        for (std::size_t j = 1; j < np; ++j) h.positions[j] = p0;
+        break;
+      case HypothesisKind::kConstantVelocity:
+      case HypothesisKind::kVeerLeft:
+      case HypothesisKind::kVeerRight: {
+        const double a = h.kind == HypothesisKind::kVeerLeft    ? c_.veer_rad
+                         : h.kind == HypothesisKind::kVeerRight ? -c_.veer_rad
+                                                                : 0.0;
+        const Vec2 u = a == 0.0 ? v : rotate(v, a);
+        for (std::size_t j = 1; j < np; ++j) {
+          const double tau = static_cast<double>(j) * step_s;
+          // ∫ e^{−s/fade} ds over [0, τ]: the distance at a fading speed.
+          const double reach = std::isfinite(fade) ? fade * (1.0 - std::exp(-tau / fade)) : tau;
+          h.positions[j] = p0 + reach * u;
+        }
+        break;
+      }
+      case HypothesisKind::kSlowDown: {
+        const double stop_s = speed / std::max(c_.slow_down_m_s2, 1e-9);
+        const Vec2 dir = v / std::max(speed, 1e-12);
+        for (std::size_t j = 1; j < np; ++j) {
+          const double tau = std::min(static_cast<double>(j) * step_s, stop_s);
+          h.positions[j] = p0 + (speed * tau - 0.5 * c_.slow_down_m_s2 * tau * tau) * dir;
+        }
+        break;
+      }
+      case HypothesisKind::kAlongWay: {
+        // Heading θ(τ) = θ0 + ω0·T(1 − e^{−τ/T}); positions by the midpoint rule.
+        const double th0 = std::atan2(v.y(), v.x());
+        const double tf = std::max(c_.turn_fade_s, 1e-9);
+        Vec2 at = p0;
+        double prev_angle = 0.0;
+        for (std::size_t j = 1; j < np; ++j) {
+          const double tau = static_cast<double>(j) * step_s;
+          const double angle = turn_rate * tf * (1.0 - std::exp(-tau / tf));
+          const double mid = th0 + 0.5 * (angle + prev_angle);
+          at += (speed * step_s) * Vec2(std::cos(mid), std::sin(mid));
+          h.positions[j] = at;
+          prev_angle = angle;
+        }
+        break;
+      }
+    }
+  }
 }
 
 }  // namespace strata

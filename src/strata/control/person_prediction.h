@@ -13,14 +13,142 @@
 /// recent measurements (position = last measurement, velocity = least-squares
 /// slope of the outliers), as when a person stops, starts or turns.
 /// Prediction over H steps extrapolates the fitted model at constant velocity.
+///
+/// PersonForecast is the one forecast of a person that every layer consumes:
+/// a few weighted hypotheses of its motion over a horizon, made by
+/// PersonForecaster from the person's observed positions alone.
 
 #include <Eigen/Core>
 #include <array>
+#include <span>
+#include <vector>
 
 #include "strata/control/control_config.h"
 #include "strata/control/mpc_problem.h"
 
 namespace strata {
+
+/// What a hypothesis assumes of the person.
+enum class HypothesisKind : int {
+  kConstantVelocity = 0,  ///< keeps its smoothed velocity
+  kStop,                  ///< stands where it was last seen
+  kAlongWay,              ///< continues along the arc it was seen to walk (its turn rate)
+  kVeerLeft,              ///< turns left of its heading (the fan of Schöller et al. 2020)
+  kVeerRight,             ///< turns right of its heading
+  kSlowDown,              ///< keeps its heading and slows to a halt over the horizon
+};
+const char* to_string(HypothesisKind k);
+
+/// One hypothesis: the person's positions at t0, t0 + step_s, .., t0 + steps·step_s.
+struct ForecastHypothesis {
+  HypothesisKind kind = HypothesisKind::kConstantVelocity;
+  double weight = 1.0;  ///< probability; the weights of a forecast sum to 1
+  std::vector<Vec2> positions;
+};
+
+/// The one forecast of a person: weighted hypotheses over a common time
+/// grid, the most likely first.
+///
+/// How the layers consume it:
+///  - the MPC: append_discs() gives one forbidden disc per hypothesis of weight
+///    ≥ control.hypothesis_min_weight, sampled at the MPC's steps, for the
+///    constraints ‖pos(x_j) − q_h(t_{k+j})‖ ≥ r + r_i + m;
+///  - a braking check: position_at(h, t) for every such hypothesis h and every
+///    time t of the braking manoeuvre until rest (beyond the horizon the last
+///    position is held, so a check that runs longer stays conservative only
+///    if the horizon covers the stop: ask for one that long);
+///  - planning: the weights as probabilities of time-indexed occupancy,
+///    position_at(h, t) on the time axis the executive follows.
+struct PersonForecast {
+  int person = -1;
+  double radius_m = 0.25;
+  double t0_s = 0.0;                           ///< time of the newest observation
+  double step_s = 0.1;                         ///< time between consecutive positions
+  std::vector<ForecastHypothesis> hypotheses;  ///< most likely first
+
+  int steps() const {
+    return hypotheses.empty() ? 0 : static_cast<int>(hypotheses.front().positions.size()) - 1;
+  }
+  const ForecastHypothesis& most_likely() const { return hypotheses.front(); }
+  /// Position of hypothesis h at absolute time t_s, linear between the grid
+  /// points, held at the first and last. Precondition: h < hypotheses.size().
+  Vec2 position_at(std::size_t h, double t_s) const;
+  /// Appends one disc per hypothesis with weight ≥ min_weight, positions at
+  /// t0_s + j·dt_s for j = 0..horizon.
+  void append_discs(double min_weight, double dt_s, int horizon,
+                    std::vector<PredictedDisc>& out) const;
+};
+
+/// Options of PersonForecaster. The defaults were tuned on the first half of
+/// each recorded scene (data/pedestrians/, frames before the middle one) and
+/// are reported on both scenes whole (`strata forecast`).
+struct ForecastConfig {
+  /// The turn rate of the along-way hypothesis compares the heading of the
+  /// newest this-long stretch of track with the one before: 2-3 steps of a
+  /// person's gait (shorter lets the gait's sway through, longer lags a turn).
+  double velocity_window_s = 1.2;
+  /// The velocity of the hypotheses is a least-squares slope over the newest
+  /// m ∈ [2, velocity_points_max] observations, m chosen per person by how
+  /// well it would have forecast the person's own newest observations.
+  int velocity_points_max = 5;
+  /// ... a longer fit is taken only when its backtest error is below this
+  /// share of the best shorter one's.
+  double longer_fit_gain = 0.7;
+  /// Slower than this a person is forecast to stand first (its stop
+  /// hypothesis most likely). Off (0) by default: on both recorded scenes the
+  /// slow drift of persons who stand in groups or browse is better continued
+  /// than stopped (the stop hypothesis stays among the K).
+  double standing_speed_m_s = 0.0;
+  /// Angle of the veer hypotheses from the heading, rad (the spread of
+  /// pedestrians' heading changes over 4.8 s on ETH/UCY is some 20-30°).
+  double veer_rad = 0.3;
+  /// Turn rate of the along-way hypothesis is the observed one, capped here
+  /// (a person walking round a corner at 1.3 m/s on a 1.5 m radius).
+  double max_turn_rate_rad_s = 0.8;
+  /// The observed turn rate fades with this time constant, s (persons come
+  /// out of a bend rather than walk circles).
+  double turn_fade_s = 2.0;
+  /// The most likely hypothesis lets the speed fade with this time constant,
+  /// s (∞: pure constant velocity). Pedestrians slow, stop and turn more
+  /// often than they speed up straight on, so their expected position falls
+  /// short of straight-line extrapolation.
+  double speed_fade_s = 60.0;
+  /// Deceleration of the slow-down hypothesis, m/s² (a comfortable stop of a
+  /// walking pedestrian takes 2-3 s from 1.3 m/s).
+  double slow_down_m_s2 = 0.5;
+  /// Prior weights of the hypotheses of a walking person (normalised).
+  double weight_cv = 0.40;
+  double weight_along_way = 0.2;
+  double weight_veer = 0.12;  ///< each side
+  double weight_slow_down = 0.08;
+  double weight_stop = 0.08;
+  /// Weight of the stop hypothesis of a standing person.
+  double weight_stop_standing = 0.7;
+  int max_hypotheses = 6;  ///< K
+};
+
+/// Forecasts a person from its observed positions (newest last, times
+/// strictly increasing). Only what is observed is used.
+class PersonForecaster {
+ public:
+  explicit PersonForecaster(ForecastConfig config = {}) : c_(config) {}
+
+  /// Fills `out` (reusing its storage) with at most max_hypotheses
+  /// hypotheses of `steps` + 1 positions each, step_s apart, from the newest
+  /// observation on. With a single observation every hypothesis stands.
+  /// Precondition: positions.size() == times_s.size() ≥ 1, steps ≥ 0, step_s > 0.
+  void forecast(std::span<const Vec2> positions, std::span<const double> times_s, int steps,
+                double step_s, PersonForecast& out) const;
+
+  const ForecastConfig& config() const { return c_; }
+
+ private:
+  static constexpr int kBacktestSteps = 2;
+  static constexpr int kBacktestFolds = 3;
+  std::size_t velocity_points(std::span<const Vec2> p, std::span<const double> t) const;
+
+  ForecastConfig c_;
+};
 
 class PersonTracker {
  public:
@@ -32,9 +160,10 @@ class PersonTracker {
   /// (returns false, the track is unchanged).
   bool update(const Vec2& measured, double dt_s);
 
-  /// Positions at t, t + dt, .., t + H·dt into `out` (resized to H + 1).
-  void predict(int horizon, double dt_s, PersonForecast& out) const;
-  PersonForecast predict(int horizon, double dt_s) const;
+  /// Positions at t, t + dt, .., t + H·dt into `out` (resized to H + 1), at
+  /// the filter's constant velocity.
+  void predict(int horizon, double dt_s, PredictedDisc& out) const;
+  PredictedDisc predict(int horizon, double dt_s) const;
 
   bool initialised() const { return initialised_; }
   Vec2 position() const { return state_.head<2>(); }

@@ -255,7 +255,7 @@ void fill_problem(const MissionContext& ctx, const Pose2& pose, const PersonTrac
   bool near = false;
   for (std::size_t i = 0; i < p.persons.size(); ++i) {
     const PersonTrack& tr = (*tracks)[i];
-    PersonForecast& f = p.persons[i];
+    PredictedDisc& f = p.persons[i];
     f.radius_m = tr.radius_m;
     f.positions.resize(static_cast<std::size_t>(h) + 1);
     for (int j = 0; j <= h; ++j)

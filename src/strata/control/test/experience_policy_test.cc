@@ -25,7 +25,7 @@ TEST(ExperienceGuidedMpc, SituationKeysDoNotDependOnWhereTheMapLies) {
   const Vec2 shift(5.0e6, 4.0e6);
   b.x0.head<2>() += shift;
   for (RobotState& y : b.reference) y.head<2>() += shift;
-  for (PersonForecast& f : b.persons) {
+  for (PredictedDisc& f : b.persons) {
     for (Vec2& q : f.positions) q += shift;
   }
   b.goal.center += shift;

@@ -83,7 +83,7 @@ TEST_P(EverySolver, UnavoidablePersonIsInfeasibleWithItsCause) {
   std::unique_ptr<MpcWorkspace> ws;
   MpcProblem p = test::straight_problem();
   p.persons.push_back(test::standing_person(Vec2(9.0, 9.0), p.horizon()));
-  PersonForecast runner = test::standing_person(Vec2(20.0, 20.0), p.horizon());
+  PredictedDisc runner = test::standing_person(Vec2(20.0, 20.0), p.horizon());
   runner.positions[0] = Vec2(0.0, -0.8);  // clear now, on the robot at step 1
   runner.positions[1] = Vec2(0.0, 0.0);
   p.persons.push_back(runner);

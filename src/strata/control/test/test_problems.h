@@ -18,8 +18,8 @@ inline MpcProblem straight_problem(double speed = 0.8) {
   return p;
 }
 
-inline PersonForecast standing_person(const Vec2& at, int horizon) {
-  PersonForecast f;
+inline PredictedDisc standing_person(const Vec2& at, int horizon) {
+  PredictedDisc f;
   f.positions.assign(static_cast<std::size_t>(horizon) + 1, at);
   return f;
 }
@@ -35,7 +35,7 @@ inline MpcProblem random_problem(std::uint64_t seed) {
     y = robot_flow(RobotLocation::kZ1, y, RobotInput(v, w), p.config.dt_s);
     p.reference.push_back(y);
   }
-  PersonForecast f;
+  PredictedDisc f;
   Vec2 q(rng.uniform(-1.0, 1.0), rng.uniform(1.0, 2.0));
   const Vec2 vel(rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6));
   for (int j = 0; j <= p.horizon(); ++j) f.positions.push_back(q + vel * (j * p.config.dt_s));

@@ -1,0 +1,52 @@
+#pragma once
+/// @file
+/// Forecasts scored on recorded people with the trajectory-prediction
+/// literature's protocol (Social GAN, Gupta et al. 2018; Schöller et al. 2020):
+/// windows of `obs` observed and `pred` predicted frames (8 + 12 at 0.4 s:
+/// 3.2 s + 4.8 s), one window per person and start frame for every person
+/// present in all obs + pred frames, stride one frame. The forecaster sees only
+/// the window's observed frames of that person. ADE is the mean displacement
+/// over the predicted frames, FDE the displacement at the last one; both are
+/// averaged over windows. minADE_K / minFDE_K take the best of the forecast's
+/// (at most K) hypotheses, each minimum on its own, as the literature does.
+
+#include <string>
+
+#include "strata/control/person_prediction.h"
+#include "strata/world/pedestrian_tracks.h"
+
+namespace strata {
+
+struct ForecastProtocol {
+  int obs = 8;
+  int pred = 12;
+  /// Only windows whose first frame lies in [first_frame, last_frame]
+  /// (tuning on part of a scene); the defaults take every window.
+  int first_frame = 0;
+  int last_frame = 1 << 30;
+};
+
+struct DisplacementError {
+  double ade_m = 0.0;
+  double fde_m = 0.0;
+};
+
+struct ForecastScore {
+  std::string file;
+  int windows = 0;
+  DisplacementError cv;           ///< constant velocity, last displacement
+  DisplacementError most_likely;  ///< the forecast's first hypothesis
+  DisplacementError best_of_k;    ///< min over its hypotheses
+  int k = 0;                      ///< the forecaster's max_hypotheses
+  double us_per_person = 0.0;     ///< thread CPU time of one forecast, mean over windows
+};
+
+/// Scores `forecaster` on every window of `tracks`. Throws InputError when
+/// obs < 2 or pred < 1.
+ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProtocol& protocol,
+                              const PersonForecaster& forecaster);
+
+/// The window-weighted total of several scenes (file left empty).
+ForecastScore total_score(std::span<const ForecastScore> scenes);
+
+}  // namespace strata

@@ -1,0 +1,122 @@
+// `strata forecast` end to end on the repository's copies of the recorded
+// scenes (issue 19): the protocol's window counts and the constant-velocity
+// figures of data/pedestrians/README.md exactly, the JSON keys, the targets of
+// the forecast, and the one-line error of every tests/data/bad/tracks_*.csv.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_harness.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class TempDir : public strata::test::ScratchDir {
+ public:
+  TempDir() : ScratchDir("strata_cli_forecast_test_") {}
+};
+
+strata::test::Outcome run_strata(const std::string& args, const fs::path& scratch) {
+  return strata::test::run_strata(args, scratch, STRATA_SOURCE_DIR);
+}
+
+double round3(double v) {
+  return std::round(v * 1000.0) / 1000.0;
+}
+
+TEST(CliForecast, ReproducesTheReferenceFiguresAndMeetsTheForecastTargets) {
+  TempDir tmp;
+  const auto o = run_strata(
+      "forecast data/pedestrians/eth_hotel.csv data/pedestrians/ucy_zara01.csv --json", tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j.at("scenes").size(), 2u);
+  struct Ref {
+    const char* file;
+    int windows;
+    double ade, fde;
+  };
+  const Ref refs[] = {{"data/pedestrians/eth_hotel.csv", 1197, 0.319, 0.614},
+                      {"data/pedestrians/ucy_zara01.csv", 2356, 0.427, 0.952}};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& s = j["scenes"][i];
+    SCOPED_TRACE(refs[i].file);
+    EXPECT_EQ(s.at("file"), refs[i].file);
+    EXPECT_EQ(s.at("windows"), refs[i].windows);
+    const double cv_ade = s.at("cv").at("ade_m"), cv_fde = s.at("cv").at("fde_m");
+    EXPECT_EQ(round3(cv_ade), refs[i].ade);
+    EXPECT_EQ(round3(cv_fde), refs[i].fde);
+    // Targets of issue 19: the most likely hypothesis no worse than constant
+    // velocity; the best of K ≤ 6 at least 25 % better.
+    EXPECT_LE(s.at("most_likely").at("ade_m").get<double>(), cv_ade);
+    EXPECT_LE(s.at("most_likely").at("fde_m").get<double>(), cv_fde);
+    EXPECT_LE(s.at("best_of_k").at("k").get<int>(), 6);
+    EXPECT_LE(s.at("best_of_k").at("ade_m").get<double>(), 0.75 * cv_ade);
+    EXPECT_LE(s.at("best_of_k").at("fde_m").get<double>(), 0.75 * cv_fde);
+    EXPECT_GT(s.at("us_per_person").get<double>(), 0.0);
+  }
+  const nlohmann::json& t = j.at("total");
+  EXPECT_FALSE(t.contains("file"));
+  EXPECT_EQ(t.at("windows"), 1197 + 2356);
+  for (const char* key : {"cv", "most_likely", "best_of_k"}) {
+    EXPECT_TRUE(t.at(key).contains("ade_m")) << key;
+    EXPECT_TRUE(t.at(key).contains("fde_m")) << key;
+  }
+  EXPECT_TRUE(t.at("best_of_k").contains("k"));
+  EXPECT_TRUE(t.contains("us_per_person"));
+}
+
+TEST(CliForecast, ShorterWindowsGiveMoreOfThem) {
+  TempDir tmp;
+  const auto o =
+      run_strata("forecast data/pedestrians/eth_hotel.csv --obs 4 --pred 4 --json", tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_GT(nlohmann::json::parse(o.out)["total"]["windows"].get<int>(), 1197);
+}
+
+TEST(CliForecast, BadOptionsAreBadInput) {
+  TempDir tmp;
+  auto o = run_strata("forecast data/pedestrians/eth_hotel.csv --obs 1", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.err.substr(0, o.err.find('\n')), "--obs: must be at least 2 frames");
+  o = run_strata("forecast data/pedestrians/eth_hotel.csv --max-speed-mps 1", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_NE(o.err.find("faster than max_speed_mps 1.00"), std::string::npos) << o.err;
+  o = run_strata("forecast no/such.csv", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.err.substr(0, o.err.find('\n')), "no/such.csv: cannot open file");
+}
+
+std::vector<std::string> bad_track_files() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(fs::path(STRATA_SOURCE_DIR) / "tests/data/bad")) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("tracks_", 0) == 0 && e.path().extension() == ".csv") files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(CliForecast, EveryBadTrackFileFailsWithItsOneLineMessageAndExit2) {
+  const std::vector<std::string> files = bad_track_files();
+  ASSERT_GE(files.size(), 8u);
+  TempDir tmp;
+  for (const std::string& f : files) {
+    const std::string rel = "tests/data/bad/" + f;
+    const std::string text = strata::test::read_file(fs::path(STRATA_SOURCE_DIR) / rel);
+    const std::string header = text.substr(0, text.find('\n'));
+    ASSERT_EQ(header.rfind("# expect: ", 0), 0u) << f;
+    const auto o = run_strata("forecast " + rel, tmp.path());
+    EXPECT_EQ(o.exit_code, 2) << f;
+    EXPECT_EQ(o.err.substr(0, o.err.find('\n')), header.substr(10)) << f;
+  }
+}
+
+}  // namespace
