@@ -241,3 +241,133 @@ bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> input
 }
 
 }  // namespace strata
+
+namespace strata {
+
+int DiscGrid::cell_x(double x) const {
+  return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_)), 0, nx_ - 1);
+}
+int DiscGrid::cell_y(double y) const {
+  return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1);
+}
+
+void DiscGrid::build(std::span<const PredictedDisc> discs, double cell_m, int max_cells_per_axis) {
+  boxes_.resize(discs.size());
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    Box b{Vec2::Constant(std::numeric_limits<double>::infinity()),
+          Vec2::Constant(-std::numeric_limits<double>::infinity())};
+    for (const Vec2& q : discs[i].positions) {
+      b.lo = b.lo.cwiseMin(q);
+      b.hi = b.hi.cwiseMax(q);
+    }
+    boxes_[i] = b;
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  stamp_.assign(discs.size(), 0);
+  query_id_ = 0;
+  if (discs.empty() || !lo.allFinite() || !hi.allFinite()) {
+    nx_ = ny_ = 0;
+    cell_start_.assign(1, 0);
+    entries_.clear();
+    return;
+  }
+  const double span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  cell_ = std::max(cell_m, span / std::max(max_cells_per_axis, 1) + 1e-9);
+  origin_ = lo;
+  nx_ = static_cast<int>(std::floor((hi.x() - lo.x()) / cell_)) + 1;
+  ny_ = static_cast<int>(std::floor((hi.y() - lo.y()) / cell_)) + 1;
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  cell_start_.assign(cells + 1, 0);
+  // Two passes (count, then fill): every disc in every cell its box covers.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+      const int x0 = cell_x(boxes_[i].lo.x()), x1 = cell_x(boxes_[i].hi.x());
+      const int y0 = cell_y(boxes_[i].lo.y()), y1 = cell_y(boxes_[i].hi.y());
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
+                                static_cast<std::size_t>(x);
+          if (pass == 0) {
+            ++cell_start_[c + 1];
+          } else {
+            entries_[static_cast<std::size_t>(cell_start_[c]++)] = static_cast<int>(i);
+          }
+        }
+      }
+    }
+    if (pass == 0) {
+      for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+      entries_.resize(static_cast<std::size_t>(cell_start_[cells]));
+    } else {
+      // The fill advanced every start to the next cell's: shift back.
+      for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
+      cell_start_[0] = 0;
+    }
+  }
+}
+
+void DiscGrid::query(const Vec2& center, double radius_m, std::vector<int>& out) {
+  const std::size_t first = out.size();
+  if (nx_ == 0 || !center.allFinite()) return;
+  const Vec2 lo = center.array() - radius_m, hi = center.array() + radius_m;
+  const Vec2 grid_hi = origin_ + Vec2(nx_ * cell_, ny_ * cell_);
+  if (hi.x() < origin_.x() || hi.y() < origin_.y() || lo.x() > grid_hi.x() ||
+      lo.y() > grid_hi.y()) {
+    return;
+  }
+  ++query_id_;
+  const double r2 = radius_m * radius_m;
+  for (int y = cell_y(lo.y()); y <= cell_y(hi.y()); ++y) {
+    for (int x = cell_x(lo.x()); x <= cell_x(hi.x()); ++x) {
+      const std::size_t c =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+      for (int e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
+        const int i = entries_[static_cast<std::size_t>(e)];
+        int& seen = stamp_[static_cast<std::size_t>(i)];
+        if (seen == query_id_) continue;
+        seen = query_id_;
+        // Distance from the centre to the disc's box.
+        const Box& b = boxes_[static_cast<std::size_t>(i)];
+        const Vec2 d = (b.lo - center).cwiseMax(center - b.hi).cwiseMax(Vec2::Zero());
+        if (d.squaredNorm() <= r2) out.push_back(i);
+      }
+    }
+  }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+}
+
+int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratch) {
+  const int h = p.horizon();
+  const double step_reach =
+      p.config.dt_s * std::max(std::abs(p.robot.speed_min_m_s), std::abs(p.robot.speed_max_m_s));
+  double clear_max = p.robot.slow_radius_m;
+  for (const PredictedDisc& f : p.persons) {
+    clear_max = std::max(clear_max, p.robot.radius_m + f.radius_m + p.config.person_margin_m);
+  }
+  // A small tolerance: a disc exactly at the bound is kept.
+  constexpr double kTol = 1e-9;
+  const Vec2 x0 = p.x0.head<2>();
+  grid.build(p.persons);
+  scratch.clear();
+  grid.query(x0, h * step_reach + clear_max + kTol, scratch);
+  std::size_t kept = 0;
+  for (const int i : scratch) {
+    PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
+    const double clear =
+        std::max(p.robot.slow_radius_m, p.robot.radius_m + f.radius_m + p.config.person_margin_m);
+    bool near = false;
+    for (int j = 0; j <= h && j < static_cast<int>(f.positions.size()) && !near; ++j) {
+      const double reach = j * step_reach + clear + kTol;
+      near = (f.positions[static_cast<std::size_t>(j)] - x0).squaredNorm() <= reach * reach;
+    }
+    if (!near) continue;
+    if (static_cast<std::size_t>(i) != kept) std::swap(p.persons[kept], f);
+    ++kept;
+  }
+  p.persons.resize(kept);
+  return static_cast<int>(kept);
+}
+
+}  // namespace strata

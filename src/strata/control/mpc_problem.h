@@ -118,6 +118,48 @@ void reference_guess(const MpcProblem& p, std::span<RobotInput> out);
 void shift_inputs(const MpcProblem& p, std::span<const RobotInput> previous,
                   std::span<RobotInput> out);
 
+/// A uniform grid over the bounding boxes of moving discs' paths: the
+/// spatial index behind keep_reachable_discs(). Built once per tick from
+/// the forecasts (linear in their positions), it answers "which discs can be
+/// within a radius of a point at some step" by reading only the cells the
+/// query overlaps, not every disc.
+class DiscGrid {
+ public:
+  /// Indexes `discs` (all of equal length) in cells of cell_m (grown so that
+  /// at most max_cells_per_axis² cells cover the discs).
+  void build(std::span<const PredictedDisc> discs, double cell_m = 1.0,
+             int max_cells_per_axis = 128);
+  /// Appends to `out` the indices (ascending) of the discs whose path's box
+  /// comes within `radius_m` of `center` (a superset of the discs that do).
+  void query(const Vec2& center, double radius_m, std::vector<int>& out);
+  int size() const { return static_cast<int>(boxes_.size()); }
+
+ private:
+  struct Box {
+    Vec2 lo, hi;
+  };
+  int cell_x(double x) const;
+  int cell_y(double y) const;
+  std::vector<Box> boxes_;
+  Vec2 origin_ = Vec2::Zero();
+  double cell_ = 1.0;
+  int nx_ = 0, ny_ = 0;
+  std::vector<int> cell_start_;  // CSR: discs of cell c are entries_[cell_start_[c] .. [c + 1])
+  std::vector<int> entries_;
+  std::vector<int> stamp_;  // last query that reported each disc
+  int query_id_ = 0;
+};
+
+/// Removes from p.persons every disc that cannot matter to the problem, and
+/// returns how many were kept. A disc matters only if at some step j = 0..H it
+/// comes within reach_j + max(r_slow, r + r_i + m) of the robot's start, where
+/// reach_j = j·Δt·max|u1| bounds how far the robot can get in j steps: farther
+/// ones can neither bind a constraint nor trigger the z2 guard for any input
+/// sequence within the bounds, so dropping them leaves the problem's solution
+/// unchanged. The candidates come from `grid` (built from p.persons here);
+/// only they are checked step by step. Order of the kept discs is preserved.
+int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratch);
+
 /// True when every input is finite and within the bounds.
 bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> inputs);
 

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "strata/control/mpc_derivatives.h"
 #include "test_problems.h"
@@ -134,6 +136,91 @@ TEST(MpcDerivatives, MatchFiniteDifferences) {
         EXPECT_NEAR(cgrad[i], (cp - cm) / (2 * eps), 1e-5) << "constraint " << l << " input " << i;
       }
     }
+  }
+}
+
+// The grid's answer is a superset of the brute-force one and misses nothing.
+TEST(DiscGrid, QueryFindsEveryDiscWhosePathComesNear) {
+  Rng rng(11);
+  std::vector<PredictedDisc> discs;
+  for (int i = 0; i < 200; ++i) {
+    PredictedDisc d;
+    Vec2 q(rng.uniform(-10.0, 10.0), rng.uniform(-8.0, 8.0));
+    const Vec2 v(rng.uniform(-1.5, 1.5), rng.uniform(-1.5, 1.5));
+    for (int j = 0; j <= 10; ++j) d.positions.push_back(q + 0.1 * j * v);
+    discs.push_back(d);
+  }
+  DiscGrid grid;
+  grid.build(discs, 1.0);
+  std::vector<int> found;
+  for (int k = 0; k < 50; ++k) {
+    const Vec2 c(rng.uniform(-12.0, 12.0), rng.uniform(-10.0, 10.0));
+    const double r = rng.uniform(0.1, 4.0);
+    found.clear();
+    grid.query(c, r, found);
+    EXPECT_TRUE(std::is_sorted(found.begin(), found.end()));
+    for (int i = 0; i < 200; ++i) {
+      bool near = false;
+      for (const Vec2& q : discs[static_cast<std::size_t>(i)].positions) {
+        near = near || (q - c).norm() <= r;
+      }
+      if (near) {
+        EXPECT_TRUE(std::binary_search(found.begin(), found.end(), i)) << "disc " << i;
+      }
+    }
+    EXPECT_LT(found.size(), 200u);  // a query reads its cells, not every disc
+  }
+}
+
+// Dropping the discs the robot cannot reach leaves the solution unchanged
+// (issue 19: constraints only for persons that can come near the robot).
+TEST(MpcProblem, KeepReachableDiscsDropsOnlyDiscsThatCannotMatter) {
+  Rng rng(3);
+  MpcProblem p = test::straight_problem();
+  for (int i = 0; i < 60; ++i) {
+    PredictedDisc d;
+    Vec2 q(rng.uniform(-8.0, 8.0), rng.uniform(-8.0, 8.0));
+    if (q.norm() < 1.0) q *= 1.0 / q.norm();
+    const Vec2 v(rng.uniform(-1.2, 1.2), rng.uniform(-1.2, 1.2));
+    for (int j = 0; j <= p.horizon(); ++j) d.positions.push_back(q + 0.1 * j * v);
+    p.persons.push_back(d);
+  }
+  MpcProblem kept = p;
+  DiscGrid grid;
+  std::vector<int> scratch;
+  const int n = keep_reachable_discs(kept, grid, scratch);
+  EXPECT_EQ(n, kept.num_persons());
+  EXPECT_GT(n, 0);
+  EXPECT_LT(n, 30);
+  // Every dropped disc stays out of reach + the larger clearance at every step.
+  const double clear =
+      std::max(p.robot.slow_radius_m, p.robot.radius_m + 0.25 + p.config.person_margin_m);
+  int dropped = 0;
+  for (const PredictedDisc& d : p.persons) {
+    bool in = false;
+    for (const PredictedDisc& k : kept.persons) in = in || k.positions == d.positions;
+    if (in) continue;
+    ++dropped;
+    for (int j = 0; j <= p.horizon(); ++j) {
+      EXPECT_GT((d.positions[static_cast<std::size_t>(j)] - p.x0.head<2>()).norm(),
+                j * 0.1 * p.robot.speed_max_m_s + clear);
+    }
+  }
+  EXPECT_EQ(dropped + n, p.num_persons());
+  // Same cost and locations for any inputs within the bounds.
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<RobotInput> u;
+    for (int j = 0; j < p.horizon(); ++j) {
+      u.emplace_back(rng.uniform(p.robot.speed_min_m_s, p.robot.speed_max_m_s),
+                     rng.uniform(p.robot.turn_rate_min_rad_s, p.robot.turn_rate_max_rad_s));
+    }
+    std::vector<RobotState> xa(11), xb(11);
+    std::vector<RobotLocation> za(11), zb(11);
+    const MpcEvaluation a = evaluate(p, u, xa, za);
+    const MpcEvaluation b = evaluate(kept, u, xb, zb);
+    EXPECT_EQ(a.cost, b.cost);
+    EXPECT_EQ(za, zb);
+    EXPECT_EQ(a.max_violation, b.max_violation);
   }
 }
 
