@@ -119,4 +119,43 @@ TEST(CliForecast, EveryBadTrackFileFailsWithItsOneLineMessageAndExit2) {
   }
 }
 
+// `strata bench mpc --persons`: problems from the recorded crowds, the
+// spatial query exact (no problem solved differently with every disc).
+TEST(CliBenchCrowd, ReportsEveryCrowdSizeAndTheQueryChangesNoSolution) {
+  TempDir tmp;
+  const auto o = run_strata(
+      "bench mpc --problems 4 --solvers native --persons 1,20 --json --tracks "
+      "data/pedestrians/eth_hotel.csv,data/pedestrians/ucy_zara01.csv",
+      tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_TRUE(j.contains("solvers"));  // the existing report is still there
+  EXPECT_TRUE(j.contains("kb"));
+  ASSERT_EQ(j.at("crowd").size(), 2u);
+  const int sizes[] = {1, 20};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const nlohmann::json& c = j["crowd"][i];
+    EXPECT_EQ(c.at("persons"), sizes[i]);
+    EXPECT_EQ(c.at("problems"), 4);
+    for (const char* key : {"median_us", "p99_us", "median_wall_us", "p99_wall_us",
+                            "median_all_discs_us", "p99_all_discs_us", "feasible_rate"}) {
+      EXPECT_TRUE(c.at(key).is_number()) << key;
+    }
+    EXPECT_LE(c.at("median_us").get<double>(), c.at("p99_us").get<double>());
+    EXPECT_LE(c.at("discs_kept_mean").get<double>(), c.at("discs_mean").get<double>());
+    EXPECT_GE(c.at("discs_mean").get<double>(), sizes[i]);
+    EXPECT_EQ(c.at("mismatches"), 0);
+  }
+}
+
+TEST(CliBenchCrowd, BadCrowdArgumentsAreBadInput) {
+  TempDir tmp;
+  auto o = run_strata("bench mpc --problems 1 --persons 0", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.err.substr(0, o.err.find('\n')), "--persons: each must be in 1..1000");
+  o = run_strata("bench mpc --problems 1 --persons 5 --tracks no/such.csv", tmp.path());
+  EXPECT_EQ(o.exit_code, 2);
+  EXPECT_EQ(o.err.substr(0, o.err.find('\n')), "no/such.csv: cannot open file");
+}
+
 }  // namespace

@@ -18,6 +18,7 @@
 #include "strata/planning/abstraction.h"
 #include "strata/planning/value_iteration.h"
 #include "strata/scenario/scenario.h"
+#include "strata/world/pedestrian_tracks.h"
 
 namespace strata::cli {
 namespace {
@@ -29,6 +30,10 @@ struct BenchMpcArgs {
   std::string scenario = "kitchen";
   std::vector<std::string> solvers;
   std::string kb_store;
+  double hypothesis_min_weight = CrowdBenchSetup{}.hypothesis_min_weight;
+  std::vector<int> persons;  ///< crowd sizes of the recorded-crowd problems (none: not run)
+  std::vector<std::string> tracks{"data/pedestrians/eth_hotel.csv",
+                                  "data/pedestrians/ucy_zara01.csv"};
 };
 
 // Reference trajectories of the planning layer between the scenario's
@@ -80,6 +85,18 @@ std::vector<std::vector<RobotState>> planned_paths(const Scenario& sc) {
 
 int run_bench_mpc(const BenchMpcArgs& args) {
   if (args.problems < 1) throw InputError({}, "--problems", "must be at least 1");
+  for (int n : args.persons) {
+    if (n < 1 || n > 1000) throw InputError({}, "--persons", "each must be in 1..1000");
+  }
+  if (!(args.hypothesis_min_weight >= 0.0 && args.hypothesis_min_weight <= 1.0)) {
+    throw InputError({}, "--hypothesis-min-weight", "must be in 0..1");
+  }
+  // Recorded crowds first: a missing or bad track file fails before the long part.
+  std::vector<PedestrianTracks> scenes;
+  if (!args.persons.empty()) {
+    if (args.tracks.empty()) throw InputError({}, "--tracks", "no track file given");
+    for (const std::string& f : args.tracks) scenes.push_back(load_pedestrian_tracks(f));
+  }
   const Scenario sc =
       args.scenario == "kitchen" ? builtin_kitchen() : load_scenario_file(args.scenario);
   std::vector<std::string> solvers = args.solvers.empty() ? mpc_solver_names() : args.solvers;
@@ -113,6 +130,19 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   const MpcBenchReport rep =
       run_mpc_bench(setup, args.problems, args.seed, solvers, experience.get());
   if (store) KnowledgeStore(*store).save(*experience);
+
+  std::vector<CrowdBenchStats> crowd;
+  if (!args.persons.empty()) {
+    CrowdBenchSetup cs;
+    cs.robot = sc.robot;
+    cs.control = sc.control;
+    if (!sc.persons.empty()) cs.person_radius_m = sc.persons.front().radius_m;
+    cs.hypothesis_min_weight = args.hypothesis_min_weight;
+    for (const PedestrianTracks& t : scenes) cs.scenes.push_back(&t);
+    for (int n : args.persons) {
+      crowd.push_back(run_crowd_bench(cs, n, args.problems, args.seed));
+    }
+  }
 
   nlohmann::json out;
   out["problems"] = rep.problems;
@@ -175,6 +205,31 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                {"feasible_rate_kb", rep.kb.feasible_rate_kb},
                {"mean_cost_kb", rep.kb.cost_kb},
                {"mean_cost_shift", rep.kb.cost_shift}};
+  if (!crowd.empty()) {
+    out["crowd"] = nlohmann::json::array();
+    for (const CrowdBenchStats& c : crowd) {
+      out["crowd"].push_back({{"persons", c.persons},
+                              {"problems", c.problems},
+                              {"discs_mean", c.discs_mean},
+                              {"discs_kept_mean", c.discs_kept_mean},
+                              {"median_us", c.median_us},
+                              {"p99_us", c.p99_us},
+                              {"median_wall_us", c.median_wall_us},
+                              {"p99_wall_us", c.p99_wall_us},
+                              {"median_all_discs_us", c.median_all_discs_us},
+                              {"p99_all_discs_us", c.p99_all_discs_us},
+                              {"feasible_rate", c.feasible_rate},
+                              {"mismatches", c.mismatches}});
+    }
+    out["crowd_tracks"] = args.tracks;
+    out["crowd_hypothesis_min_weight"] = args.hypothesis_min_weight;
+    out["crowd_timing"] =
+        "native solver on recorded-crowd problems (persons from the tracks, one disc per forecast "
+        "hypothesis of weight >= crowd_hypothesis_min_weight): median_us/p99_us: thread CPU time "
+        "of the spatial query "
+        "(keep_reachable_discs) plus the solve; *_all_discs_us: the same problems solved with "
+        "every disc; mismatches: problems whose status or cost differ between the two";
+  }
   if (experience) {
     out["kb"]["store"] = args.kb_store;
     out["kb"]["loaded"] = loaded;
@@ -210,6 +265,16 @@ int run_bench_mpc(const BenchMpcArgs& args) {
       "%.2f (shift)\n",
       rep.kb.mission_problems, rep.kb.hit_rate, rep.kb.warm_rate, rep.kb.iterations_kb,
       rep.kb.iterations_shift);
+  if (!crowd.empty()) {
+    std::printf("recorded crowds (native, spatial query + solve, thread CPU time):\n");
+    std::printf("%8s %9s %8s %8s %10s %10s %12s %12s %9s %6s\n", "persons", "problems", "discs",
+                "kept", "median_us", "p99_us", "all_med_us", "all_p99_us", "feasible", "diff");
+    for (const CrowdBenchStats& c : crowd) {
+      std::printf("%8d %9d %8.1f %8.1f %10.1f %10.1f %12.1f %12.1f %9.3f %6d\n", c.persons,
+                  c.problems, c.discs_mean, c.discs_kept_mean, c.median_us, c.p99_us,
+                  c.median_all_discs_us, c.p99_all_discs_us, c.feasible_rate, c.mismatches);
+    }
+  }
   return 0;
 }
 
@@ -237,6 +302,16 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "experience store: the mission replay starts from its situations and saves them");
   mpc->add_option("--solvers", args->solvers, "solver names (default: all registered)")
       ->delimiter(',');
+  mpc->add_option("--persons", args->persons,
+                  "also solve --problems recorded-crowd problems with each of these numbers of "
+                  "persons (e.g. 1,5,20,80): the native solver after the spatial query")
+      ->delimiter(',');
+  mpc->add_option("--hypothesis-min-weight", args->hypothesis_min_weight,
+                  "crowd problems: the forecast hypotheses of at least this weight are discs")
+      ->capture_default_str();
+  mpc->add_option("--tracks", args->tracks, "recorded pedestrian tracks of the crowd problems")
+      ->delimiter(',')
+      ->capture_default_str();
   mpc->callback([args, &exit_code] { exit_code = run_bench_mpc(*args); });
 }
 

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <map>
 #include <memory>
 #include <numbers>
 
@@ -420,6 +421,168 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
   rep.kb.cost_kb = cost_kb / m;
   rep.kb.cost_shift = cost_shift / m;
   return rep;
+}
+
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+struct SceneExtent {
+  Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+};
+
+SceneExtent extent_of(const PedestrianTracks& t) {
+  SceneExtent e;
+  for (const PedestrianTrack& tr : t.tracks) {
+    for (const Vec2& q : tr.positions) {
+      e.lo = e.lo.cwiseMin(q);
+      e.hi = e.hi.cwiseMax(q);
+    }
+  }
+  return e;
+}
+
+// The persons of `scene` present at `frame`, forecast from their frames
+// within the last `observed` ones, appended to `out` up to `limit`.
+void forecast_persons_at(const PedestrianTracks& scene, int frame, const CrowdBenchSetup& s,
+                         std::size_t limit, std::vector<PersonForecast>& out) {
+  const PersonForecaster forecaster(s.forecast);
+  std::vector<Vec2> p;
+  std::vector<double> t;
+  for (const PedestrianTrack& tr : scene.tracks) {
+    if (out.size() >= limit) return;
+    const auto it = std::lower_bound(tr.frames.begin(), tr.frames.end(), frame);
+    if (it == tr.frames.end() || *it != frame) continue;
+    p.clear();
+    t.clear();
+    for (auto j = tr.frames.begin(); j <= it; ++j) {
+      if (*j <= frame - s.observed_frames) continue;
+      const std::size_t k = static_cast<std::size_t>(j - tr.frames.begin());
+      p.push_back(tr.positions[k]);
+      t.push_back((*j - frame) * scene.frame_s);
+    }
+    PersonForecast f;
+    f.person = tr.id;
+    f.radius_m = s.person_radius_m;
+    forecaster.forecast(p, t, s.control.horizon, s.control.dt_s, f);
+    out.push_back(std::move(f));
+  }
+}
+
+}  // namespace
+
+std::vector<MpcProblem> crowd_mpc_problems(const CrowdBenchSetup& s, int persons, int n, Rng& rng) {
+  std::vector<MpcProblem> out;
+  if (s.scenes.empty() || persons < 0) return out;
+  std::vector<SceneExtent> extents;
+  for (const PedestrianTracks* t : s.scenes) extents.push_back(extent_of(*t));
+  const int h = s.control.horizon;
+  const double dt = s.control.dt_s;
+  const std::size_t want = static_cast<std::size_t>(persons);
+  std::vector<PersonForecast> crowd;
+  int attempts = 0;
+  while (static_cast<int>(out.size()) < n && attempts++ < 100 * std::max(n, 1)) {
+    const std::size_t si = rng.uniform_index(s.scenes.size());
+    const PedestrianTracks& scene = *s.scenes[si];
+    const int first = scene.first_frame + s.observed_frames - 1;
+    const int span = scene.last_frame - first + 1;
+    if (span < 1) continue;
+    const int f0 = first + static_cast<int>(rng.uniform_index(static_cast<std::uint64_t>(span)));
+    crowd.clear();
+    for (int m = 0; crowd.size() < want && m * s.overlay_stride < 4 * span; ++m) {
+      forecast_persons_at(scene, first + (f0 - first + m * s.overlay_stride) % span, s, want,
+                          crowd);
+    }
+    MpcProblem p;
+    p.robot = s.robot;
+    p.config = s.control;
+    for (const PersonForecast& f : crowd) f.append_discs(s.hypothesis_min_weight, dt, h, p.persons);
+    const SceneExtent& e = extents[si];
+    bool placed = false;
+    for (int tries = 0; tries < 100 && !placed; ++tries) {
+      const Vec2 at(rng.uniform(e.lo.x(), e.hi.x()), rng.uniform(e.lo.y(), e.hi.y()));
+      placed = true;
+      for (const PredictedDisc& d : p.persons) {
+        const double clear = s.robot.radius_m + d.radius_m + s.control.person_margin_m + 0.05;
+        if ((d.positions.front() - at).norm() < clear) {
+          placed = false;
+          break;
+        }
+      }
+      if (placed)
+        p.x0 = RobotState(at.x(), at.y(), rng.uniform(-std::numbers::pi, std::numbers::pi));
+    }
+    if (!placed) continue;
+    // Straight ahead at full speed (the paper's φ: direction (sin φ, cos φ)).
+    const Vec2 dir(std::sin(p.x0[2]), std::cos(p.x0[2]));
+    for (int j = 1; j <= h; ++j) {
+      const Vec2 q = p.x0.head<2>() + (j * dt * s.robot.speed_max_m_s) * dir;
+      p.reference.emplace_back(q.x(), q.y(), p.x0[2]);
+    }
+    p.z0 = location_at_step(p, p.x0.head<2>(), 0);
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+CrowdBenchStats run_crowd_bench(const CrowdBenchSetup& setup, int persons, int problems,
+                                std::uint64_t seed) {
+  CrowdBenchStats st;
+  st.persons = persons;
+  Rng rng(seed);
+  const std::vector<MpcProblem> probs = crowd_mpc_problems(setup, persons, problems, rng);
+  st.problems = static_cast<int>(probs.size());
+  if (probs.empty()) return st;
+  const auto native = make_mpc_solver("native", setup.control);
+  // One workspace per problem size, as a controller would keep them.
+  std::map<int, std::unique_ptr<MpcWorkspace>> ws_kept, ws_all;
+  DiscGrid grid;
+  std::vector<int> scratch;
+  MpcResult r, r_all;
+  std::vector<double> cpu, wall, cpu_all;
+  int feasible = 0;
+  double discs = 0.0, kept = 0.0;
+  // An untimed pass first: every workspace is made and the code is warm, so
+  // the timed pass measures solves, not first-use allocation.
+  for (const MpcProblem& p0 : probs) {
+    MpcProblem p = p0;
+    keep_reachable_discs(p, grid, scratch);
+    native->solve_into(p, {}, ws_kept[p.num_persons()], r);
+    native->solve_into(p0, {}, ws_all[p0.num_persons()], r_all);
+  }
+  for (const MpcProblem& p0 : probs) {
+    MpcProblem p = p0;
+    const auto w0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_us();
+    keep_reachable_discs(p, grid, scratch);
+    const double filter_cpu = thread_cpu_us() - c0;
+    const double filter_wall =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - w0).count();
+    native->solve_into(p, {}, ws_kept[p.num_persons()], r);
+    cpu.push_back(filter_cpu + r.solve_cpu_us);
+    wall.push_back(filter_wall + r.solve_time_us);
+    feasible += r.ok();
+    discs += p0.num_persons();
+    kept += p.num_persons();
+    native->solve_into(p0, {}, ws_all[p0.num_persons()], r_all);
+    cpu_all.push_back(r_all.solve_cpu_us);
+    if (r.status != r_all.status ||
+        std::abs(r.cost - r_all.cost) > 1e-6 * std::max(1.0, std::abs(r_all.cost))) {
+      ++st.mismatches;
+    }
+  }
+  const double m = static_cast<double>(probs.size());
+  st.discs_mean = discs / m;
+  st.discs_kept_mean = kept / m;
+  st.median_us = quantile(cpu, 0.5);
+  st.p99_us = quantile(cpu, 0.99);
+  st.median_wall_us = quantile(wall, 0.5);
+  st.p99_wall_us = quantile(wall, 0.99);
+  st.median_all_discs_us = quantile(cpu_all, 0.5);
+  st.p99_all_discs_us = quantile(cpu_all, 0.99);
+  st.feasible_rate = feasible / m;
+  return st;
 }
 
 }  // namespace strata

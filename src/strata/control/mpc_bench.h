@@ -14,9 +14,11 @@
 #include <vector>
 
 #include "strata/control/mpc_problem.h"
+#include "strata/control/person_prediction.h"
 #include "strata/core/rng.h"
 #include "strata/knowledge/knowledge_base.h"
 #include "strata/knowledge/knowledge_config.h"
+#include "strata/world/pedestrian_tracks.h"
 
 namespace strata {
 
@@ -117,6 +119,54 @@ struct MpcBenchReport {
 MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint64_t seed,
                              std::span<const std::string> solvers,
                              KnowledgeBase* experience = nullptr);
+
+/// Crowd problems from recorded pedestrians (`strata bench mpc --persons`):
+/// the robot at a random spot of a recorded scene with a random heading, its
+/// reference straight ahead at full speed, and `persons` persons of the
+/// recording around it, each forecast by PersonForecaster from its last
+/// `observed_frames` frames and entered as one disc per hypothesis of weight
+/// ≥ hypothesis_min_weight. A scene has at most some 20 persons at once; more
+/// are taken from other moments of the same scene (every `overlay_stride`
+/// frames on), overlaid on the same place, as a denser crowd of the same
+/// flows. No map: the scenes are open plazas. Never a disc overlapping the
+/// robot at t_k (the robot's spot is drawn again).
+struct CrowdBenchSetup {
+  RobotParams robot;
+  ControlConfig control;
+  std::vector<const PedestrianTracks*> scenes;  ///< borrowed
+  ForecastConfig forecast;
+  /// The MPC constrains the hypotheses of at least this weight: a walker's
+  /// constant-velocity and along-way ones (together 60 % of its probability);
+  /// the veer, slow-down and stop ones are left to the braking check.
+  double hypothesis_min_weight = 0.15;
+  double person_radius_m = 0.25;
+  int observed_frames = 8;
+  int overlay_stride = 97;  ///< frames between overlaid moments (39 s at 0.4 s)
+};
+
+std::vector<MpcProblem> crowd_mpc_problems(const CrowdBenchSetup& setup, int persons, int n,
+                                           Rng& rng);
+
+struct CrowdBenchStats {
+  int persons = 0;
+  int problems = 0;
+  double discs_mean = 0.0;       ///< discs (hypotheses) per problem before the spatial query
+  double discs_kept_mean = 0.0;  ///< after keep_reachable_discs
+  /// Thread CPU time of keep_reachable_discs + the native solve, µs.
+  double median_us = 0.0;
+  double p99_us = 0.0;
+  double median_wall_us = 0.0;  ///< wall clock of the same
+  double p99_wall_us = 0.0;
+  /// The native solve of the same problems with every disc, for comparison.
+  double median_all_discs_us = 0.0;
+  double p99_all_discs_us = 0.0;
+  double feasible_rate = 0.0;
+  int mismatches = 0;  ///< problems whose solution differs (> 1e-6 in J) with and without the query
+};
+
+/// The native solver on `problems` crowd problems of `persons` persons.
+CrowdBenchStats run_crowd_bench(const CrowdBenchSetup& setup, int persons, int problems,
+                                std::uint64_t seed);
 
 /// k-d tree lookup times (µs) in a base of `entries` situations drawn like
 /// the bench problems, over `queries` queries of each kind (see KbLookupTimes).
