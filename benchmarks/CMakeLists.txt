@@ -17,3 +17,10 @@ target_compile_definitions(strata_planning_benchmark PRIVATE
 add_executable(strata_scenario_benchmark scenario_benchmark.cc)
 target_link_libraries(strata_scenario_benchmark PRIVATE strata_executive strata_scenario
   benchmark::benchmark benchmark::benchmark_main strata_warnings)
+
+# The one person forecast and the MPC's spatial query (issue 19).
+add_executable(strata_forecast_benchmark forecast_bench.cc)
+target_link_libraries(strata_forecast_benchmark PRIVATE strata_control strata_world
+  benchmark::benchmark benchmark::benchmark_main strata_warnings)
+target_compile_definitions(strata_forecast_benchmark PRIVATE
+  STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
