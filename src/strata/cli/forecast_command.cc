@@ -3,16 +3,21 @@
 
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "strata/cli/commands.h"
 #include "strata/control/person_prediction_score.h"
 #include "strata/core/error.h"
+#include "strata/core/rng.h"
+#include "strata/hybrid/person.h"
+#include "strata/scenario/scenario.h"
 #include "strata/world/pedestrian_tracks.h"
 
 namespace strata::cli {
@@ -25,6 +30,9 @@ struct ForecastArgs {
   double frame_s = 0.4;
   double max_speed_mps = 3.0;
   bool json = false;
+  std::string scenario;  ///< also score on the scenario's synthetic persons
+  double duration_s = 600.0;
+  std::uint64_t seed = 1;
 };
 
 nlohmann::json error_json(const DisplacementError& e) {
@@ -48,7 +56,34 @@ void print_row(const std::string& name, const ForecastScore& s) {
               s.best_of_k.fde_m, s.us_per_person);
 }
 
+// The scenario's persons walked for duration_s by their automata (blind to
+// any robot), one track each, sampled every control step.
+PedestrianTracks synthetic_tracks(const Scenario& sc, double duration_s, std::uint64_t seed) {
+  PedestrianTracks t;
+  t.source = sc.name;
+  t.frame_s = sc.control.dt_s;
+  const int frames = static_cast<int>(std::floor(duration_s / t.frame_s)) + 1;
+  Rng rng(seed);
+  for (std::size_t i = 0; i < sc.persons.size(); ++i) {
+    PersonAutomaton person(sc.persons[i], rng.derive(i + 1));
+    PedestrianTrack tr;
+    tr.id = static_cast<int>(i);
+    for (int k = 0; k < frames; ++k) {
+      tr.frames.push_back(k);
+      tr.positions.push_back(person.position());
+      person.step(t.frame_s);
+    }
+    t.tracks.push_back(std::move(tr));
+  }
+  t.frames = frames;
+  t.last_frame = frames - 1;
+  return t;
+}
+
 int run_forecast(const ForecastArgs& a) {
+  if (a.tracks.empty() && a.scenario.empty()) {
+    throw InputError({}, "TRACKS", "give track files or --scenario");
+  }
   if (a.obs < 2) throw InputError({}, "--obs", "must be at least 2 frames");
   if (a.pred < 1) throw InputError({}, "--pred", "must be at least 1 frame");
   if (!(a.frame_s > 0.0) || !std::isfinite(a.frame_s)) {
@@ -65,11 +100,35 @@ int run_forecast(const ForecastArgs& a) {
     scenes.push_back(score_forecasts(load_pedestrian_tracks(file, options), protocol, forecaster));
   }
   const ForecastScore total = total_score(scenes);
+  // Synthetic persons: 1.6 s observed through the scenario's measurement
+  // noise, the true positions 1 s and 3 s ahead scored.
+  std::vector<std::pair<double, ForecastScore>> synthetic;
+  if (!a.scenario.empty()) {
+    if (!(a.duration_s > 0.0) || !std::isfinite(a.duration_s) || a.duration_s > 1e5) {
+      throw InputError({}, "--duration-s", "must be a positive number of seconds up to 1e5");
+    }
+    const Scenario sc =
+        a.scenario == "kitchen" ? builtin_kitchen() : load_scenario_file(a.scenario);
+    const PedestrianTracks tracks = synthetic_tracks(sc, a.duration_s, a.seed);
+    for (const double horizon_s : {1.0, 3.0}) {
+      ForecastProtocol p;
+      p.obs = static_cast<int>(std::lround(1.6 / tracks.frame_s));
+      p.pred = std::max(1, static_cast<int>(std::lround(horizon_s / tracks.frame_s)));
+      p.observation_noise_m = sc.measurement_noise_m;
+      p.noise_seed = a.seed;
+      synthetic.emplace_back(horizon_s, score_forecasts(tracks, p, forecaster));
+    }
+  }
   if (a.json) {
     nlohmann::json out;
     out["scenes"] = nlohmann::json::array();
     for (const ForecastScore& s : scenes) out["scenes"].push_back(score_json(s, true));
     out["total"] = score_json(total, false);
+    for (const auto& [horizon_s, s] : synthetic) {
+      nlohmann::json j = score_json(s, true);
+      j["horizon_s"] = horizon_s;
+      out["synthetic"].push_back(j);
+    }
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -81,6 +140,9 @@ int run_forecast(const ForecastArgs& a) {
               "FDE", "ADE", "FDE", "us/pers.");
   for (const ForecastScore& s : scenes) print_row(s.file, s);
   print_row("total", total);
+  for (const auto& [horizon_s, s] : synthetic) {
+    print_row(s.file + " persons, " + std::to_string(static_cast<int>(horizon_s)) + " s", s);
+  }
   return 0;
 }
 
@@ -94,7 +156,15 @@ void add_forecast_command(CLI::App& app, int& exit_code) {
       "windows of --obs observed and --pred predicted frames, every person present in all\n"
       "of them, stride one frame; ADE/FDE of constant velocity (last displacement), of the\n"
       "forecast's most likely hypothesis and of the best of its K hypotheses");
-  cmd->add_option("TRACKS", args->tracks, "track files (e.g. data/pedestrians/*.csv)")->required();
+  cmd->add_option("TRACKS", args->tracks, "track files (e.g. data/pedestrians/*.csv)");
+  cmd->add_option("--scenario", args->scenario,
+                  "also score on this scenario's synthetic persons ('kitchen': built in): 1.6 s "
+                  "observed with its measurement noise, 1 s and 3 s ahead");
+  cmd->add_option("--duration-s", args->duration_s, "how long the synthetic persons walk, s")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "seed of the synthetic persons and their noise")
+      ->check(kSeedValidator)
+      ->capture_default_str();
   cmd->add_option("--obs", args->obs, "observed frames per window")->capture_default_str();
   cmd->add_option("--pred", args->pred, "predicted frames per window")->capture_default_str();
   cmd->add_option("--frame-s", args->frame_s, "time between frames, s")->capture_default_str();

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "strata/core/error.h"
+#include "strata/core/rng.h"
 
 namespace strata {
 namespace {
@@ -45,13 +46,23 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
   for (std::size_t i = 0; i < obs; ++i) times[i] = static_cast<double>(i) * dt;
   std::vector<Vec2> cv_pred(pred);
   PersonForecast f;
+  Rng noise(protocol.noise_seed);
+  std::vector<Vec2> noisy;
   double forecast_us = 0.0;
   for (const PedestrianTrack& t : tracks.tracks) {
     for (std::size_t s = 0; s + len <= t.frames.size(); ++s) {
       // Present in all frames: no gap inside the window.
       if (t.frames[s + len - 1] - t.frames[s] != static_cast<int>(len - 1)) continue;
       if (t.frames[s] < protocol.first_frame || t.frames[s] > protocol.last_frame) continue;
-      const std::span<const Vec2> seen(t.positions.data() + s, obs);
+      std::span<const Vec2> seen(t.positions.data() + s, obs);
+      if (protocol.observation_noise_m > 0.0) {
+        noisy.assign(seen.begin(), seen.end());
+        for (Vec2& q : noisy) {
+          q += Vec2(noise.normal(0.0, protocol.observation_noise_m),
+                    noise.normal(0.0, protocol.observation_noise_m));
+        }
+        seen = noisy;
+      }
       const std::span<const Vec2> truth(t.positions.data() + s + obs, pred);
       const Vec2 last = seen[obs - 1];
       const Vec2 step = seen[obs - 1] - seen[obs - 2];

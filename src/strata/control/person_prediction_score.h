@@ -10,6 +10,7 @@
 /// averaged over windows. minADE_K / minFDE_K take the best of the forecast's
 /// (at most K) hypotheses, each minimum on its own, as the literature does.
 
+#include <cstdint>
 #include <string>
 
 #include "strata/control/person_prediction.h"
@@ -24,6 +25,11 @@ struct ForecastProtocol {
   /// (tuning on part of a scene); the defaults take every window.
   int first_frame = 0;
   int last_frame = 1 << 30;
+  /// Gaussian noise (std-dev, m) on the observed frames only, drawn from
+  /// noise_seed: a tracker's measurements of synthetic persons, whose true
+  /// future is scored (0: the recording as it is).
+  double observation_noise_m = 0.0;
+  std::uint64_t noise_seed = 1;
 };
 
 struct DisplacementError {
