@@ -51,7 +51,7 @@ nlohmann::json score_json(const ForecastScore& s, bool with_file) {
 }
 
 void print_row(const std::string& name, const ForecastScore& s) {
-  std::printf("%-28s %7d %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %8.2f\n", name.c_str(), s.windows,
+  std::printf("%-34s %7d %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %8.2f\n", name.c_str(), s.windows,
               s.cv.ade_m, s.cv.fde_m, s.most_likely.ade_m, s.most_likely.fde_m, s.best_of_k.ade_m,
               s.best_of_k.fde_m, s.us_per_person);
 }
@@ -134,9 +134,9 @@ int run_forecast(const ForecastArgs& a) {
   }
   std::printf("windows of %d observed + %d predicted frames of %.2f s, stride 1 frame\n", a.obs,
               a.pred, a.frame_s);
-  std::printf("%-28s %7s %13s %13s %13s %8s\n", "", "", "constant vel.", "most likely",
+  std::printf("%-34s %7s %13s %13s %13s %8s\n", "", "", "constant vel.", "most likely",
               ("best of " + std::to_string(total.k)).c_str(), "");
-  std::printf("%-28s %7s %6s %6s %6s %6s %6s %6s %8s\n", "scene", "windows", "ADE", "FDE", "ADE",
+  std::printf("%-34s %7s %6s %6s %6s %6s %6s %6s %8s\n", "scene", "windows", "ADE", "FDE", "ADE",
               "FDE", "ADE", "FDE", "us/pers.");
   for (const ForecastScore& s : scenes) print_row(s.file, s);
   print_row("total", total);

@@ -48,7 +48,11 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
   PersonForecast f;
   Rng noise(protocol.noise_seed);
   std::vector<Vec2> noisy;
-  double forecast_us = 0.0;
+  // The time per forecast is taken over a separate pass of up to
+  // kTimedWindows windows in one timed block: a clock read per call would
+  // cost as much as the forecast.
+  constexpr std::size_t kTimedWindows = 4096;
+  std::vector<std::vector<Vec2>> timed;
   for (const PedestrianTrack& t : tracks.tracks) {
     for (std::size_t s = 0; s + len <= t.frames.size(); ++s) {
       // Present in all frames: no gap inside the window.
@@ -69,9 +73,8 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
       for (std::size_t j = 0; j < pred; ++j) cv_pred[j] = last + static_cast<double>(j + 1) * step;
       cv.add(cv_pred, truth);
 
-      const double t0 = thread_cpu_us();
       forecaster.forecast(seen, times, protocol.pred, dt, f);
-      forecast_us += thread_cpu_us() - t0;
+      if (timed.size() < kTimedWindows) timed.emplace_back(seen.begin(), seen.end());
 
       double min_ade = 1e300, min_fde = 1e300;
       for (std::size_t h = 0; h < f.hypotheses.size(); ++h) {
@@ -90,7 +93,12 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
   score.cv = cv.mean(score.windows);
   score.most_likely = ml.mean(score.windows);
   score.best_of_k = best.mean(score.windows);
-  score.us_per_person = score.windows > 0 ? forecast_us / score.windows : 0.0;
+  if (!timed.empty()) {
+    const double t0 = thread_cpu_us();
+    for (const std::vector<Vec2>& seen : timed)
+      forecaster.forecast(seen, times, protocol.pred, dt, f);
+    score.us_per_person = (thread_cpu_us() - t0) / static_cast<double>(timed.size());
+  }
   return score;
 }
 

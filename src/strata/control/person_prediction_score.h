@@ -44,7 +44,7 @@ struct ForecastScore {
   DisplacementError most_likely;  ///< the forecast's first hypothesis
   DisplacementError best_of_k;    ///< min over its hypotheses
   int k = 0;                      ///< the forecaster's max_hypotheses
-  double us_per_person = 0.0;     ///< thread CPU time of one forecast, mean over windows
+  double us_per_person = 0.0;     ///< thread CPU time of one forecast (mean of a timed pass)
 };
 
 /// Scores `forecaster` on every window of `tracks`. Throws InputError when
