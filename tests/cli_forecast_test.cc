@@ -94,6 +94,27 @@ TEST(CliForecast, BadOptionsAreBadInput) {
   EXPECT_EQ(o.err.substr(0, o.err.find('\n')), "no/such.csv: cannot open file");
 }
 
+// Issue 14's figure: ADE/FDE over 1 s and 3 s on the kitchen's synthetic
+// persons (observed through the measurement noise), against constant velocity.
+TEST(CliForecast, ScoresTheScenariosSyntheticPersonsOverOneAndThreeSeconds) {
+  TempDir tmp;
+  const auto o = run_strata("forecast --scenario kitchen --duration-s 120 --json", tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j.at("synthetic").size(), 2u);
+  EXPECT_EQ(j["synthetic"][0].at("horizon_s"), 1.0);
+  EXPECT_EQ(j["synthetic"][1].at("horizon_s"), 3.0);
+  for (const nlohmann::json& s : j["synthetic"]) {
+    EXPECT_GT(s.at("windows").get<int>(), 1000);
+    EXPECT_LT(s.at("most_likely").at("ade_m").get<double>(), s.at("cv").at("ade_m").get<double>());
+    EXPECT_LT(s.at("most_likely").at("fde_m").get<double>(), s.at("cv").at("fde_m").get<double>());
+  }
+  EXPECT_EQ(j.at("scenes").size(), 0u);
+  const auto none = run_strata("forecast", tmp.path());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_EQ(none.err.substr(0, none.err.find('\n')), "TRACKS: give track files or --scenario");
+}
+
 std::vector<std::string> bad_track_files() {
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(fs::path(STRATA_SOURCE_DIR) / "tests/data/bad")) {
