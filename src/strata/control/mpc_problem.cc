@@ -244,24 +244,35 @@ bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> input
 
 namespace strata {
 
+// Clamped in floating point first: a far query must not overflow the int.
 int DiscGrid::cell_x(double x) const {
-  return std::clamp(static_cast<int>(std::floor((x - origin_.x()) / cell_)), 0, nx_ - 1);
+  return static_cast<int>(std::clamp(std::floor((x - origin_.x()) / cell_), 0.0, nx_ - 1.0));
 }
 int DiscGrid::cell_y(double y) const {
-  return std::clamp(static_cast<int>(std::floor((y - origin_.y()) / cell_)), 0, ny_ - 1);
+  return static_cast<int>(std::clamp(std::floor((y - origin_.y()) / cell_), 0.0, ny_ - 1.0));
 }
 
 void DiscGrid::build(std::span<const PredictedDisc> discs, double cell_m, int max_cells_per_axis) {
   boxes_.resize(discs.size());
+  unbounded_.clear();
   Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (std::size_t i = 0; i < discs.size(); ++i) {
     Box b{Vec2::Constant(std::numeric_limits<double>::infinity()),
           Vec2::Constant(-std::numeric_limits<double>::infinity())};
+    bool finite = !discs[i].positions.empty();
     for (const Vec2& q : discs[i].positions) {
+      finite = finite && q.allFinite();
       b.lo = b.lo.cwiseMin(q);
       b.hi = b.hi.cwiseMax(q);
     }
+    if (!finite) b.lo = b.hi = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
     boxes_[i] = b;
+    // A disc with a non-finite position is not indexed but reported by
+    // every query, so that the problem's validation still sees it.
+    if (!b.lo.allFinite() || !b.hi.allFinite()) {
+      unbounded_.push_back(static_cast<int>(i));
+      continue;
+    }
     lo = lo.cwiseMin(b.lo);
     hi = hi.cwiseMax(b.hi);
   }
@@ -283,6 +294,7 @@ void DiscGrid::build(std::span<const PredictedDisc> discs, double cell_m, int ma
   // Two passes (count, then fill): every disc in every cell its box covers.
   for (int pass = 0; pass < 2; ++pass) {
     for (std::size_t i = 0; i < boxes_.size(); ++i) {
+      if (!boxes_[i].lo.allFinite() || !boxes_[i].hi.allFinite()) continue;
       const int x0 = cell_x(boxes_[i].lo.x()), x1 = cell_x(boxes_[i].hi.x());
       const int y0 = cell_y(boxes_[i].lo.y()), y1 = cell_y(boxes_[i].hi.y());
       for (int y = y0; y <= y1; ++y) {
@@ -310,11 +322,16 @@ void DiscGrid::build(std::span<const PredictedDisc> discs, double cell_m, int ma
 
 void DiscGrid::query(const Vec2& center, double radius_m, std::vector<int>& out) {
   const std::size_t first = out.size();
-  if (nx_ == 0 || !center.allFinite()) return;
+  out.insert(out.end(), unbounded_.begin(), unbounded_.end());
+  if (nx_ == 0 || !center.allFinite()) {
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    return;
+  }
   const Vec2 lo = center.array() - radius_m, hi = center.array() + radius_m;
   const Vec2 grid_hi = origin_ + Vec2(nx_ * cell_, ny_ * cell_);
   if (hi.x() < origin_.x() || hi.y() < origin_.y() || lo.x() > grid_hi.x() ||
       lo.y() > grid_hi.y()) {
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
     return;
   }
   ++query_id_;
@@ -357,10 +374,13 @@ int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratc
     PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
     const double clear =
         std::max(p.robot.slow_radius_m, p.robot.radius_m + f.radius_m + p.config.person_margin_m);
-    bool near = false;
+    // A disc of the wrong length or with a non-finite position is kept: the
+    // solver's validation refuses the problem rather than the query hiding it.
+    bool near = static_cast<int>(f.positions.size()) != h + 1;
     for (int j = 0; j <= h && j < static_cast<int>(f.positions.size()) && !near; ++j) {
       const double reach = j * step_reach + clear + kTol;
-      near = (f.positions[static_cast<std::size_t>(j)] - x0).squaredNorm() <= reach * reach;
+      const Vec2& q = f.positions[static_cast<std::size_t>(j)];
+      near = !q.allFinite() || (q - x0).squaredNorm() <= reach * reach;
     }
     if (!near) continue;
     if (static_cast<std::size_t>(i) != kept) std::swap(p.persons[kept], f);

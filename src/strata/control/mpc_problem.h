@@ -146,7 +146,8 @@ class DiscGrid {
   int nx_ = 0, ny_ = 0;
   std::vector<int> cell_start_;  // CSR: discs of cell c are entries_[cell_start_[c] .. [c + 1])
   std::vector<int> entries_;
-  std::vector<int> stamp_;  // last query that reported each disc
+  std::vector<int> unbounded_;  // discs with a non-finite position: in every answer
+  std::vector<int> stamp_;      // last query that reported each disc
   int query_id_ = 0;
 };
 

@@ -224,5 +224,26 @@ TEST(MpcProblem, KeepReachableDiscsDropsOnlyDiscsThatCannotMatter) {
   }
 }
 
+// A non-finite forecast is never dropped by the query: validation must see it.
+TEST(MpcProblem, KeepReachableDiscsKeepsANonFiniteDiscForValidation) {
+  MpcProblem p = test::straight_problem();
+  p.persons.push_back(test::standing_person(Vec2(50.0, 50.0), p.horizon()));
+  p.persons.push_back(test::standing_person(Vec2(60.0, 60.0), p.horizon()));
+  p.persons[1].positions[3] = Vec2(std::numeric_limits<double>::quiet_NaN(), 0.0);
+  DiscGrid grid;
+  std::vector<int> scratch;
+  EXPECT_EQ(keep_reachable_discs(p, grid, scratch), 1);
+  ASSERT_EQ(p.persons.size(), 1u);
+  EXPECT_FALSE(validate_problem(p).empty());
+  // A query far away or with a huge radius is answered without overflow
+  // (the grid still holds both discs: the finite one and the non-finite one).
+  scratch.clear();
+  grid.query(Vec2(0.0, 0.0), 1e300, scratch);
+  EXPECT_EQ(scratch, (std::vector<int>{0, 1}));
+  scratch.clear();
+  grid.query(Vec2(1e300, -1e300), 1.0, scratch);
+  EXPECT_EQ(scratch, std::vector<int>{1});
+}
+
 }  // namespace
 }  // namespace strata
