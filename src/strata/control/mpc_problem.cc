@@ -66,7 +66,7 @@ std::string validate_problem(const MpcProblem& p) {
   if (r.speed_min_m_s > r.speed_max_m_s || r.turn_rate_min_rad_s > r.turn_rate_max_rad_s) {
     return "empty input bounds";
   }
-  for (const PersonForecast& f : p.persons) {
+  for (const PredictedDisc& f : p.persons) {
     if (static_cast<int>(f.positions.size()) != h + 1) return "prediction must have H+1 entries";
     if (!std::isfinite(f.radius_m) || f.radius_m < 0.0) return "bad person radius";
     for (const Vec2& q : f.positions) {
@@ -81,7 +81,7 @@ std::string validate_problem(const MpcProblem& p) {
 
 RobotLocation location_at_step(const MpcProblem& p, const Vec2& pos, int step) {
   const double r2 = p.robot.slow_radius_m * p.robot.slow_radius_m;
-  for (const PersonForecast& f : p.persons) {
+  for (const PredictedDisc& f : p.persons) {
     if ((f.positions[static_cast<std::size_t>(step)] - pos).squaredNorm() < r2) {
       return RobotLocation::kZ2;
     }
@@ -108,7 +108,7 @@ double constraint_value(const MpcProblem& p, std::span<const RobotState> states,
   const Vec2 pos = states[static_cast<std::size_t>(j)].head<2>();
   if (step) *step = j;
   if (i < p.num_persons()) {
-    const PersonForecast& f = p.persons[static_cast<std::size_t>(i)];
+    const PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
     const Vec2 d = pos - f.positions[static_cast<std::size_t>(j)];
     const double n = d.norm();
     if (grad_pos) *grad_pos = n > 1e-12 ? Vec2(d / n) : Vec2(1.0, 0.0);
@@ -139,7 +139,7 @@ MpcEvaluation evaluate(const MpcProblem& p, std::span<const RobotInput> inputs,
   auto check_state = [&](const RobotState& x, int j) {
     const Vec2 pos = x.head<2>();
     for (int i = 0; i < p.num_persons(); ++i) {
-      const PersonForecast& f = p.persons[static_cast<std::size_t>(i)];
+      const PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
       const double slack = (pos - f.positions[static_cast<std::size_t>(j)]).norm() -
                            (p.robot.radius_m + f.radius_m + p.config.person_margin_m);
       note(-slack, ConstraintKind::kPerson, i, j);
@@ -238,6 +238,156 @@ bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> input
     if ((u.array() < lo.array()).any() || (u.array() > hi.array()).any()) return false;
   }
   return true;
+}
+
+}  // namespace strata
+
+namespace strata {
+
+// Clamped in floating point first: a far query must not overflow the int.
+int DiscGrid::cell_x(double x) const {
+  return static_cast<int>(std::clamp(std::floor((x - origin_.x()) / cell_), 0.0, nx_ - 1.0));
+}
+int DiscGrid::cell_y(double y) const {
+  return static_cast<int>(std::clamp(std::floor((y - origin_.y()) / cell_), 0.0, ny_ - 1.0));
+}
+
+void DiscGrid::build(std::span<const PredictedDisc> discs, double cell_m, int max_cells_per_axis) {
+  boxes_.resize(discs.size());
+  unbounded_.clear();
+  Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (std::size_t i = 0; i < discs.size(); ++i) {
+    Box b{Vec2::Constant(std::numeric_limits<double>::infinity()),
+          Vec2::Constant(-std::numeric_limits<double>::infinity())};
+    bool finite = !discs[i].positions.empty();
+    for (const Vec2& q : discs[i].positions) {
+      finite = finite && q.allFinite();
+      b.lo = b.lo.cwiseMin(q);
+      b.hi = b.hi.cwiseMax(q);
+    }
+    if (!finite) b.lo = b.hi = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    boxes_[i] = b;
+    // A disc with a non-finite position is not indexed but reported by
+    // every query, so that the problem's validation still sees it.
+    if (!b.lo.allFinite() || !b.hi.allFinite()) {
+      unbounded_.push_back(static_cast<int>(i));
+      continue;
+    }
+    lo = lo.cwiseMin(b.lo);
+    hi = hi.cwiseMax(b.hi);
+  }
+  stamp_.assign(discs.size(), 0);
+  query_id_ = 0;
+  if (discs.empty() || !lo.allFinite() || !hi.allFinite()) {
+    nx_ = ny_ = 0;
+    cell_start_.assign(1, 0);
+    entries_.clear();
+    return;
+  }
+  const double span = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  cell_ = std::max(cell_m, span / std::max(max_cells_per_axis, 1) + 1e-9);
+  origin_ = lo;
+  nx_ = static_cast<int>(std::floor((hi.x() - lo.x()) / cell_)) + 1;
+  ny_ = static_cast<int>(std::floor((hi.y() - lo.y()) / cell_)) + 1;
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  cell_start_.assign(cells + 1, 0);
+  // Two passes (count, then fill): every disc in every cell its box covers.
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < boxes_.size(); ++i) {
+      if (!boxes_[i].lo.allFinite() || !boxes_[i].hi.allFinite()) continue;
+      const int x0 = cell_x(boxes_[i].lo.x()), x1 = cell_x(boxes_[i].hi.x());
+      const int y0 = cell_y(boxes_[i].lo.y()), y1 = cell_y(boxes_[i].hi.y());
+      for (int y = y0; y <= y1; ++y) {
+        for (int x = x0; x <= x1; ++x) {
+          const std::size_t c = static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) +
+                                static_cast<std::size_t>(x);
+          if (pass == 0) {
+            ++cell_start_[c + 1];
+          } else {
+            entries_[static_cast<std::size_t>(cell_start_[c]++)] = static_cast<int>(i);
+          }
+        }
+      }
+    }
+    if (pass == 0) {
+      for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+      entries_.resize(static_cast<std::size_t>(cell_start_[cells]));
+    } else {
+      // The fill advanced every start to the next cell's: shift back.
+      for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
+      cell_start_[0] = 0;
+    }
+  }
+}
+
+void DiscGrid::query(const Vec2& center, double radius_m, std::vector<int>& out) {
+  const std::size_t first = out.size();
+  out.insert(out.end(), unbounded_.begin(), unbounded_.end());
+  if (nx_ == 0 || !center.allFinite()) {
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    return;
+  }
+  const Vec2 lo = center.array() - radius_m, hi = center.array() + radius_m;
+  const Vec2 grid_hi = origin_ + Vec2(nx_ * cell_, ny_ * cell_);
+  if (hi.x() < origin_.x() || hi.y() < origin_.y() || lo.x() > grid_hi.x() ||
+      lo.y() > grid_hi.y()) {
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    return;
+  }
+  ++query_id_;
+  const double r2 = radius_m * radius_m;
+  for (int y = cell_y(lo.y()); y <= cell_y(hi.y()); ++y) {
+    for (int x = cell_x(lo.x()); x <= cell_x(hi.x()); ++x) {
+      const std::size_t c =
+          static_cast<std::size_t>(y) * static_cast<std::size_t>(nx_) + static_cast<std::size_t>(x);
+      for (int e = cell_start_[c]; e < cell_start_[c + 1]; ++e) {
+        const int i = entries_[static_cast<std::size_t>(e)];
+        int& seen = stamp_[static_cast<std::size_t>(i)];
+        if (seen == query_id_) continue;
+        seen = query_id_;
+        // Distance from the centre to the disc's box.
+        const Box& b = boxes_[static_cast<std::size_t>(i)];
+        const Vec2 d = (b.lo - center).cwiseMax(center - b.hi).cwiseMax(Vec2::Zero());
+        if (d.squaredNorm() <= r2) out.push_back(i);
+      }
+    }
+  }
+  std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+}
+
+int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratch) {
+  const int h = p.horizon();
+  const double step_reach =
+      p.config.dt_s * std::max(std::abs(p.robot.speed_min_m_s), std::abs(p.robot.speed_max_m_s));
+  double clear_max = p.robot.slow_radius_m;
+  for (const PredictedDisc& f : p.persons) {
+    clear_max = std::max(clear_max, p.robot.radius_m + f.radius_m + p.config.person_margin_m);
+  }
+  // A small tolerance: a disc exactly at the bound is kept.
+  constexpr double kTol = 1e-9;
+  const Vec2 x0 = p.x0.head<2>();
+  grid.build(p.persons);
+  scratch.clear();
+  grid.query(x0, h * step_reach + clear_max + kTol, scratch);
+  std::size_t kept = 0;
+  for (const int i : scratch) {
+    PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
+    const double clear =
+        std::max(p.robot.slow_radius_m, p.robot.radius_m + f.radius_m + p.config.person_margin_m);
+    // A disc of the wrong length or with a non-finite position is kept: the
+    // solver's validation refuses the problem rather than the query hiding it.
+    bool near = static_cast<int>(f.positions.size()) != h + 1;
+    for (int j = 0; j <= h && j < static_cast<int>(f.positions.size()) && !near; ++j) {
+      const double reach = j * step_reach + clear + kTol;
+      const Vec2& q = f.positions[static_cast<std::size_t>(j)];
+      near = !q.allFinite() || (q - x0).squaredNorm() <= reach * reach;
+    }
+    if (!near) continue;
+    if (static_cast<std::size_t>(i) != kept) std::swap(p.persons[kept], f);
+    ++kept;
+  }
+  p.persons.resize(kept);
+  return static_cast<int>(kept);
 }
 
 }  // namespace strata
