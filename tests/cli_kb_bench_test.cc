@@ -126,24 +126,54 @@ nlohmann::json stats_of(const Scratch& tmp, const std::string& args, const std::
   return j;
 }
 
-TEST(KbCli, StatsOfAFreshStoreByOptionAndByEnvironment) {
+TEST(KbCli, StatsOfAnEmptyStoreByOptionAndByEnvironment) {
   const Scratch tmp;
   const fs::path by_option = tmp / "option" / "experience.sqlite";
+  seed_store(by_option, 0);
   nlohmann::json j = stats_of(tmp, "kb --store " + quoted(by_option) + " stats --json");
   EXPECT_EQ(j.at("situations").get<int>(), 0);
   EXPECT_EQ(j.at("store").get<std::string>(), by_option.string());
-  EXPECT_TRUE(fs::exists(by_option));
 
   // --experience (the name `plan` uses), also after the subcommand.
   const fs::path by_alias = tmp / "alias.sqlite";
+  seed_store(by_alias, 1);
   j = stats_of(tmp, "kb stats --json --experience " + quoted(by_alias));
   EXPECT_EQ(j.at("store").get<std::string>(), by_alias.string());
+  EXPECT_EQ(j.at("situations").get<int>(), 1);
 
   const fs::path by_env = tmp / "env.sqlite";
+  seed_store(by_env, 0);
   j = stats_of(tmp, "kb stats --json", "STRATA_EXPERIENCE=" + quoted(by_env));
   EXPECT_EQ(j.at("situations").get<int>(), 0);
   EXPECT_EQ(j.at("store").get<std::string>(), by_env.string());
   EXPECT_FALSE(fs::exists(tmp / ".strata")) << "the default store must not be used";
+}
+
+// Reading a store never creates one: a mistyped --store is reported, not
+// answered with an empty store that is then left behind.
+TEST(KbCli, AMissingStoreIsReportedAsMissingAndNotCreated) {
+  const Scratch tmp;
+  const fs::path missing = tmp / "no" / "such" / "store.sqlite";
+  for (const std::string& sub : std::vector<std::string>{"stats", "stats --json", "clear",
+                                                         "export " + quoted(tmp / "x.json")}) {
+    SCOPED_TRACE(sub);
+    const Outcome r = tmp.strata("kb --store " + quoted(missing) + " " + sub);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    EXPECT_EQ(r.err, missing.string() +
+                         ": experience store missing (nothing was stored here; --store names "
+                         "the file)\n");
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+  EXPECT_FALSE(fs::exists(tmp / "no")) << "no folder may be created";
+  EXPECT_FALSE(fs::exists(tmp / "x.json"));
+  // By environment, too.
+  const fs::path env_missing = tmp / "env.sqlite";
+  const Outcome r = tmp.strata("kb stats", "STRATA_EXPERIENCE=" + quoted(env_missing));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("experience store missing"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(env_missing));
+  EXPECT_FALSE(fs::exists(tmp / ".strata"));
 }
 
 TEST(KbCli, ExportWritesTheStoredSituationsAndClearEmptiesTheStore) {

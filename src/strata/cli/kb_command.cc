@@ -1,6 +1,7 @@
 // `strata kb stats|clear|export FILE`: the knowledge base in the experience store.
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,19 @@ struct KbArgs {
 
 std::string store_path(const KbArgs& a) {
   return a.store.empty() ? default_experience_path() : a.store;
+}
+
+// The subcommands only read or empty a store: opening a missing one would
+// create it (and its folder), so a typo in --store would leave files behind
+// and report an empty store instead of the mistake.
+std::string existing_store_path(const KbArgs& a) {
+  const std::string path = store_path(a);
+  std::error_code ec;
+  if (path != ":memory:" && !std::filesystem::exists(path, ec)) {
+    throw InputError({path, 0, 0}, "",
+                     "experience store missing (nothing was stored here; --store names the file)");
+  }
+  return path;
 }
 
 nlohmann::json situation_json(const Situation& s) {
@@ -59,7 +73,7 @@ void add_kb_command(CLI::App& app, int& exit_code) {
   CLI::App* stats = kb->add_subcommand("stats", "number of stored situations and their costs");
   stats->add_flag("--json", args->json, "print as JSON");
   stats->callback([args, &exit_code] {
-    ExperienceStore store(store_path(*args));
+    ExperienceStore store(existing_store_path(*args));
     KnowledgeStore ks(store);
     const auto all = ks.read_all();
     double cost_sum = 0.0;
@@ -87,7 +101,7 @@ void add_kb_command(CLI::App& app, int& exit_code) {
 
   CLI::App* clear = kb->add_subcommand("clear", "remove every stored situation");
   clear->callback([args, &exit_code] {
-    ExperienceStore store(store_path(*args));
+    ExperienceStore store(existing_store_path(*args));
     KnowledgeStore ks(store);
     const auto n = ks.count();
     ks.clear();
@@ -98,7 +112,7 @@ void add_kb_command(CLI::App& app, int& exit_code) {
   CLI::App* exp = kb->add_subcommand("export", "write every stored situation to a JSON file");
   exp->add_option("FILE", args->file, "output JSON file")->required();
   exp->callback([args, &exit_code] {
-    ExperienceStore store(store_path(*args));
+    ExperienceStore store(existing_store_path(*args));
     KnowledgeStore ks(store);
     nlohmann::json j;
     j["store"] = store.path();
