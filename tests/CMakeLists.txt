@@ -15,6 +15,14 @@ if(TARGET strata_cli_kb_bench_test)
   add_dependencies(strata_cli_kb_bench_test strata)
 endif()
 
+# What a new user meets first (issue 18).
+strata_add_test(strata_cli_first_hour_test SOURCES cli_first_hour_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+if(TARGET strata_cli_first_hour_test)
+  target_compile_definitions(strata_cli_first_hour_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
+  add_dependencies(strata_cli_first_hour_test strata)
+endif()
+
 # Sanitized static libraries need the sanitizer runtime in the consumer, so the
 # package test runs in the normal builds only.
 if(NOT STRATA_SANITIZE)

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "strata/cli/commands.h"
+#include "strata/core/number_text.h"
 #include "strata/report/map_image.h"
 #include "strata/world/ros_map.h"
 
@@ -44,8 +45,8 @@ int run_map(const MapOptions& o) {
     j["free"] = n_free;
     j["occupied"] = n_occ;
     j["unknown"] = n_unk;
-    j["width_m"] = g.width_m();
-    j["height_m"] = g.height_m();
+    j["width_m"] = round_measured(g.width_m(), g.resolution());
+    j["height_m"] = round_measured(g.height_m(), g.resolution());
     j["mode"] = std::string(to_string(m.mode));
     j["negate"] = m.negate;
     j["occupied_thresh"] = m.occupied_thresh;
@@ -62,15 +63,16 @@ int run_map(const MapOptions& o) {
       "map       {}\n"
       "image     {} ({}, maxval {})\n"
       "rules     mode {}, negate {}, occupied_thresh {}, free_thresh {}\n"
-      "grid      {} x {} cells at {} m = {:.2f} m x {:.2f} m\n"
+      "grid      {} x {} cells at {} m = {} m x {} m\n"
       "origin    x {} m, y {} m, yaw {} rad (lower-left corner of cell (0, 0))\n"
       "free      {:>9} ({:.1f} %)\n"
       "occupied  {:>9} ({:.1f} %)\n"
       "unknown   {:>9} ({:.1f} %)\n",
       o.yaml, m.image_path, map.image_ascii ? "P2" : "P5", map.image_maxval, to_string(m.mode),
       m.negate ? 1 : 0, m.occupied_thresh, m.free_thresh, g.width(), g.height(), g.resolution(),
-      g.width_m(), g.height_m(), m.origin.x, m.origin.y, m.origin.yaw, n_free, percent(n_free, n),
-      n_occ, percent(n_occ, n), n_unk, percent(n_unk, n));
+      format_measured(g.width_m(), g.resolution()), format_measured(g.height_m(), g.resolution()),
+      m.origin.x, m.origin.y, m.origin.yaw, n_free, percent(n_free, n), n_occ, percent(n_occ, n),
+      n_unk, percent(n_unk, n));
   if (!o.png.empty()) std::cout << "picture   " << o.png << "\n";
   return 0;
 }

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "strata/core/number_text.h"
 #include "strata/scenario/yaml_field.h"
 #include "strata/world/connectivity.h"
 #include "strata/world/ros_map.h"
@@ -567,7 +568,8 @@ std::string scenario_summary(const Scenario& s) {
   const OccupancyGrid& g = s.grid;
   return fmt::format(
       "{}: map {} x {} m ({} x {} cells, {} m), {} places, {} persons, {} tasks, {} s", s.name,
-      format_number(g.width_m()), format_number(g.height_m()), g.width(), g.height(),
+      format_measured(g.width_m(), g.resolution()), format_measured(g.height_m(), g.resolution()),
+      g.width(), g.height(),
       format_number(g.resolution()), s.places.size(), s.persons.size(), s.tasks.size(),
       format_number(s.duration_s));
 }

@@ -142,6 +142,7 @@ std::string_view builtin_kitchen_yaml();
 
 /// One line describing a loaded scenario, e.g.
 /// "kitchen: map 8 x 6 m (160 x 120 cells, 0.05 m), 4 places, 2 persons, 6 tasks, 60 s".
+/// Map sizes are printed with the decimals of the resolution (core/number_text.h).
 std::string scenario_summary(const Scenario& scenario);
 
 }  // namespace strata

@@ -63,6 +63,17 @@ TEST(Scenario, BuiltinKitchenLoads) {
   EXPECT_EQ(s.grid.state_at(Vec2(3.5, 4.2)), CellState::kFree);
 }
 
+// Map sizes print with the decimals of the resolution: a depot-sized grid
+// (604 x 307 cells at 0.05 m) is 30.2 x 15.35 m, not 30.200000000000003 x
+// 15.350000000000001 m.
+TEST(Scenario, SummaryPrintsMapSizesWithoutFloatNoise) {
+  Scenario s = load_scenario_text(kRoom, "s.yaml");
+  s.grid = OccupancyGrid(604, 307, 0.05);
+  ASSERT_NE(s.grid.width_m(), 30.2);
+  EXPECT_EQ(scenario_summary(s).rfind("room: map 30.2 x 15.35 m (604 x 307 cells, 0.05 m)", 0), 0u)
+      << scenario_summary(s);
+}
+
 TEST(Scenario, FileLoadsTheSameAsTheEmbeddedText) {
   const Scenario a = load_scenario_file(std::string(STRATA_SOURCE_DIR) + "/scenarios/kitchen.yaml");
   const Scenario b = builtin_kitchen();

@@ -1,0 +1,92 @@
+// What a new user meets in the first hour (issue 18), through the built
+// binary: sizes without float noise.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_harness.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using strata::test::Outcome;
+using strata::test::read_file;
+
+class Scratch : public strata::test::ScratchDir {
+ public:
+  Scratch() : ScratchDir("strata_first_hour_") {}
+  // Runs in the source folder, so paths read as in the README.
+  Outcome strata(const std::string& args, const std::string& env = "") const {
+    return strata::test::run_strata(args, path(), STRATA_SOURCE_DIR, env);
+  }
+};
+
+std::string quoted(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
+
+// ---- sizes ------------------------------------------------------------------
+
+// A map the size of the depot (604 x 307 pixels at 0.05 m: 30.2 x 15.35 m,
+// in double 30.200000000000003 x 15.350000000000001), free inside a wall.
+void write_depot_like(const fs::path& dir) {
+  fs::create_directories(dir);
+  {
+    std::ofstream pgm(dir / "depot_like.pgm", std::ios::binary);
+    pgm << "P5\n604 307\n255\n";
+    for (int y = 0; y < 307; ++y) {
+      for (int x = 0; x < 604; ++x) {
+        const bool wall = x < 2 || y < 2 || x >= 602 || y >= 305;
+        pgm.put(static_cast<char>(wall ? 0 : 254));
+      }
+    }
+  }
+  std::ofstream(dir / "depot_like.yaml")
+      << "image: depot_like.pgm\nresolution: 0.05\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+         "occupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  std::ofstream(dir / "scenario.yaml")
+      << "name: depot_like\nmap: {map_yaml: depot_like.yaml}\n"
+         "places:\n  a: {x: 3.0, y: 3.0, phi: 0}\n  b: {x: 27.0, y: 12.0, phi: 0}\n"
+         "robot: {radius: 0.3, start: {x: 2.0, y: 2.0, phi: 0}}\n"
+         "tasks:\n  - {object: box, from: a, to: b}\n"
+         "planning: {cell_size_m: 1.0}\n";
+}
+
+TEST(Sizes, ValidateAndMapPrintTheDepotSizeWithTheResolutionsDecimals) {
+  const Scratch tmp;
+  write_depot_like(tmp / "depot");
+  const Outcome v = tmp.strata("validate " + quoted(tmp / "depot" / "scenario.yaml"));
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find(": depot_like: map 30.2 x 15.35 m (604 x 307 cells, 0.05 m)"),
+            std::string::npos)
+      << v.out;
+  const Outcome m = tmp.strata("map " + quoted(tmp / "depot" / "depot_like.yaml"));
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("grid      604 x 307 cells at 0.05 m = 30.2 m x 15.35 m\n"),
+            std::string::npos)
+      << m.out;
+  const Outcome j = tmp.strata("map --json " + quoted(tmp / "depot" / "depot_like.yaml"));
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  EXPECT_NE(j.out.find("\"width_m\": 30.2,"), std::string::npos) << j.out;
+  EXPECT_NE(j.out.find("\"height_m\": 15.35,"), std::string::npos) << j.out;
+  for (const Outcome* o : {&v, &m, &j}) {
+    EXPECT_EQ(o->out.find("0000000"), std::string::npos) << o->out;
+  }
+}
+
+TEST(Sizes, TheSharedDepotMapPrintsItsSizeWithoutFloatNoise) {
+  const fs::path depot = fs::path(STRATA_SOURCE_DIR) / ".." / "shared" / "maps" / "depot.yaml";
+  if (!fs::exists(depot)) GTEST_SKIP() << depot << " not found (no ../shared next to the clone)";
+  const Scratch tmp;
+  const Outcome m = tmp.strata("map " + quoted(depot));
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_NE(m.out.find("= 30.2 m x 15.35 m\n"), std::string::npos) << m.out;
+}
+
+}  // namespace
