@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev libnanoflann-dev libsqlite3-dev libmuparser-dev
-  libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcairo2-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libtbb-dev
 )
 

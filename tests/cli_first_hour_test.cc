@@ -1,7 +1,8 @@
 // What a new user meets in the first hour (issue 18), through the built
-// binary: sizes without float noise.
+// binary: sizes without float noise; PNG maps.
 
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include <filesystem>
 #include <fstream>
@@ -87,6 +88,36 @@ TEST(Sizes, TheSharedDepotMapPrintsItsSizeWithoutFloatNoise) {
   const Outcome m = tmp.strata("map " + quoted(depot));
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_NE(m.out.find("= 30.2 m x 15.35 m\n"), std::string::npos) << m.out;
+}
+
+// ---- PNG maps ---------------------------------------------------------------
+
+TEST(PngMaps, MapReadsAnRgbaPngAndSaysSo) {
+  const Scratch tmp;
+  std::vector<std::uint8_t> px;
+  for (int i = 0; i < 6; ++i) {
+    const std::uint8_t v = i < 3 ? 0 : 254;
+    px.insert(px.end(), {v, v, v, 255});
+  }
+  png_image image{};
+  image.version = PNG_IMAGE_VERSION;
+  image.width = 3;
+  image.height = 2;
+  image.format = PNG_FORMAT_RGBA;
+  const std::string png = (tmp / "m.png").string();
+  ASSERT_NE(png_image_write_to_file(&image, png.c_str(), 0, px.data(), 0, nullptr), 0);
+  std::ofstream(tmp / "m.yaml") << "image: m.png\nresolution: 0.05\norigin: [0, 0, 0]\n"
+                                   "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  const Outcome t = tmp.strata("map " + quoted(tmp / "m.yaml"));
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("image     " + png + " (PNG RGBA, maxval 255)"), std::string::npos) << t.out;
+  const Outcome j = tmp.strata("map --json " + quoted(tmp / "m.yaml"));
+  ASSERT_EQ(j.exit_code, 0) << j.err;
+  const nlohmann::json m = nlohmann::json::parse(j.out);
+  EXPECT_EQ(m.at("image_format"), "PNG");
+  EXPECT_EQ(m.at("image_color"), "RGBA");
+  EXPECT_EQ(m.at("occupied").get<int>(), 3);
+  EXPECT_EQ(m.at("free").get<int>(), 3);
 }
 
 }  // namespace

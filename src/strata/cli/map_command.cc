@@ -52,8 +52,10 @@ int run_map(const MapOptions& o) {
     j["occupied_thresh"] = m.occupied_thresh;
     j["free_thresh"] = m.free_thresh;
     j["image"] = m.image_path;
-    j["image_format"] = map.image_ascii ? "P2" : "P5";
+    j["image_format"] = map.image_format;
     j["image_maxval"] = map.image_maxval;
+    if (map.image_format == "PNG")
+      j["image_color"] = std::string(png_color_name(map.image_channels));
     if (!o.png.empty()) j["png"] = o.png;
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -68,11 +70,13 @@ int run_map(const MapOptions& o) {
       "free      {:>9} ({:.1f} %)\n"
       "occupied  {:>9} ({:.1f} %)\n"
       "unknown   {:>9} ({:.1f} %)\n",
-      o.yaml, m.image_path, map.image_ascii ? "P2" : "P5", map.image_maxval, to_string(m.mode),
-      m.negate ? 1 : 0, m.occupied_thresh, m.free_thresh, g.width(), g.height(), g.resolution(),
-      format_measured(g.width_m(), g.resolution()), format_measured(g.height_m(), g.resolution()),
-      m.origin.x, m.origin.y, m.origin.yaw, n_free, percent(n_free, n), n_occ, percent(n_occ, n),
-      n_unk, percent(n_unk, n));
+      o.yaml, m.image_path,
+      map.image_format == "PNG" ? "PNG " + std::string(png_color_name(map.image_channels))
+                                : map.image_format,
+      map.image_maxval, to_string(m.mode), m.negate ? 1 : 0, m.occupied_thresh, m.free_thresh,
+      g.width(), g.height(), g.resolution(), format_measured(g.width_m(), g.resolution()),
+      format_measured(g.height_m(), g.resolution()), m.origin.x, m.origin.y, m.origin.yaw, n_free,
+      percent(n_free, n), n_occ, percent(n_occ, n), n_unk, percent(n_unk, n));
   if (!o.png.empty()) std::cout << "picture   " << o.png << "\n";
   return 0;
 }
@@ -83,7 +87,7 @@ void add_map_command(CLI::App& app, int& exit_code) {
   // shared_ptr: the options must outlive this function, until CLI11 runs the callback.
   auto opts = std::make_shared<MapOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "map", "Load a ROS map_server map (YAML + PGM) and print what Strata sees in it");
+      "map", "Load a ROS map_server map (YAML + PGM or PNG) and print what Strata sees in it");
   cmd->add_option("MAP_YAML", opts->yaml, "the map's YAML file")->required();
   cmd->add_flag(
       "--json", opts->json,

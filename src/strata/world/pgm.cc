@@ -1,4 +1,5 @@
 // PGM (Netpbm greyscale) reading for ros_map.h: P5 binary and P2 ASCII.
+// (load_ros_map sends a file with the PNG signature to read_png instead.)
 #include <cctype>
 #include <cerrno>
 #include <cstdio>
@@ -136,7 +137,7 @@ PgmImage read_pgm(const std::string& path) {
     if (PgmReader::is_eof(m0)) {
       found = "an empty file";
     } else if (m0 == 0x89 && m1 == 'P') {
-      found = "a PNG image";
+      found = "a PNG signature cut short";  // a whole one goes to read_png
     } else {
       // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on `" " + string`.
       const bool both_text = !PgmReader::is_eof(m1) && std::isprint(m0) && std::isprint(m1);
@@ -153,7 +154,10 @@ PgmImage read_pgm(const std::string& path) {
         }
       }
     }
-    r.fail(magic_at, "not a PGM image: expected magic P5 (binary) or P2 (ASCII), found " + found);
+    r.fail(magic_at,
+           "not a PGM or PNG image: expected magic P5 (binary) or P2 (ASCII), or the PNG "
+           "signature, found " +
+               found);
   }
   img.ascii = m1 == '2';
   if (!PgmReader::is_eof(r.peek()) && !PgmReader::is_space(r.peek()) && r.peek() != '#') {

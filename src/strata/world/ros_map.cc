@@ -315,6 +315,75 @@ RosMap ros_map_from_image(const RosMapMetadata& metadata, const PgmImage& image)
   return map;
 }
 
+std::string_view png_color_name(int channels) {
+  switch (channels) {
+    case 1:
+      return "grey";
+    case 2:
+      return "grey+alpha";
+    case 3:
+      return "RGB";
+    case 4:
+      return "RGBA";
+    default:
+      return "unknown";
+  }
+}
+
+std::int8_t png_occupancy_value(const RosMapMetadata& m, const std::uint8_t* pixel, int channels) {
+  const bool has_alpha = channels == 2 || channels == 4;
+  const int alpha = has_alpha ? pixel[channels - 1] : 255;
+  // map_server's mean: grey+alpha arrives from SDL_image as RGBA with three
+  // equal colour channels; trinary averages alpha in, the other modes not.
+  const int colour = channels <= 2 ? 3 * pixel[0] : pixel[0] + pixel[1] + pixel[2];
+  const bool with_alpha = has_alpha && m.mode == MapMode::kTrinary;
+  const int sum = colour + (with_alpha ? alpha : 0);
+  const int n = 3 + (with_alpha ? 1 : 0);
+  double mean = channels == 1 ? pixel[0] : static_cast<double>(sum) / n;
+  if (m.negate) mean = 255.0 - mean;
+  if (m.mode == MapMode::kRaw) {
+    const long w = std::lround(mean);
+    return w <= 100 ? static_cast<std::int8_t>(w) : std::int8_t{-1};
+  }
+  // For a grey pixel v this is (255 - v) / 255.0, the PGM rule to the bit.
+  const double p = (255.0 - mean) / 255.0;
+  if (p > m.occupied_thresh) return 100;
+  if (p < m.free_thresh) return 0;
+  if (m.mode == MapMode::kTrinary || alpha == 0) return -1;
+  const double ratio = (p - m.free_thresh) / (m.occupied_thresh - m.free_thresh);
+  return static_cast<std::int8_t>(1 + static_cast<int>(98.0 * ratio));
+}
+
+RosMap ros_map_from_png(const RosMapMetadata& metadata, const PngImage& image) {
+  if (image.width <= 0 || image.height <= 0 || image.channels < 1 || image.channels > 4 ||
+      image.samples.size() != static_cast<std::size_t>(image.width) *
+                                  static_cast<std::size_t>(image.height) *
+                                  static_cast<std::size_t>(image.channels)) {
+    throw std::invalid_argument("ros_map_from_png: image size and samples disagree");
+  }
+  RosMap map;
+  map.metadata = metadata;
+  map.image_maxval = 255;
+  map.image_format = "PNG";
+  map.image_channels = image.channels;
+  map.grid = OccupancyGrid(image.width, image.height, metadata.resolution, metadata.origin,
+                           CellState::kUnknown);
+  map.occupancy.resize(map.grid.size());
+  const auto c = static_cast<std::size_t>(image.channels);
+  const std::size_t row_bytes = static_cast<std::size_t>(image.width) * c;
+  for (int row = 0; row < image.height; ++row) {
+    const int iy = image.height - 1 - row;  // image row 0 is the top of the map
+    const std::uint8_t* src = image.samples.data() + static_cast<std::size_t>(row) * row_bytes;
+    for (int ix = 0; ix < image.width; ++ix) {
+      const std::int8_t v =
+          png_occupancy_value(metadata, src + static_cast<std::size_t>(ix) * c, image.channels);
+      map.occupancy[map.grid.linear(ix, iy)] = v;
+      map.grid.set(ix, iy, cell_state_of(metadata, v));
+    }
+  }
+  return map;
+}
+
 RosMap load_ros_map(const std::string& yaml_path) {
   std::error_code ec;
   if (std::filesystem::is_directory(yaml_path, ec)) {
@@ -346,7 +415,13 @@ RosMap load_ros_map(const std::string& yaml_path) {
     throw InputError(meta.image_location, "image",
                      "cannot open '" + meta.image_path + "': " + std::strerror(errno));
   }
-  RosMap map = ros_map_from_image(meta, read_pgm(meta.image_path));
+  RosMap map;
+  if (is_png_file(meta.image_path)) {
+    map = ros_map_from_png(meta, read_png(meta.image_path));
+  } else {
+    map = ros_map_from_image(meta, read_pgm(meta.image_path));
+    map.image_format = map.image_ascii ? "P2" : "P5";
+  }
   map.yaml_path = yaml_path;
   map.warnings = std::move(warnings);
   return map;

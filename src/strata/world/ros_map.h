@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// ROS map_server map files (a YAML file plus a PGM image) loaded exactly as
+/// ROS map_server map files (a YAML file plus a PGM or PNG image) loaded as
 /// map_server (ROS 1 `map_server/image_loader.cpp`) interprets them.
 ///
 /// YAML keys: `image` (path, relative to the YAML file's folder unless
@@ -11,7 +11,22 @@
 /// map_server does, but reported in RosMap::warnings.
 ///
 /// Image: binary P5 or ASCII P2 PGM, comment lines (`#` to end of line)
-/// anywhere in the header, maxval 1..65535 (16-bit samples big-endian in P5).
+/// anywhere in the header, maxval 1..65535 (16-bit samples big-endian in P5);
+/// or PNG (told by its signature, whatever the file's name): grey,
+/// grey+alpha, RGB or RGBA, as 8-bit samples (16-bit ones by their high byte,
+/// grey below 8 bits widened, a palette expanded to its colours, a tRNS
+/// chunk as alpha; as SDL_image hands them to map_server).
+///
+/// A PNG pixel is first made one grey value v (0..255, M = 255) by
+/// map_server's rule, the mean of its channels: in `trinary` mode of all of
+/// them, alpha included (grey+alpha counts as RGBA with r = g = b, so
+/// v = (3·g + a) / 4); in `scale` and `raw` of the colour channels only.
+/// Then v is classified as a PGM sample below, except that in `scale` a
+/// fully transparent pixel (alpha 0) between the thresholds is unknown (−1),
+/// and that `raw` rounds a fractional mean. Deviations from map_server, where
+/// its image library gets in the way: a palette image is read as its colours
+/// (map_server averages the palette indices), and an RGB image without alpha
+/// is opaque (map_server's `scale` takes its blue channel for alpha).
 ///
 /// Per pixel of value v with maxval M (M = 255 for ordinary maps):
 ///   p = (M − v) / M, or p = v / M when negate is set;
@@ -62,6 +77,25 @@ struct PgmImage {
 /// Throws InputError (field `image`).
 PgmImage read_pgm(const std::string& path);
 
+/// A PNG image as 8-bit samples, after the transforms described above.
+struct PngImage {
+  int width = 0;
+  int height = 0;
+  int channels = 1;                   ///< 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
+  int bit_depth = 8;                  ///< in the file
+  bool palette = false;               ///< the file held palette indices
+  std::vector<std::uint8_t> samples;  ///< row-major, channels interleaved, row 0 = TOP row
+};
+
+/// "grey", "grey+alpha", "RGB" or "RGBA".
+std::string_view png_color_name(int channels);
+
+/// Does the file start with the PNG signature?
+bool is_png_file(const std::string& path);
+
+/// Reads a PNG file through libpng. Throws InputError (field `image`).
+PngImage read_png(const std::string& path);
+
 /// The map_server YAML fields, validated.
 struct RosMapMetadata {
   std::string image;              ///< as written in the YAML
@@ -87,6 +121,8 @@ struct RosMap {
   RosMapMetadata metadata;
   int image_maxval = 255;
   bool image_ascii = false;
+  std::string image_format = "P5";  ///< "P5", "P2" or "PNG"
+  int image_channels = 1;           ///< PNG: 1 grey, 2 grey+alpha, 3 RGB, 4 RGBA
   OccupancyGrid grid;
   /// nav_msgs/OccupancyGrid data (−1 unknown, 0..100), same layout as `grid`
   /// (row-major, row 0 at the bottom), for every mode.
@@ -104,6 +140,15 @@ CellState cell_state_of(const RosMapMetadata& metadata, std::int8_t occupancy);
 /// Throws std::invalid_argument when the image is inconsistent (sample count
 /// not width x height, a sample above maxval): read_pgm never returns one.
 RosMap ros_map_from_image(const RosMapMetadata& metadata, const PgmImage& image);
+
+/// The nav_msgs value (−1..100) of one PNG pixel (`channels` samples) by
+/// the rules above.
+std::int8_t png_occupancy_value(const RosMapMetadata& metadata, const std::uint8_t* pixel,
+                                int channels);
+
+/// Builds the grid from an already read PNG image. Throws
+/// std::invalid_argument when the image is inconsistent (read_png never returns one).
+RosMap ros_map_from_png(const RosMapMetadata& metadata, const PngImage& image);
 
 /// Loads `yaml_path` and its image. Throws InputError.
 RosMap load_ros_map(const std::string& yaml_path);

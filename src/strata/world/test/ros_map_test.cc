@@ -329,10 +329,11 @@ TEST_F(SyntheticMap, BadImagesNameTheImageAndThePosition) {
   const std::string img = (dir_ / "i.pgm").string();
   const std::pair<std::string, std::string> cases[] = {
       {"P6\n1 1\n255\n\x01\x02\x03",
-       ":1:1: image: not a PGM image: expected magic P5 (binary) or P2 (ASCII), found 'P6'"},
+       ":1:1: image: not a PGM or PNG image: expected magic P5 (binary) or P2 (ASCII), or the "
+       "PNG signature, found 'P6'"},
       {"\x89PNG\r\n",
-       ":1:1: image: not a PGM image: expected magic P5 (binary) or P2 (ASCII), "
-       "found a PNG image"},
+       ":1:1: image: not a PGM or PNG image: expected magic P5 (binary) or P2 (ASCII), or the "
+       "PNG signature, found a PNG signature cut short"},
       {"P5\n# c\n4 x\n255\n",
        ":3:3: image: expected the height (a non-negative integer), found 'x'"},
       {"P5\n0 4\n255\n", ":2:1: image: width must be positive, found 0"},
@@ -349,8 +350,8 @@ TEST_F(SyntheticMap, BadImagesNameTheImageAndThePosition) {
        ":5:3: image: expected a pixel value (a non-negative integer), found 'z'"},
       {"P5\n1 1\n10\n\x0b", ": image: pixel (0, 0) value 11 exceeds maxval 10"},
       {"",
-       ":1:1: image: not a PGM image: expected magic P5 (binary) or P2 (ASCII), found an empty "
-       "file"},
+       ":1:1: image: not a PGM or PNG image: expected magic P5 (binary) or P2 (ASCII), or the "
+       "PNG signature, found an empty file"},
   };
   for (const auto& [bytes, tail] : cases) {
     write("i.pgm", bytes);
