@@ -405,12 +405,20 @@ PortSpecs holder_ports() {
 // the persons' forbidden regions.
 class HoldComponent final : public Component {
  public:
-  explicit HoldComponent(MissionContext& ctx) : Component(holder_ports()), ctx_(ctx) {
-    solver_ = make_mpc_solver("native", ctx.scenario->control);
-  }
+  explicit HoldComponent(MissionContext& ctx) : Component(holder_ports()), ctx_(ctx) {}
 
  private:
-  void do_activate(std::string_view) override { has_hold_ = false; }
+  // The solver is control.solver unless the mode names one, as for `mpc`.
+  void do_activate(std::string_view algorithm) override {
+    has_hold_ = false;
+    const std::string name =
+        algorithm.empty() ? ctx_.scenario->control.solver : std::string(algorithm);
+    if (name == solver_name_) return;
+    solver_name_ = name;
+    solver_ = make_mpc_solver(name, ctx_.scenario->control);
+    workspace_.reset();
+    previous_.clear();
+  }
 
   Pose2 safe_spot(const Pose2& pose, const PersonTracks& tracks) const {
     const Scenario& sc = *ctx_.scenario;
@@ -456,7 +464,7 @@ class HoldComponent final : public Component {
 
   void do_step(ComponentContext& c) override {
     const Pose2* pose = c.input_as<Pose2>("pose");
-    if (pose == nullptr) return;
+    if (pose == nullptr || !solver_) return;
     const PersonTracks* tracks = c.input_as<PersonTracks>("tracks");
     if (!has_hold_) {
       hold_ = *pose;
@@ -479,7 +487,7 @@ class HoldComponent final : public Component {
     problem_.has_goal = false;
     problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
     solver_->solve_into(problem_, previous_, workspace_, result_);
-    record(ctx_, c.time_s(), "holder", "native", result_, "");
+    record(ctx_, c.time_s(), "holder", solver_name_, result_, "");
     const bool ok = result_.ok();
     previous_ = result_.inputs;
     c.send("command", command_of(result_, ok));
@@ -487,6 +495,7 @@ class HoldComponent final : public Component {
   }
 
   MissionContext& ctx_;
+  std::string solver_name_;
   std::unique_ptr<MpcSolver> solver_;
   std::unique_ptr<MpcWorkspace> workspace_;
   MpcProblem problem_;
@@ -593,7 +602,7 @@ void register_control_components(ComponentRegistry& registry, MissionContext& co
   registry.add({.type = "hold_position",
                 .description = "stands still at a safe pose, stepping aside for persons",
                 .ports = holder_ports(),
-                .algorithms = {},
+                .algorithms = with_default(mpc_solver_names(), context.scenario->control.solver),
                 .factory = [&context](const ComponentDecl&) {
                   return std::make_unique<HoldComponent>(context);
                 }});

@@ -30,7 +30,11 @@ struct RobotParams {
   double speed_max_m_s = 1.0;
   double turn_rate_min_rad_s = -1.0;
   double turn_rate_max_rad_s = 1.0;
-  double slow_radius_m = 1.2;  ///< r_slow: z2 inside this circle around a person
+  /// r_slow: z2 (half speed) inside this circle around a person. The paper
+  /// gives no value; 0.8 m is the one the shipped kitchen was tuned with
+  /// (scenarios/kitchen.yaml says why), so that a scenario that leaves it out
+  /// drives like the kitchen.
+  double slow_radius_m = 0.8;
 
   RobotInput input_min() const { return {speed_min_m_s, turn_rate_min_rad_s}; }
   RobotInput input_max() const { return {speed_max_m_s, turn_rate_max_rad_s}; }

@@ -24,7 +24,7 @@
 ///     radius: 0.3
 ///     speed: [-0.2, 1.0]          # input bounds on u1 = v, m/s (min <= 0 < max)
 ///     turn_rate: [-1.0, 1.0]      # input bounds on u2 = ω, rad/s (min < 0 < max)
-///     slow_radius: 1.2            # r_slow of location z2
+///     slow_radius: 0.8            # r_slow of location z2 (the default; hybrid/robot.h says why)
 ///     start: {x: 1, y: 1, phi: 0}
 ///   persons:
 ///     - name: anna

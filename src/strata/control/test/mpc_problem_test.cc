@@ -13,6 +13,7 @@ namespace {
 
 TEST(MpcProblem, EvaluateIsTheAutomatonsSimulation) {
   MpcProblem p = test::straight_problem();
+  p.robot.slow_radius_m = 1.2;  // the robot, 2 m from the person, enters the circle at step 10
   p.persons.push_back(test::standing_person(Vec2(0.0, 2.0), p.horizon()));
   std::vector<RobotInput> u(10, RobotInput(1.0, 0.2));
   std::vector<RobotState> x(11);

@@ -204,6 +204,28 @@ planning: {cell_size_m: 0.35, heading_bins: 4, primitive_time_s: 2.0, speed_fact
   EXPECT_NEAR(leg->reference.back().y, 1.5, 1e-9);
 }
 
+// One default per parameter: hold_position solves with control.solver, as
+// mpc does, not with a solver of its own.
+TEST(Mission, HoldPositionSolvesWithTheControlSolver) {
+  Scenario sc = load_scenario_file(kPassage);
+  ExecutiveConfig unused;
+  apply_setting("control.solver=mppi", sc, unused);
+  const MissionResult r = run_mission(sc, passage_options());
+  int holder = 0;
+  for (const MpcSolveRecord& m : r.trace.mpc) {
+    if (m.component != "holder") continue;
+    ++holder;
+    EXPECT_EQ(m.solver, "mppi");
+  }
+  EXPECT_GT(holder, 0) << "hold_position never ran";
+}
+
+// The robot's defaults are the kitchen's: a scenario that leaves slow_radius
+// out drives like the shipped one.
+TEST(Defaults, TheRobotsSlowRadiusDefaultIsTheKitchens) {
+  EXPECT_EQ(RobotParams{}.slow_radius_m, builtin_kitchen().robot.slow_radius_m);
+}
+
 TEST(Settings, SetAssignsThroughTheParamVisitor) {
   Scenario sc = load_scenario_file(kPassage);
   ExecutiveConfig cfg;

@@ -54,7 +54,9 @@ TEST(RobotAutomaton, SwitchesToZ2OnTheStepTheGuardBecomesTrueAndBack) {
 }
 
 TEST(RobotAutomaton, Z2HalvesTheDistanceDrivenOnTheSwitchingStep) {
-  const HybridAutomaton ha = make_robot_automaton(RobotParams{});
+  RobotParams params;
+  params.slow_radius_m = 1.2;
+  const HybridAutomaton ha = make_robot_automaton(params);
   Eigen::VectorXd u(2);
   u << 1.0, 0.0;
   HybridState s{.location = kRobotZ1, .x = Eigen::Vector3d(0.0, 0.0, 0.0)};
