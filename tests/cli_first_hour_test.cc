@@ -1,5 +1,5 @@
 // What a new user meets in the first hour (issue 18), through the built
-// binary: sizes without float noise; PNG maps.
+// binary: sizes without float noise; scenario keys that do nothing reported, the executive block of a scenario file; PNG maps.
 
 #include <gtest/gtest.h>
 #include <png.h>
@@ -30,6 +30,12 @@ class Scratch : public strata::test::ScratchDir {
 
 std::string quoted(const fs::path& p) {
   return "'" + p.string() + "'";
+}
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
 }
 
 // ---- sizes ------------------------------------------------------------------
@@ -88,6 +94,91 @@ TEST(Sizes, TheSharedDepotMapPrintsItsSizeWithoutFloatNoise) {
   const Outcome m = tmp.strata("map " + quoted(depot));
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_NE(m.out.find("= 30.2 m x 15.35 m\n"), std::string::npos) << m.out;
+}
+
+// ---- keys without effect, the executive block -------------------------------
+
+TEST(UnusedKeys, ValidateReportsDurationOfAMissionAsUnused) {
+  const Scratch tmp;
+  const Outcome o = tmp.strata("validate scenarios/kitchen.yaml");
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  EXPECT_EQ(o.out.rfind("ok: scenarios/kitchen.yaml: kitchen: map 8 x 6 m", 0), 0u) << o.out;
+  EXPECT_NE(o.out.find(", 6 tasks, at most 900 s (executive.max_mission_s)\n"), std::string::npos)
+      << o.out;
+  const std::string want =
+      "[warning] scenarios/kitchen.yaml:11:13: duration_s: unused by a mission (run, campaign): "
+      "a scenario with tasks runs until they are done or executive.max_mission_s has passed; "
+      "duration_s limits a scenario without tasks\n";
+  EXPECT_EQ(o.err, want);
+}
+
+// A copy of the passage without the lines that start with `drop` (a key of
+// the top level must not repeat) and with `extra` appended; `extra_line` is
+// the line number `extra` starts on.
+fs::path passage_with(const Scratch& tmp, const std::string& extra,
+                      const std::vector<std::string>& drop = {}, int* extra_line = nullptr) {
+  std::string text = read_file(fs::path(STRATA_SOURCE_DIR) / "tests/data/passage/passage.yaml");
+  for (const std::string& d : drop) {
+    const auto at = text.find("\n" + d);
+    EXPECT_NE(at, std::string::npos) << d;
+    if (at != std::string::npos) text.erase(at + 1, text.find('\n', at + 1) - at);
+  }
+  if (extra_line != nullptr) *extra_line = count_of(text, "\n") + 1;
+  const fs::path p = tmp / "passage.yaml";
+  std::ofstream(p) << text << extra;
+  return p;
+}
+
+TEST(UnusedKeys, TheExecutiveBlockOfAScenarioSetsTheMissionLimit) {
+  const Scratch tmp;
+  const fs::path file = passage_with(tmp, "executive:\n  max_mission_s: 20\n", {"duration_s"});
+  const Outcome v = tmp.strata("validate " + quoted(file));
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_EQ(v.err, "");  // no duration_s any more: nothing unused
+  EXPECT_NE(v.out.find(", 1 tasks, at most 20 s (executive.max_mission_s)"), std::string::npos)
+      << v.out;
+  const Outcome r =
+      tmp.strata("run " + quoted(file) + " --json --no-figures --out " + quoted(tmp / "r"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LE(j.at("sim_time_s").get<double>(), 20.0 + 1e-9);
+  EXPECT_EQ(j.at("deliveries_done").get<int>(), 0);  // the passage takes longer than 20 s
+  // --set still wins over the file.
+  const Outcome s = tmp.strata("run " + quoted(file) +
+                               " --json --no-figures --set executive.max_mission_s=120 --out " +
+                               quoted(tmp / "s"));
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_EQ(nlohmann::json::parse(s.out).at("deliveries_done").get<int>(), 1);
+}
+
+TEST(UnusedKeys, ABadExecutiveBlockIsOneLineWithItsPosition) {
+  const Scratch tmp;
+  int line = 0;
+  const fs::path file = passage_with(tmp, "executive:\n  max_mision_s: 20\n", {}, &line);
+  const Outcome v = tmp.strata("validate " + quoted(file));
+  EXPECT_EQ(v.exit_code, 2);
+  EXPECT_EQ(v.err, file.string() + ":" + std::to_string(line + 1) +
+                       ":3: executive.max_mision_s: unknown key (did you mean 'max_mission_s'?)\n");
+  const fs::path range = passage_with(tmp, "executive: {max_mission_s: -1}\n", {}, &line);
+  const Outcome r = tmp.strata("run " + quoted(range));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err.rfind(
+                range.string() + ":" + std::to_string(line) + ":28: executive.max_mission_s: ", 0),
+            0u)
+      << r.err;
+}
+
+TEST(UnusedKeys, AScenarioWithoutTasksUsesDurationNotTheMissionLimit) {
+  const Scratch tmp;
+  int line = 0;
+  const fs::path file =
+      passage_with(tmp, "executive: {max_mission_s: 30}\n", {"tasks:", "  - {object: box"}, &line);
+  const Outcome v = tmp.strata("validate " + quoted(file));
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_NE(v.out.find(", 0 tasks, 120 s\n"), std::string::npos) << v.out;
+  EXPECT_EQ(v.err, "[warning] " + file.string() + ":" + std::to_string(line) +
+                       ":28: executive.max_mission_s: unused: a scenario without tasks runs for "
+                       "duration_s; max_mission_s limits a mission\n");
 }
 
 // ---- PNG maps ---------------------------------------------------------------

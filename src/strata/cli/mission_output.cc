@@ -18,6 +18,7 @@ Scenario load_with_settings(const std::string& path, const std::vector<std::stri
                             ExecutiveConfig& executive) {
   Scenario sc = path.empty() || path == "kitchen" ? builtin_kitchen() : load_scenario_file(path);
   for (const std::string& w : sc.warnings) spdlog::warn("{}", w);
+  apply_scenario_executive(sc, executive);  // the file's block, then --set over it
   for (const std::string& s : settings) apply_setting(s, sc, executive);
   // Checked once all are applied: one --set may fix what another spoilt.
   if (!settings.empty() && sc.planning.integration_steps() > kMaxIntegrationStepsPerPrimitive) {

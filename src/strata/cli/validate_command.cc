@@ -11,7 +11,9 @@
 #include "strata/core/error.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
+#include "strata/executive/settings.h"
 #include "strata/scenario/scenario.h"
+#include "strata/scenario/yaml_field.h"
 
 namespace strata::cli {
 namespace {
@@ -47,10 +49,12 @@ std::unique_ptr<PlanningLayer> check_planning_abstraction(const Scenario& sc,
 // The adaptation block (components, channels, modes, predicates) is checked
 // when the executive builds its system, so validate lets it do that and run
 // one control tick: the same code and the same messages as `run`.
-void check_executive(const Scenario& sc, PlanningLayer& planning) {
+void check_executive(const Scenario& sc, const ExecutiveConfig& executive,
+                     PlanningLayer& planning) {
   Scenario one_tick = sc;
   one_tick.duration_s = sc.control.dt_s;
   MissionOptions mo;
+  mo.executive = executive;
   mo.executive.max_mission_s = sc.control.dt_s;  // a mission with tasks runs to this limit
   mo.planning = &planning;
   mo.record_samples = false;
@@ -68,14 +72,24 @@ void add_validate_command(CLI::App& app, int& exit_code) {
       "validate",
       "Check a scenario file: keys, types, ranges, map, places, reachability, and\n"
       "the planning abstraction Σ built from it (every task's places reachable in it),\n"
-      "then builds the executive's components and modes and runs one control tick");
+      "then builds the executive's components and modes and runs one control tick;\n"
+      "warns of keys that `run` would ignore (duration_s in a scenario with tasks)");
   cmd->add_option("SCENARIO", *path, "scenario YAML file")->required();
   cmd->callback([path, &exit_code] {
     const Scenario scenario = load_scenario_file(*path);
     for (const std::string& w : scenario.warnings) spdlog::warn("{}", w);
+    ExecutiveConfig executive;
+    apply_scenario_executive(scenario, executive);
     const std::unique_ptr<PlanningLayer> planning = check_planning_abstraction(scenario, *path);
-    check_executive(scenario, *planning);
-    std::cout << fmt::format("ok: {}: {}\n", *path, scenario_summary(scenario));
+    check_executive(scenario, executive, *planning);
+    // Keys `run` would ignore: valid, but not what the user meant.
+    for (const std::string& u : scenario.unused) spdlog::warn("{}", u);
+    std::string summary = scenario_summary(scenario);
+    if (!scenario.tasks.empty()) {
+      summary += fmt::format(", at most {} s (executive.max_mission_s)",
+                             format_number(executive.max_mission_s));
+    }
+    std::cout << fmt::format("ok: {}: {}\n", *path, summary);
     exit_code = 0;
   });
 }

@@ -9,6 +9,7 @@
 
 #include "strata/core/error.h"
 #include "strata/core/params.h"
+#include "strata/scenario/yaml_field.h"
 
 namespace strata {
 namespace {
@@ -106,6 +107,11 @@ bool set_in(Block& block, const std::string& key, const std::string& rest,
 }
 
 }  // namespace
+
+void apply_scenario_executive(const Scenario& scenario, ExecutiveConfig& executive) {
+  if (!scenario.executive.IsDefined() || scenario.executive.IsNull()) return;
+  read_params(YamlField(scenario.executive, scenario.source, "executive"), executive);
+}
 
 void apply_setting(const std::string& assignment, Scenario& sc, ExecutiveConfig& executive) {
   const auto eq = assignment.find('=');

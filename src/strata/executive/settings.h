@@ -16,6 +16,13 @@
 
 namespace strata {
 
+/// Applies the scenario file's `executive:` block (any ExecutiveConfig field,
+/// e.g. `executive: {max_mission_s: 300}`) to `executive`, checked like the
+/// file's other blocks. Callers apply it before the `--set` assignments.
+/// @throws InputError `file:line:column: executive.<field>: ...` for an
+///   unknown key or a value of the wrong type or out of range.
+void apply_scenario_executive(const Scenario& scenario, ExecutiveConfig& executive);
+
 /// Applies one `key=value` assignment.
 /// @throws InputError (file `--set`, field = the key) for an unknown key, a
 ///   missing `=`, or a value of the wrong type or out of range.

@@ -116,7 +116,7 @@ class Loader {
     const YamlField root(parse_yaml_document(text, file_), file_);
     root.require_map();
     root.check_keys({"name", "duration_s", "seed", "map", "places", "robot", "persons", "sensing",
-                     "tasks", "planning", "control", "knowledge_base", "adaptation"});
+                     "tasks", "planning", "control", "knowledge_base", "executive", "adaptation"});
     sc_.source = file_;
     read_name(root.required("name"));
     if (root["duration_s"].present()) sc_.duration_s = positive(root["duration_s"], 86400.0);
@@ -149,12 +149,37 @@ class Loader {
       adaptation.require_map();
       sc_.adaptation = adaptation.node();
     }
+    const YamlField executive = root["executive"];
+    if (executive.present()) {
+      executive.require_map();
+      sc_.executive = executive.node();
+    }
+    note_unused(root);
     build_world(map);
     check_geometry();
     return std::move(sc_);
   }
 
  private:
+  // Keys that `run` would silently ignore, so that `validate` can say so.
+  void note_unused(const YamlField& root) {
+    auto note = [&](const YamlField& f, const std::string& why) {
+      sc_.unused.push_back(format_input_error(f.location(), f.path(), why));
+    };
+    const YamlField duration = root["duration_s"];
+    if (!sc_.tasks.empty() && duration.present()) {
+      note(duration,
+           "unused by a mission (run, campaign): a scenario with tasks runs until they are done "
+           "or executive.max_mission_s has passed; duration_s limits a scenario without tasks");
+    }
+    const YamlField executive = root["executive"];
+    if (sc_.tasks.empty() && executive.present() && executive["max_mission_s"].present()) {
+      note(executive["max_mission_s"],
+           "unused: a scenario without tasks runs for duration_s; max_mission_s limits a "
+           "mission");
+    }
+  }
+
   void read_name(const YamlField& f) {
     const std::string name = f.as_string();
     if (!is_plain_name(name)) {
@@ -566,12 +591,14 @@ Scenario builtin_kitchen() {
 
 std::string scenario_summary(const Scenario& s) {
   const OccupancyGrid& g = s.grid;
-  return fmt::format(
-      "{}: map {} x {} m ({} x {} cells, {} m), {} places, {} persons, {} tasks, {} s", s.name,
-      format_measured(g.width_m(), g.resolution()), format_measured(g.height_m(), g.resolution()),
-      g.width(), g.height(),
-      format_number(g.resolution()), s.places.size(), s.persons.size(), s.tasks.size(),
-      format_number(s.duration_s));
+  std::string line =
+      fmt::format("{}: map {} x {} m ({} x {} cells, {} m), {} places, {} persons, {} tasks",
+                  s.name, format_measured(g.width_m(), g.resolution()),
+                  format_measured(g.height_m(), g.resolution()), g.width(), g.height(),
+                  format_number(g.resolution()), s.places.size(), s.persons.size(), s.tasks.size());
+  // A mission's time limit is the executive's (executive.max_mission_s).
+  if (s.tasks.empty()) line += fmt::format(", {} s", format_number(s.duration_s));
+  return line;
 }
 
 }  // namespace strata

@@ -42,7 +42,13 @@
 ///   planning: {...}               # PlanningConfig fields (planning/planning_config.h)
 ///   control: {...}                # ControlConfig fields
 ///   knowledge_base: {...}         # KnowledgeConfig fields
+///   executive: {max_mission_s: 900}   # ExecutiveConfig fields (executive/executive_config.h),
+///                                 #   kept as raw YAML; read by executive/settings.h
 ///   adaptation: {...}             # kept as raw YAML for the adaptation layer
+///
+/// `duration_s` limits a scenario without tasks; a mission (a scenario with
+/// tasks) runs until its tasks are done or executive.max_mission_s has
+/// passed. A key that has no effect so is listed in Scenario::unused.
 ///
 /// Validation checks everything and throws the FIRST problem found as an
 /// InputError `file:line:column: field: what is wrong`: unknown keys (with a
@@ -114,6 +120,11 @@ struct Scenario {
   ControlConfig control;
   KnowledgeConfig knowledge_base;
   YAML::Node adaptation;  ///< raw `adaptation:` block (parsed by the adaptation layer)
+  YAML::Node executive;   ///< raw `executive:` block (read by executive/settings.h)
+  /// Keys written in the file that have no effect on what `run` does with
+  /// it (`duration_s` in a scenario with tasks), one line each,
+  /// `file:line:column: key: why`. `validate` reports them.
+  std::vector<std::string> unused;
 
   /// The place called `name`, or nullptr.
   const PlaceSpec* find_place(std::string_view name) const;
@@ -141,8 +152,9 @@ Scenario builtin_kitchen();
 std::string_view builtin_kitchen_yaml();
 
 /// One line describing a loaded scenario, e.g.
-/// "kitchen: map 8 x 6 m (160 x 120 cells, 0.05 m), 4 places, 2 persons, 6 tasks, 60 s".
-/// Map sizes are printed with the decimals of the resolution (core/number_text.h).
+/// "kitchen: map 8 x 6 m (160 x 120 cells, 0.05 m), 5 places, 2 persons, 6 tasks", and
+/// for a scenario without tasks its duration_s: "..., 0 tasks, 60 s". Map sizes
+/// are printed with the decimals of the resolution (core/number_text.h).
 std::string scenario_summary(const Scenario& scenario);
 
 }  // namespace strata

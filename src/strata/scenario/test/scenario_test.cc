@@ -63,6 +63,29 @@ TEST(Scenario, BuiltinKitchenLoads) {
   EXPECT_EQ(s.grid.state_at(Vec2(3.5, 4.2)), CellState::kFree);
 }
 
+// A key that does nothing in a mission is listed where it is written.
+TEST(Scenario, DurationOfAScenarioWithTasksIsListedAsUnused) {
+  const Scenario kitchen = builtin_kitchen();
+  ASSERT_EQ(kitchen.unused.size(), 1u);
+  EXPECT_EQ(kitchen.unused[0].rfind("<builtin kitchen>:11:13: duration_s: unused by a mission", 0),
+            0u)
+      << kitchen.unused[0];
+  // Without tasks duration_s is the limit, so it is not unused.
+  const Scenario room = load_scenario_text(std::string(kRoom) + "duration_s: 30\n", "s.yaml");
+  EXPECT_TRUE(room.unused.empty());
+  EXPECT_EQ(scenario_summary(room).substr(scenario_summary(room).size() - 15), ", 0 tasks, 30 s");
+  // ... but a mission limit in the executive block is.
+  const Scenario limit =
+      load_scenario_text(std::string(kRoom) + "executive: {max_mission_s: 30}\n", "s.yaml");
+  ASSERT_EQ(limit.unused.size(), 1u);
+  EXPECT_EQ(limit.unused[0].rfind("s.yaml:11:28: executive.max_mission_s: unused", 0), 0u)
+      << limit.unused[0];
+  EXPECT_TRUE(limit.executive.IsMap());
+  EXPECT_EQ(error_of(std::string(kRoom) + "executive: 3\n")
+                .rfind("s.yaml:11:12: executive: expected a map, got ", 0),
+            0u);
+}
+
 // Map sizes print with the decimals of the resolution: a depot-sized grid
 // (604 x 307 cells at 0.05 m) is 30.2 x 15.35 m, not 30.200000000000003 x
 // 15.350000000000001 m.
