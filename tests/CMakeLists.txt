@@ -15,7 +15,7 @@ if(TARGET strata_cli_kb_bench_test)
   add_dependencies(strata_cli_kb_bench_test strata)
 endif()
 
-# What a new user meets first (issue 18): sizes, PNG maps.
+# What a new user meets first (issue 18): logs, sizes, unused keys, PNG maps.
 strata_add_test(strata_cli_first_hour_test SOURCES cli_first_hour_test.cc
   DEPS nlohmann_json::nlohmann_json PNG::PNG)
 if(TARGET strata_cli_first_hour_test)

@@ -1,5 +1,6 @@
 // What a new user meets in the first hour (issue 18), through the built
-// binary: sizes without float noise; scenario keys that do nothing reported, the executive block of a scenario file; PNG maps.
+// binary: logs on stderr only, sizes without float noise, scenario keys that
+// do nothing reported, the executive block of a scenario file, PNG maps.
 
 #include <gtest/gtest.h>
 #include <png.h>
@@ -36,6 +37,61 @@ int count_of(const std::string& text, const std::string& what) {
   int n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
   return n;
+}
+
+// ---- logs -------------------------------------------------------------------
+
+// The passage: a plan, an infeasible MPC solve, a replan, wait, resume, a
+// delivery; every kind of line there is.
+const std::string kPassage =
+    "run tests/data/passage/passage.yaml --set executive.max_mission_s=120 --no-figures --json";
+
+TEST(Logs, DebugLogsGoToStderrAndJsonOutputStaysValid) {
+  const Scratch tmp;
+  for (const std::string& args :
+       {"--log-level debug " + kPassage + " --out " + quoted(tmp / "a"),
+        kPassage + " --out " + quoted(tmp / "b") + " --log-level debug"}) {
+    SCOPED_TRACE(args);
+    const Outcome o = tmp.strata(args);
+    ASSERT_EQ(o.exit_code, 0) << o.err;
+    nlohmann::json j;
+    ASSERT_NO_THROW(j = nlohmann::json::parse(o.out)) << o.out.substr(0, 400);
+    EXPECT_EQ(j.at("deliveries_done").get<int>(), 1);
+    EXPECT_EQ(o.out.find("[info]"), std::string::npos);
+    // info: the mission, its legs, mode switches, plans and replans with trigger.
+    EXPECT_NE(o.err.find("[info] passage seed 7: 1 tasks, at most 120 s simulated"),
+              std::string::npos)
+        << o.err.substr(0, 2000);
+    EXPECT_NE(o.err.find(": leg 1 starts: to shelf to pick the box"), std::string::npos);
+    EXPECT_NE(o.err.find(": leg 1 ends at shelf after "), std::string::npos);
+    EXPECT_NE(o.err.find(": leg 2 starts: to desk to place the box"), std::string::npos);
+    EXPECT_NE(o.err.find(": leg 2 ends at desk after "), std::string::npos);
+    EXPECT_NE(o.err.find(": plan (new_goal) to shelf: "), std::string::npos);
+    EXPECT_NE(o.err.find(": replan (mpc_infeasible) to "), std::string::npos);
+    EXPECT_NE(o.err.find(": mode drive -> wait (!plan_feasible)"), std::string::npos);
+    EXPECT_NE(o.err.find("[info] passage seed 7: ended at t "), std::string::npos);
+    // debug: every failed MPC solve with its cause.
+    EXPECT_NE(o.err.find("[debug] passage seed 7: t "), std::string::npos);
+    EXPECT_NE(o.err.find(" mpc (native) infeasible: "), std::string::npos);
+    const int infeasible_solves = j.at("infeasible_solves").get<int>();
+    EXPECT_GT(infeasible_solves, 0);
+    EXPECT_GE(count_of(o.err, ") infeasible: "), infeasible_solves);
+  }
+}
+
+TEST(Logs, DefaultLevelIsQuietAndInfoHasNoDebugLines) {
+  const Scratch tmp;
+  const Outcome quiet = tmp.strata(kPassage + " --out " + quoted(tmp / "q"));
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+  const Outcome info =
+      tmp.strata(kPassage + " --out " + quoted(tmp / "i"), "STRATA_LOG_LEVEL=info");
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.err.find("[info]"), std::string::npos);
+  EXPECT_EQ(info.err.find("[debug]"), std::string::npos);
+  nlohmann::json parsed;
+  EXPECT_NO_THROW(parsed = nlohmann::json::parse(info.out));
+  EXPECT_TRUE(parsed.is_object());
 }
 
 // ---- sizes ------------------------------------------------------------------

@@ -1,3 +1,4 @@
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -34,16 +35,27 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 #endif
+  // Logs go to stderr: stdout carries the results (`--json` output a program
+  // parses). warn by default, so a campaign's hundreds of missions stay quiet;
+  // info adds each mission's legs, mode switches and (re)plans, debug every
+  // MPC solve that failed and why.
+  spdlog::set_default_logger(spdlog::stderr_color_mt("strata"));
   spdlog::set_pattern("[%l] %v");
-  spdlog::set_level(spdlog::level::info);
+  spdlog::set_level(spdlog::level::warn);
   if (const char* env = std::getenv("STRATA_LOG_LEVEL"); env && *env) set_log_level(env);
 
   CLI::App app{"strata: hierarchical behaviour planning of autonomous robots among moving people"};
   app.set_version_flag("--version", std::string("strata ") + strata::version());
-  app.add_option_function<std::string>("--log-level", set_log_level,
-                                       "trace, debug, info, warn, error, critical or off")
+  app.add_option_function<std::string>(
+         "--log-level", set_log_level,
+         "log to stderr at this level: warn (default), info (legs, mode switches, plans and "
+         "replans with their trigger), debug (also every failed MPC solve with its cause), "
+         "trace, error, critical or off; also $STRATA_LOG_LEVEL")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.require_subcommand(1);
+  // Options of the app (--log-level) may also follow the subcommand;
+  // subcommands inherit this setting when they are added below.
+  app.fallthrough();
 
   int exit_code = kExitOk;
   // One line per subcommand, in the order `--help` lists them.

@@ -4,7 +4,7 @@ strata_add_library(executive
           control_components.cc planner_component.cc mission.cc run_json.cc settings.cc
   PUBLIC_DEPS strata_scenario strata_hybrid strata_core strata_adaptation
               nlohmann_json::nlohmann_json
-  PRIVATE_DEPS strata_planning strata_control strata_knowledge fmt::fmt yaml-cpp)
+  PRIVATE_DEPS strata_planning strata_control strata_knowledge fmt::fmt spdlog::spdlog yaml-cpp)
 
 strata_add_test(strata_executive_test
   SOURCES test/simulator_test.cc

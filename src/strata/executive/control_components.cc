@@ -3,6 +3,9 @@
 // This file includes the control headers only (the planning layer's stay in
 // planner_component.cc).
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -270,6 +273,11 @@ void record(MissionContext& ctx, double t, const char* component, const std::str
   RunTrace& trace = *ctx.trace;
   if (r.status == MpcStatus::kInfeasible) {
     ++trace.infeasible_solves;
+  }
+  if (!r.ok()) {
+    spdlog::debug("{} seed {}: t {:.1f} s: {} ({}) {}: {}{}", ctx.scenario->name, ctx.seed, t,
+                  component, solver, to_string(r.status), to_string(r.cause.kind),
+                  r.cause.person >= 0 ? fmt::format(" (person {})", r.cause.person) : "");
   }
   MpcSolveRecord rec{.time_s = t,
                      .component = component,

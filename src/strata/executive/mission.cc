@@ -1,5 +1,7 @@
 #include "strata/executive/mission.h"
 
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -177,6 +179,12 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   }
 
   const double limit_s = sc.tasks.empty() ? sc.duration_s : opt.executive.max_mission_s;
+  // Log lines name the mission: a campaign runs several at once.
+  const std::string label = fmt::format("{} seed {}", sc.name, result.seed);
+  spdlog::info("{}: {} tasks, at most {} s simulated", label, sc.tasks.size(), limit_s);
+  int logged_leg = tasks.leg();
+  const PlaceSpec* logged_goal = tasks.goal();
+  double leg_start_s = 0.0;
   const auto max_steps = static_cast<std::int64_t>(std::ceil(limit_s / world.dt_s() - 1e-9));
   const double dt = world.dt_s();
   const double rr = sc.robot.radius_m;
@@ -193,6 +201,21 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     for (const std::string& a : actuators)
       steps_before.push_back(system.component(a)->step_count());
     system.step(t);
+    if (tasks.leg() != logged_leg || tasks.goal() != logged_goal) {
+      if (logged_goal != nullptr) {
+        spdlog::info("{}: t {:.1f} s: leg {} ends at {} after {:.1f} s", label, t, logged_leg + 1,
+                     logged_goal->name, t - leg_start_s);
+      }
+      if (const PlaceSpec* goal = tasks.goal()) {
+        const bool to_pick = tasks.phase() == TaskList::Phase::kToPickup;
+        spdlog::info("{}: t {:.1f} s: leg {} starts: to {} to {} the {}", label, t, tasks.leg() + 1,
+                     goal->name, to_pick ? "pick" : "place",
+                     tasks.records()[static_cast<std::size_t>(tasks.current())].object);
+      }
+      logged_leg = tasks.leg();
+      logged_goal = tasks.goal();
+      leg_start_s = t;
+    }
     RobotInput u = RobotInput::Zero();
     for (std::size_t i = 0; i < actuators.size(); ++i) {
       if (system.component(actuators[i])->step_count() == steps_before[i]) continue;
@@ -202,6 +225,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       }
     }
     if (auto sw = controller.update(t)) {
+      spdlog::info("{}: t {:.1f} s: mode {} -> {} ({})", label, t, sw->from, sw->to, sw->predicate);
       if (opt.on_switch) opt.on_switch(*sw, system);
     }
     if (opt.record_samples) {
@@ -270,6 +294,9 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   s.success = s.deliveries_done == s.deliveries_total && s.collisions_static == 0 &&
               s.collisions_person == 0;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  spdlog::info("{}: ended at t {:.1f} s in mode {}: {} of {} delivered, {} replans, {} contacts",
+               label, s.sim_time_s, s.final_mode, s.deliveries_done, s.deliveries_total, s.replans,
+               s.collisions_person + s.collisions_static);
   return result;
 }
 

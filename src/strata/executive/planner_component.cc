@@ -5,6 +5,7 @@
 // control layer's headers stay in control_components.cc).
 
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <chrono>
@@ -598,6 +599,9 @@ class PlannerComponent final : public Component {
     rec.wall_time_s = seconds_since(t0);
     if (!plan_feasible_) trace.event(t, "no_plan", reason_);
     if (trigger == "resume") trace.event(t, "resume", plan_feasible_ ? "plan" : "no plan");
+    spdlog::info("{} seed {}: t {:.1f} s: {} ({}) to {}: {}", ctx_.scenario->name, ctx_.seed, t,
+                 fresh ? "plan" : "replan", trigger, goal_name_,
+                 plan_feasible_ ? fmt::format("{} actions", rec.actions) : "no plan: " + reason_);
     trace.plans.push_back(std::move(rec));
   }
 
