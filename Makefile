@@ -1,7 +1,10 @@
-# The two set-up commands of the README. Both install the Debian packages first.
-.PHONY: demo test deps build asan clean format
+# The set-up commands of the README. Each installs the Debian packages first.
+.PHONY: demo test install check-readme deps build asan clean format
 
 PRESET ?= release
+# `make install` puts the strata binary in $(PREFIX)/bin, the libraries,
+# headers and the CMake package (find_package(Strata)) under $(PREFIX).
+PREFIX ?= /usr/local
 
 deps:
 	bash scripts/install-deps.sh
@@ -20,6 +23,13 @@ demo: build
 
 test: build
 	bash scripts/run-tests.sh $(PRESET)
+
+install: build
+	cmake --install build/$(PRESET) --prefix $(PREFIX)
+
+# Runs every shell command of the README against the built binary.
+check-readme: build
+	bash scripts/check-readme.sh build/$(PRESET)/src/strata/cli/strata
 
 asan:
 	$(MAKE) test PRESET=asan

@@ -30,3 +30,9 @@ if(NOT STRATA_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
+
+# Every command of the README's shell blocks, run against the built binary
+# (scripts/check-readme.sh says which lines it skips and why).
+add_test(NAME readme.commands
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-readme.sh $<TARGET_FILE:strata> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(readme.commands PROPERTIES TIMEOUT 300)
