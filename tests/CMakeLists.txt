@@ -36,3 +36,7 @@ endif()
 add_test(NAME readme.commands
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-readme.sh $<TARGET_FILE:strata> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme.commands PROPERTIES TIMEOUT 300)
+
+# The experience store under SIGKILL, two writers and a newer schema (issue 16).
+strata_add_test(strata_experience_crash_test SOURCES experience_crash_test.cc
+  DEPS strata_planning strata_knowledge SQLite::SQLite3)
