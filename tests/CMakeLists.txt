@@ -22,6 +22,14 @@ if(TARGET strata_cli_forecast_test)
   add_dependencies(strata_cli_forecast_test strata)
 endif()
 
+# What a new user meets first (issue 18): logs, sizes, unused keys, PNG maps.
+strata_add_test(strata_cli_first_hour_test SOURCES cli_first_hour_test.cc
+  DEPS nlohmann_json::nlohmann_json PNG::PNG)
+if(TARGET strata_cli_first_hour_test)
+  target_compile_definitions(strata_cli_first_hour_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
+  add_dependencies(strata_cli_first_hour_test strata)
+endif()
+
 # Sanitized static libraries need the sanitizer runtime in the consumer, so the
 # package test runs in the normal builds only.
 if(NOT STRATA_SANITIZE)
@@ -29,6 +37,12 @@ if(NOT STRATA_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
+
+# Every command of the README's shell blocks, run against the built binary
+# (scripts/check-readme.sh says which lines it skips and why).
+add_test(NAME readme.commands
+  COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-readme.sh $<TARGET_FILE:strata> ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(readme.commands PROPERTIES TIMEOUT 300)
 
 # The experience store under SIGKILL, two writers and a newer schema (issue 16).
 strata_add_test(strata_experience_crash_test SOURCES experience_crash_test.cc
