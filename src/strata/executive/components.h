@@ -61,6 +61,8 @@ struct MissionContext {
   PersonTrails* trails = nullptr;
   std::uint64_t seed = 1;
   bool record_mpc = true;  ///< keep every MPC solve in the trace
+  /// Also keep what each solve and forecast looked like (positions, for the replay page).
+  bool record_horizons = false;
 };
 
 /// Registers robot_sensor, task_list and knowledge_base.

@@ -230,6 +230,16 @@ class TrackerComponent final : public Component {
       }
     }
     person_forecasts(ctx_, tracks_, t, forecasts_);
+    if (ctx_.record_horizons) {
+      ForecastRecord rec{.time_s = t, .step_s = s.dt_s, .hypotheses = {}};
+      for (const ForecastPath& f : forecasts_) {
+        rec.hypotheses.push_back({.person = f.person,
+                                  .walking = f.walking,
+                                  .primary = f.primary,
+                                  .positions = f.positions});
+      }
+      ctx_.trace->forecasts.push_back(std::move(rec));
+    }
     c.send("person_threat",
            standing_threat(pose->position(), ctx_.scenario->robot.radius_m, forecasts_, s).threat);
   }
@@ -266,7 +276,7 @@ void fill_problem(const MissionContext& ctx, const Pose2& pose, const PersonTrac
 }
 
 void record(MissionContext& ctx, double t, const char* component, const std::string& solver,
-            const MpcResult& r, const char* kb) {
+            const MpcProblem& p, const MpcResult& r, const char* kb) {
   RunTrace& trace = *ctx.trace;
   if (r.status == MpcStatus::kInfeasible) {
     ++trace.infeasible_solves;
@@ -282,6 +292,20 @@ void record(MissionContext& ctx, double t, const char* component, const std::str
                      .cost = r.cost,
                      .kb = kb,
                      .used_fallback = r.used_fallback};
+  if (ctx.record_horizons) {
+    MpcHorizonRecord& h = rec.horizon;
+    for (const RobotState& x : r.states) h.predicted.emplace_back(x[0], x[1]);
+    for (const RobotState& y : p.reference) h.reference.emplace_back(y[0], y[1]);
+    for (std::size_t i = 0; i < p.persons.size(); ++i) {
+      const PersonForecast& f = p.persons[i];
+      h.forbidden.push_back(
+          {.person = static_cast<int>(i),
+           .radius_m = p.robot.radius_m + f.radius_m + p.config.person_margin_m,
+           .centres = f.positions.size() > 1
+                          ? std::vector<Vec2>(f.positions.begin() + 1, f.positions.end())
+                          : std::vector<Vec2>{}});
+    }
+  }
   trace.mpc.push_back(std::move(rec));
 }
 
@@ -357,7 +381,7 @@ class MpcComponent final : public Component {
     } else {
       solver_->solve_into(problem_, previous_, workspace_, result_);
     }
-    record(ctx_, c.time_s(), "mpc", solver_name_, result_, kb);
+    record(ctx_, c.time_s(), "mpc", solver_name_, problem_, result_, kb);
     const bool feasible = result_.ok();
     if (!feasible) {
       ctx_.trace->event(
@@ -369,7 +393,7 @@ class MpcComponent final : public Component {
       // for safety: the same problem without the terminal region.
       problem_.has_goal = false;
       solver_->solve_into(problem_, {}, workspace_, safe_);
-      record(ctx_, c.time_s(), "mpc_safety", solver_name_, safe_, "");
+      record(ctx_, c.time_s(), "mpc_safety", solver_name_, problem_, safe_, "");
       const MpcResult& applied = safe_.ok() ? safe_ : result_;
       previous_ = applied.inputs;
       c.send("command", command_of(applied, false));
@@ -479,7 +503,7 @@ class HoldComponent final : public Component {
     problem_.has_goal = false;
     problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
     solver_->solve_into(problem_, previous_, workspace_, result_);
-    record(ctx_, c.time_s(), "holder", "native", result_, "");
+    record(ctx_, c.time_s(), "holder", "native", problem_, result_, "");
     const bool ok = result_.ok();
     previous_ = result_.inputs;
     c.send("command", command_of(result_, ok));

@@ -149,7 +149,8 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                      .trace = &trace,
                      .trails = &trails,
                      .seed = result.seed,
-                     .record_mpc = true};
+                     .record_mpc = true,
+                     .record_horizons = opt.record_samples};
   const ComponentRegistry registry = make_executive_registry(ctx);
   const bool has_block = sc.adaptation.IsDefined() && !sc.adaptation.IsNull();
   const ModeSwitchDiagram diagram =
@@ -208,7 +209,8 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       result.samples.push_back({.time_s = t,
                                 .robot = world.robot_pose(),
                                 .persons = before,
-                                .mode = controller.current_mode()});
+                                .mode = controller.current_mode(),
+                                .location = world.robot_location()});
     }
 
     const Vec2 r0 = world.robot_pose().position();
@@ -245,7 +247,8 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     result.samples.push_back({.time_s = world.time_s(),
                               .robot = world.robot_pose(),
                               .persons = before,
-                              .mode = controller.current_mode()});
+                              .mode = controller.current_mode(),
+                              .location = world.robot_location()});
   }
 
   trace.mode_switches = controller.log();

@@ -79,6 +79,7 @@ struct TickSample {
   Pose2 robot{};
   std::vector<Vec2> persons{};
   std::string mode{};
+  RobotLocation location = RobotLocation::kZ1;
 };
 
 struct MissionResult {

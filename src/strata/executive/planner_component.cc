@@ -576,6 +576,7 @@ class PlannerComponent final : public Component {
         plan_feasible_ = true;
         reason_.clear();
         actions_.assign(g.actions.begin(), g.actions.end());
+        if (ctx_.record_horizons) rec.plan_poses = g.poses;
         const double gap = (from.position() - pose.position()).norm();
         const int n =
             static_cast<int>(std::ceil(gap / (a.params().speed_factor_m_s * a.substep_s())));

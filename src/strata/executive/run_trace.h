@@ -18,6 +18,21 @@
 
 namespace strata {
 
+/// What one MPC solve saw and answered, in positions, for drawing it (the
+/// replay page); recorded only when the mission keeps its samples.
+struct MpcHorizonRecord {
+  /// A person forecast as the solve's constraint: the robot's centre must
+  /// stay outside the circle of radius_m (r + r_i + margin) around each centre.
+  struct Forbidden {
+    int person = -1;  ///< index among the mission's persons
+    double radius_m = 0.0;
+    std::vector<Vec2> centres{};  ///< q_i(t_{k+1}) .. q_i(t_{k+H})
+  };
+  std::vector<Vec2> predicted{};  ///< pos(x_0) .. pos(x_H) of the answer (exact simulation)
+  std::vector<Vec2> reference{};  ///< y(t_{k+1}) .. y(t_{k+H})
+  std::vector<Forbidden> forbidden{};
+};
+
 /// One MPC solve (the `mpc` or `hold_position` component).
 struct MpcSolveRecord {
   double time_s = 0.0;
@@ -31,6 +46,7 @@ struct MpcSolveRecord {
   double cost = 0.0;
   std::string kb{};  ///< hit, warm, cold, or "" without knowledge base
   bool used_fallback = false;
+  MpcHorizonRecord horizon{};  ///< empty unless the mission keeps its samples
 };
 
 /// One planning call of the planning layer.
@@ -48,6 +64,7 @@ struct PlanRecord {
   double wall_time_s = 0.0;               ///< not deterministic
   std::vector<double> episode_returns{};  ///< total reward per run (the paper's Fig. 4)
   std::vector<Pose2> reference{};         ///< y(t), every Δt (empty when no plan)
+  std::vector<Pose2> plan_poses{};        ///< the Σ plan: pose after every action, start first
 };
 
 /// A mission event: kind is one of pick, place, delivery_done, mpc_infeasible,
@@ -56,6 +73,20 @@ struct TraceEvent {
   double time_s = 0.0;
   std::string kind{};
   std::string detail{};
+};
+
+/// The persons' forecast hypotheses at one tick (person_tracker), recorded
+/// only when the mission keeps its samples.
+struct ForecastRecord {
+  struct Hypothesis {
+    int person = 0;
+    bool walking = false;
+    bool primary = true;
+    std::vector<Vec2> positions{};  ///< every step_s from the tick on
+  };
+  double time_s = 0.0;
+  double step_s = 0.0;
+  std::vector<Hypothesis> hypotheses{};
 };
 
 struct DeliveryRecord {
@@ -72,6 +103,7 @@ struct RunTrace {
   std::vector<MpcSolveRecord> mpc{};
   std::vector<TraceEvent> events{};
   std::vector<DeliveryRecord> deliveries{};
+  std::vector<ForecastRecord> forecasts{};  ///< every tick, when the mission keeps its samples
   std::int64_t kb_lookups = 0;
   std::int64_t kb_hits = 0;
   std::int64_t kb_warm = 0;
