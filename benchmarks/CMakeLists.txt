@@ -17,3 +17,7 @@ target_compile_definitions(strata_planning_benchmark PRIVATE
 add_executable(strata_scenario_benchmark scenario_benchmark.cc)
 target_link_libraries(strata_scenario_benchmark PRIVATE strata_executive strata_scenario
   benchmark::benchmark benchmark::benchmark_main strata_warnings)
+
+add_executable(strata_replay_benchmark replay_benchmark.cc)
+target_link_libraries(strata_replay_benchmark PRIVATE strata_report strata_executive strata_scenario
+  benchmark::benchmark benchmark::benchmark_main strata_warnings)

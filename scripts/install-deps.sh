@@ -9,7 +9,11 @@ packages=(
   libspdlog-dev libfmt-dev libnanoflann-dev libsqlite3-dev libmuparser-dev
   libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libtbb-dev
+  chromium
 )
+# The browser tests (tests/browser) drive Debian's Chromium with node; a
+# machine whose node came from elsewhere (with its own npm) keeps it.
+if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -20,13 +24,23 @@ done
 
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
+else
+  sudo_cmd=()
+  if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+
+  echo "install-deps: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-sudo_cmd=()
-if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
-
-echo "install-deps: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The browser tests' npm packages (puppeteer-core, which downloads no
+# browser), exactly as pinned in tests/browser/package-lock.json.
+browser_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/tests/browser"
+if [ ! -d "$browser_dir/node_modules/puppeteer-core" ] ||
+   [ "$browser_dir/package-lock.json" -nt "$browser_dir/node_modules/.package-lock.json" ]; then
+  echo "install-deps: npm ci in tests/browser"
+  npm ci --prefix "$browser_dir" --no-audit --no-fund --loglevel=error
+else
+  echo "install-deps: tests/browser npm packages present"
+fi

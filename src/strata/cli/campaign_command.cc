@@ -22,6 +22,7 @@
 #include "strata/core/rng.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
+#include "strata/report/campaign_report.h"
 
 namespace strata::cli {
 namespace {
@@ -164,6 +165,11 @@ int run_campaign(const CampaignOptions& opt) {
   j["mean_mission_time_s"] = opt.seeds > 0 ? mission_time / opt.seeds : 0.0;
   j["replans"] = replans;
   j["infeasible_solves"] = infeasible;
+  if (!opt.out_dir.empty()) {
+    nlohmann::json report = j;
+    report["per_seed"] = per_seed;
+    write_campaign_report(opt.out_dir, report);
+  }
   if (opt.json) {
     j["per_seed"] = std::move(per_seed);
     std::cout << j.dump(2) << "\n";

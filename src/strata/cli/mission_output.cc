@@ -11,6 +11,7 @@
 #include "strata/executive/run_json.h"
 #include "strata/executive/settings.h"
 #include "strata/report/figures.h"
+#include "strata/report/replay_page.h"
 
 namespace strata::cli {
 
@@ -43,6 +44,10 @@ std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResul
     files.push_back(p);
   }
   if (!figures) return files;
+  if (!r.samples.empty()) {
+    write_replay_page(sc, r, d / "replay.html");
+    files.push_back((d / "replay.html").string());
+  }
   // Fig. 4: the learning curve of each leg (its first plan).
   std::vector<LearningCurve> curves;
   int last_leg = -1;

@@ -16,8 +16,9 @@ namespace strata::cli {
 Scenario load_with_settings(const std::string& path, const std::vector<std::string>& settings,
                             ExecutiveConfig& executive);
 
-/// Writes run.json and, with `figures`, the PNG figures (learning_curves.png,
-/// trajectory.png, mpc_solve_times.png) into `dir`; returns the files written.
+/// Writes run.json and, with `figures`, the replay page (replay.html) and the
+/// PNG figures (learning_curves.png, trajectory.png, mpc_solve_times.png)
+/// into `dir`; returns the files written.
 std::vector<std::string> write_run_folder(const Scenario& scenario, const MissionResult& result,
                                           const std::string& dir, bool figures = true);
 

@@ -103,7 +103,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       "run",
       "Run a scenario's mission (default: the built-in kitchen) through the executive: sense,\n"
       "identify, mode switch diagram, plan/replan, knowledge base + MPC, act. Writes run.json\n"
-      "(the trace of every layer), trajectory.csv and the figures to the run folder and prints\n"
+      "(the trace of every layer), trajectory.csv, replay.html (scrub through the run in a\n"
+      "browser) and the figures to the run folder and prints\n"
       "a summary (--json: deliveries_done, deliveries_total, sim_time_s, wall_time_s, distance_m,\n"
       "mode_switches, replans, collisions_static, collisions_person, min_person_clearance_m,\n"
       "mpc_median_us, mpc_p99_us, kb_hits, kb_lookups, ...).");
@@ -119,7 +120,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
          "one per --set, repeat it for more")
       ->allow_extra_args(false);
   cmd->add_flag("--json", opt->json, "print the summary as JSON");
-  cmd->add_flag("--no-figures", opt->no_figures, "write run.json and trajectory.csv only");
+  cmd->add_flag("--no-figures", opt->no_figures,
+                "write run.json and trajectory.csv only (no replay.html, no PNG figures)");
   cmd->callback([opt, &exit_code] { exit_code = run(*opt); });
 }
 
