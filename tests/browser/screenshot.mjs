@@ -1,6 +1,5 @@
 // A screenshot of a run's replay.html in headless Chromium, at a given time
-// or, by default, at the tick where a person first forced a replan (an MPC
-// solve infeasible because of a person, answered by a replan).
+// or, by default, at the tick where a person first forced a replan.
 //
 //   node tests/browser/screenshot.mjs RUN_DIR OUT.png [--time T] [--width W --height H]
 import fs from 'node:fs';
@@ -21,12 +20,18 @@ if (!runDir || !out) {
   process.exit(2);
 }
 
+// The first replan a person forced: one answering an MPC solve that a
+// person made infeasible, or the replan on resuming after the robot yielded
+// to a person (switched to yield by person_threat).
 function personReplanTime(run) {
   for (const p of run.plans) {
-    if (p.trigger !== 'mpc_infeasible') continue;
-    // The infeasible solve just before the replan, caused by a person.
-    const cause = run.mpc_solves.filter((m) => m.time_s <= p.time_s && m.status === 'infeasible').pop();
-    if (cause && cause.cause === 'person') return cause.time_s;
+    if (p.trigger === 'mpc_infeasible') {
+      const cause = run.mpc_solves.filter((m) => m.time_s <= p.time_s && m.status === 'infeasible').pop();
+      if (cause && cause.cause === 'person') return p.time_s;
+    } else if (p.trigger === 'resume') {
+      const entered = run.mode_switches.filter((s) => s.time_s <= p.time_s && s.to === 'yield').pop();
+      if (entered && /person_threat/.test(entered.predicate)) return p.time_s;
+    }
   }
   return null;
 }

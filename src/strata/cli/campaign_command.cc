@@ -167,6 +167,7 @@ int run_campaign(const CampaignOptions& opt) {
   j["infeasible_solves"] = infeasible;
   if (!opt.out_dir.empty()) {
     nlohmann::json report = j;
+    report["name"] = base.name;
     report["per_seed"] = per_seed;
     write_campaign_report(opt.out_dir, report);
   }

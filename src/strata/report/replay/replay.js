@@ -4,8 +4,10 @@
 (function () {
   'use strict';
 
+  const scriptStartMs = performance.now();
   const D = JSON.parse(document.getElementById('strata-data').textContent);
   const U = D.units;
+  const parsedMs = performance.now();
 
   // ---- decoding: delta-coded integer series (null: missing, next absolute)
   function undelta(a, unit) {
@@ -118,6 +120,11 @@
 
   function esc(s) {
     return String(s).replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' }[c]));
+  }
+  // (−π, π]: the trace's heading is continuous and winds up over a run.
+  function wrapAngle(a) {
+    const w = a - 2 * Math.PI * Math.floor((a + Math.PI) / (2 * Math.PI));
+    return w === -Math.PI ? Math.PI : w;
   }
   function fmt(v, digits) {
     return v === null || v === undefined || !isFinite(v) ? '–' : Number(v).toFixed(digits);
@@ -317,15 +324,19 @@
     const recs = mpcRecords(k);
     if (recs.length > 0) {
       const m = recs[recs.length - 1];
-      const H = Math.max(1, forbOff[m + 1] > forbOff[m] ? forb.off[forbOff[m] + 1] - forb.off[forbOff[m]] : 1);
       for (let j = forbOff[m]; j < forbOff[m + 1]; ++j) {
         const p = M.forbidden_person[j];
         const r = M.forbidden_radius[j] * U.position_m;
+        // The first step's circle strong, the horizon's last dashed, the
+        // steps between faint: where the robot's centre may not go.
         for (let s = forb.off[j]; s < forb.off[j + 1]; ++s) {
           const step = s - forb.off[j];
-          const alpha = 0.65 - 0.5 * (step / H);
-          disc(forb.x[s], forb.y[s], r, step === 0 ? personColour(p) + '1a' : null,
-            'rgba(196,49,42,' + alpha.toFixed(2) + ')', step === 0 ? 1.5 : 0.8);
+          const last = s + 1 === forb.off[j + 1];
+          if (last) ctx.setLineDash([4, 3]);
+          disc(forb.x[s], forb.y[s], r, step === 0 ? 'rgba(196,49,42,0.07)' : null,
+            step === 0 ? 'rgba(196,49,42,0.85)' : last ? 'rgba(196,49,42,0.6)' : 'rgba(196,49,42,0.16)',
+            step === 0 ? 1.5 : 1);
+          ctx.setLineDash([]);
         }
       }
       const first = recs[0];
@@ -464,8 +475,10 @@
     const step = [1, 2, 5, 10, 20, 30, 60, 120, 300, 600].find((s) => total / s <= 12) || 1200;
     for (let s = 0; s <= total; s += step) {
       const x = tlX(s * 1000);
-      tctx.fillRect(x, h - 9, 1, 4);
-      tctx.fillText(s + ' s', x + 2, h - 1);
+      const text = s + ' s';
+      const w = tctx.measureText(text).width;
+      tctx.fillRect(x, h - 12, 1, 3);
+      tctx.fillText(text, Math.min(Math.max(0, x - w / 2), tlView.width - w), h - 1);
     }
     // Cursor.
     if (N > 0) {
@@ -504,7 +517,7 @@
     let html = '<h2>Tick</h2><table>';
     html += row('time', fmt(T[k], 1) + ' s (tick ' + k + ' of ' + (N - 1) + ')');
     const v = k + 1 < N ? Math.hypot(RX[k + 1] - RX[k], RY[k + 1] - RY[k]) / dt : 0;
-    html += row('robot', '(' + fmt(RX[k], 2) + ', ' + fmt(RY[k], 2) + ') m, φ ' + fmt(RPHI[k], 2) + ' rad, ' +
+    html += row('robot', '(' + fmt(RX[k], 2) + ', ' + fmt(RY[k], 2) + ') m, φ ' + fmt(wrapAngle(RPHI[k]), 2) + ' rad, ' +
       fmt(v, 2) + ' m/s, location <b>' + (Z2[k] === '1' ? 'z2 (slow)' : 'z1') + '</b>');
     html += '</table><h2>Mode</h2><table>';
     html += row('mode', '<span class="mode" id="panel-mode" style="background:' + modeColour[MODE[k]] + '">' + esc(mode) + '</span>');
@@ -597,7 +610,7 @@
     items.push('<span><i style="background:' + ROBOT_Z1 + '"></i>robot z1</span>');
     items.push('<span><i style="background:' + ROBOT_Z2 + '"></i>robot z2 (near a person)</span>');
     items.push('<span><i style="background:#0b3d91"></i>MPC predicted horizon</span>');
-    items.push('<span><i style="background:#c4312a"></i>reference y (× the MPC window), forbidden circles</span>');
+    items.push('<span><i style="background:#c4312a"></i>reference y (× the MPC window), forbidden circles of the robot centre (MPC)</span>');
     items.push('<span><i style="background:#7b3fb5"></i>Σ plan</span>');
     for (const m of MARKS) items.push('<span><i style="background:' + m.colour + '"></i>' + esc(m.name) + '</span>');
     document.getElementById('legend').innerHTML = items.join('');
@@ -715,6 +728,9 @@
   window.strataReplay = Object.freeze({
     ticks: N,
     firstPaintMs,
+    // Where the first paint's time went: up to the script (the document's
+    // parse), the data's JSON.parse, then decoding and drawing.
+    timing: Object.freeze({ scriptStartMs, parsedMs, firstPaintMs }),
     state() {
       return {
         tick: state.tick,
