@@ -477,7 +477,6 @@
       const x = tlX(s * 1000);
       const text = s + ' s';
       const w = tctx.measureText(text).width;
-      tctx.fillRect(x, h - 12, 1, 3);
       tctx.fillText(text, Math.min(Math.max(0, x - w / 2), tlView.width - w), h - 1);
     }
     // Cursor.
