@@ -13,14 +13,18 @@
 
 namespace {
 
+// Arg 1: samples, MPC horizons and forecasts recorded (`strata run`); arg 0:
+// not (a campaign without --out), so the difference is what recording costs.
 void BM_KitchenMission(benchmark::State& state) {
   const strata::Scenario sc = strata::builtin_kitchen();
+  strata::MissionOptions options;
+  options.record_samples = state.range(0) != 0;
   for (auto _ : state) {
-    strata::MissionResult r = strata::run_mission(sc);
+    strata::MissionResult r = strata::run_mission(sc, options);
     benchmark::DoNotOptimize(r.samples.data());
   }
 }
-BENCHMARK(BM_KitchenMission)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KitchenMission)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_KitchenReplayPage(benchmark::State& state) {
   const strata::Scenario sc = strata::builtin_kitchen();
