@@ -22,6 +22,7 @@ if(NOT STRATA_SANITIZE)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
+
 # The experience store under SIGKILL, two writers and a newer schema (issue 16).
 strata_add_test(strata_experience_crash_test SOURCES experience_crash_test.cc
   DEPS strata_planning strata_knowledge SQLite::SQLite3)
