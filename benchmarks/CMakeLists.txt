@@ -24,3 +24,8 @@ target_link_libraries(strata_forecast_benchmark PRIVATE strata_control strata_wo
   benchmark::benchmark benchmark::benchmark_main strata_warnings)
 target_compile_definitions(strata_forecast_benchmark PRIVATE
   STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Writing a run's replay page (issue 15).
+add_executable(strata_replay_benchmark replay_benchmark.cc)
+target_link_libraries(strata_replay_benchmark PRIVATE strata_report strata_executive strata_scenario
+  benchmark::benchmark benchmark::benchmark_main strata_warnings)

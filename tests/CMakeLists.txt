@@ -47,3 +47,6 @@ set_tests_properties(readme.commands PROPERTIES TIMEOUT 300)
 # The experience store under SIGKILL, two writers and a newer schema (issue 16).
 strata_add_test(strata_experience_crash_test SOURCES experience_crash_test.cc
   DEPS strata_planning strata_knowledge SQLite::SQLite3)
+
+# The replay page and the campaign report in headless Chromium (issue 15).
+add_subdirectory(browser)
