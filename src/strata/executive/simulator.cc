@@ -1,8 +1,38 @@
 #include "strata/executive/simulator.h"
 
+#include <cmath>
+#include <string>
+
+#include "strata/core/error.h"
 #include "strata/hybrid/robot_automaton.h"
 
 namespace strata {
+namespace {
+
+constexpr int kStartDraws = 1000;
+
+// A point uniformly along the route (its legs, the closing one of a loop
+// included) and the index of the waypoint that leg walks to.
+std::pair<Vec2, int> point_on_route(const PersonSpec& p, Rng& rng) {
+  const std::size_t n = p.route.size();
+  const std::size_t legs = p.loop ? n : n - 1;
+  double total = 0.0;
+  for (std::size_t k = 0; k < legs; ++k) total += (p.route[(k + 1) % n] - p.route[k]).norm();
+  double at = rng.uniform01() * total;
+  for (std::size_t k = 0; k < legs; ++k) {
+    const Vec2& a = p.route[k];
+    const Vec2& b = p.route[(k + 1) % n];
+    const double len = (b - a).norm();
+    if (at <= len || k + 1 == legs) {
+      const double f = len > 0.0 ? std::min(1.0, at / len) : 0.0;
+      return {a + (b - a) * f, static_cast<int>((k + 1) % n)};
+    }
+    at -= len;
+  }
+  return {p.route.front(), 0};
+}
+
+}  // namespace
 
 WorldSimulator::WorldSimulator(const Scenario& scenario, std::uint64_t seed)
     : robot_params_(scenario.robot),
@@ -11,11 +41,40 @@ WorldSimulator::WorldSimulator(const Scenario& scenario, std::uint64_t seed)
       noise_m_(scenario.measurement_noise_m),
       dt_s_(scenario.control.dt_s) {
   const Rng root(seed);
+  walls_ = &scenario.distance_field;
+  const Pose2& start = scenario.robot_start;
   persons_.reserve(scenario.persons.size());
   for (std::size_t i = 0; i < scenario.persons.size(); ++i) {
-    persons_.emplace_back(scenario.persons[i], root.derive(1 + i));
+    const PersonSpec& spec = scenario.persons[i];
+    persons_.emplace_back(spec, root.derive(1 + i));
+    const auto clear = [&](const Vec2& q) {
+      const double reach = (robot_params_.speed_max_m_s + spec.speed_max_m_s) * dt_s_;
+      if ((q - start.position()).norm() < robot_params_.radius_m + spec.radius_m + reach) {
+        return false;
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        const double rj = scenario.persons[j].radius_m;
+        const double reach_j = (scenario.persons[j].speed_max_m_s + spec.speed_max_m_s) * dt_s_;
+        if ((q - persons_[j].position()).norm() < rj + spec.radius_m + reach_j) return false;
+      }
+      return true;
+    };
+    if (clear(persons_.back().position())) continue;
+    Rng draw = root.derive(1 + i).derive(2);
+    bool placed = false;
+    for (int t = 0; t < kStartDraws && !placed; ++t) {
+      const auto [q, target] = point_on_route(spec, draw);
+      if (clear(q)) {
+        persons_.back().start_at(q, target);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      throw InputError({scenario.source, 0, 0}, "persons",
+                       "no point of the route of '" + spec.name +
+                           "' is clear of the robot's start and the other persons");
+    }
   }
-  const Pose2& start = scenario.robot_start;
   robot_.x = Eigen::Vector3d(start.x, start.y, start.phi);
   shared_.set(kPersonPositionsVar, flatten_positions(person_positions()));
   // z1 and z2 partition X, so exactly one invariant holds.
@@ -41,8 +100,23 @@ std::vector<Vec2> WorldSimulator::sense_person_positions() {
 
 StepResult WorldSimulator::step(const RobotInput& u) {
   shared_.set(kPersonPositionsVar, flatten_positions(person_positions()));
+  const PersonBody robot{.position = robot_pose().position(),
+                         .velocity = robot_velocity_,
+                         .radius_m = robot_params_.radius_m};
   const StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(u), shared_, dt_s_);
-  for (PersonAutomaton& p : persons_) p.step(dt_s_);
+  robot_velocity_ = (robot_pose().position() - robot.position) / dt_s_;
+  bodies_.clear();
+  for (const PersonAutomaton& p : persons_) {
+    bodies_.push_back(
+        {.position = p.position(), .velocity = p.velocity(), .radius_m = p.params().radius_m});
+  }
+  for (std::size_t i = 0; i < persons_.size(); ++i) {
+    others_.clear();
+    for (std::size_t j = 0; j < bodies_.size(); ++j) {
+      if (j != i) others_.push_back(bodies_[j]);
+    }
+    persons_[i].step(dt_s_, PersonSurroundings{.walls = walls_, .others = others_, .robot = robot});
+  }
   ++steps_;
   return result;
 }

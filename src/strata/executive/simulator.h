@@ -9,10 +9,18 @@
 ///      positions at t_k;
 ///   2. the robot automaton steps with u(t_k) (its z1 ↔ z2 guards read those
 ///      positions, see automaton.h for the step semantics);
-///   3. every person automaton steps (persons do not react to the robot).
-/// Randomness: the persons draw from Rng(seed).derive(1 + i) (person i) and
-/// sensing from Rng(seed).derive(0), so the same scenario and seed give the
-/// same run bit for bit, and adding sensing calls does not change the walks.
+///   3. every person automaton steps with what it perceives at t_k: the
+///      distance field, the other persons (positions and velocities) and the
+///      robot (its pose at t_k and the velocity of its last step); whether a
+///      person's model uses them is its own (hybrid/person_model.h).
+/// Starts: a person starts at route[0] unless its disc would come within one
+/// step of closing speed (both at full speed for Δt) of the robot's start or
+/// of a person placed before it; then its start is drawn again, uniformly
+/// along its route, until it is clear (no mission begins with a contact).
+/// Randomness: the persons draw from Rng(seed).derive(1 + i) (person i),
+/// redrawn starts from that stream's derive(2), and sensing from
+/// Rng(seed).derive(0), so the same scenario and seed give the same run bit
+/// for bit, and adding sensing calls does not change the walks.
 
 #include <cstdint>
 #include <span>
@@ -30,8 +38,10 @@ namespace strata {
 class WorldSimulator {
  public:
   /// Starts at t = 0 with the robot at scenario.robot_start, in the location
-  /// whose invariant holds there, and every person at its route's start.
-  /// Borrows nothing: the scenario's parts are copied.
+  /// whose invariant holds there, and every person at its start (above).
+  /// Keeps a pointer to scenario.distance_field (the persons' walls): the
+  /// scenario must outlive the simulator. Throws InputError when a person's
+  /// route has no point clear of the robot's start and the other persons.
   WorldSimulator(const Scenario& scenario, std::uint64_t seed);
 
   /// Advances the world by one Δt with robot input u (saturated to U).
@@ -50,6 +60,8 @@ class WorldSimulator {
 
   std::span<const PersonAutomaton> persons() const { return persons_; }
   std::vector<Vec2> person_positions() const;
+  /// The robot's velocity over its last step, m/s (zero before the first).
+  Vec2 robot_velocity() const { return robot_velocity_; }
   /// The persons' positions as a sensor reports them: each coordinate with
   /// Gaussian noise of the scenario's measurement_noise_m.
   std::vector<Vec2> sense_person_positions();
@@ -59,6 +71,10 @@ class WorldSimulator {
   HybridAutomaton robot_ha_;
   HybridState robot_;
   std::vector<PersonAutomaton> persons_;
+  std::vector<PersonBody> bodies_;  // scratch: the persons at t_k
+  std::vector<PersonBody> others_;  // scratch: all but the one stepped
+  const DistanceField* walls_ = nullptr;
+  Vec2 robot_velocity_ = Vec2::Zero();
   SharedVariables shared_;
   Rng sensing_rng_;
   double noise_m_;

@@ -1,7 +1,9 @@
 strata_add_library(hybrid
-  SOURCES robot.cc automaton.cc robot_automaton.cc person.cc
-  PUBLIC_DEPS strata_core)
+  SOURCES robot.cc automaton.cc robot_automaton.cc person.cc person_model.cc route_walker.cc
+          social_force.cc stop_and_go.cc
+  PUBLIC_DEPS strata_core strata_world)
 
 strata_add_test(strata_hybrid_test
   SOURCES test/robot_test.cc test/automaton_test.cc test/robot_automaton_test.cc test/person_test.cc
+          test/person_model_test.cc
   DEPS strata_hybrid)

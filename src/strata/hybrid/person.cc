@@ -8,7 +8,8 @@ namespace strata {
 namespace {
 
 // Indices into the person's continuous state.
-constexpr int kPx = 0, kPy = 1, kVx = 2, kVy = 3, kTimer = 4, kTarget = 5, kDim = 6;
+constexpr int kPx = 0, kPy = 1, kVx = 2, kVy = 3, kTimer = 4, kTarget = 5, kPace = 6, kArrived = 7,
+              kHalted = 8, kDim = 9;
 constexpr LocationId kWalk = static_cast<LocationId>(PersonLocation::kWalk);
 constexpr LocationId kStand = static_cast<LocationId>(PersonLocation::kStand);
 
@@ -35,6 +36,20 @@ void check(const PersonParams& p) {
   if (!std::isfinite(p.pace_change_mean_s) || p.pace_change_mean_s < 0.0) {
     throw std::invalid_argument(who + "bad pace change time");
   }
+  if (!prob(p.sees_robot)) throw std::invalid_argument(who + "bad sees_robot probability");
+  if (!std::isfinite(p.alert_distance_m) || p.alert_distance_m < 0.0) {
+    throw std::invalid_argument(who + "bad alert distance");
+  }
+  const SocialForceParams& f = p.social_force;
+  for (double v : {f.relaxation_time_s, f.interaction_strength_m_s2, f.interaction_lambda,
+                   f.interaction_gamma, f.interaction_n, f.interaction_n_prime,
+                   f.wall_strength_m2_s2, f.wall_range_m, f.max_speed_factor, f.arrival_radius_m}) {
+    if (!std::isfinite(v) || v < 0.0)
+      throw std::invalid_argument(who + "bad social force parameter");
+  }
+  if (!(f.relaxation_time_s > 0.0) || !(f.wall_range_m > 0.0) || !(f.max_speed_factor >= 1.0)) {
+    throw std::invalid_argument(who + "bad social force parameter");
+  }
 }
 
 }  // namespace
@@ -46,11 +61,29 @@ const char* to_string(PersonLocation z) {
 struct PersonAutomaton::Impl {
   PersonParams params;
   Rng rng;
+  std::unique_ptr<PersonModel> model;
+  bool sees = false;
   HybridAutomaton ha{"person", kDim, 0};
   HybridState state;
-  SharedVariables no_shared;  // a person reads no shared variables
+  SharedVariables no_shared;                // a person reads no shared variables
+  const PersonSurroundings* env = nullptr;  // set for the duration of step()
 
-  Impl(PersonParams p, Rng r) : params(std::move(p)), rng(r) { build(); }
+  Impl(PersonParams p, Rng r, bool sees_robot)
+      : params(std::move(p)), rng(r), model(make_person_model(params)), sees(sees_robot) {
+    build();
+  }
+
+  WalkState walk_state(const Eigen::VectorXd& x) const {
+    return {.position = Vec2(x[kPx], x[kPy]),
+            .velocity = Vec2(x[kVx], x[kVy]),
+            .target = waypoint(x[kTarget]),
+            .pace_m_s = x[kPace],
+            .radius_m = params.radius_m,
+            .sees_robot = sees};
+  }
+  bool halts(const Eigen::VectorXd& x) const {
+    return env != nullptr && model->halts_for_robot(walk_state(x), *env);
+  }
 
   Vec2 waypoint(double index) const { return params.route[static_cast<std::size_t>(index)]; }
   int last() const { return static_cast<int>(params.route.size()) - 1; }
@@ -85,14 +118,20 @@ struct PersonAutomaton::Impl {
     return -params.pace_change_mean_s * std::log(1.0 - rng.uniform01());
   }
 
-  // Sets a fresh walking speed towards the current target.
-  void set_velocity(Eigen::VectorXd& x) {
-    const double speed = rng.uniform(params.speed_min_m_s, params.speed_max_m_s);
+  // The velocity of walking at the pace straight towards the target.
+  void head_for_target(Eigen::VectorXd& x) const {
     const Vec2 d = waypoint(x[kTarget]) - Vec2(x[kPx], x[kPy]);
     const double len = d.norm();
-    const Vec2 v = len > 0.0 ? Vec2(d / len * speed) : Vec2::Zero();
+    const Vec2 v = len > 0.0 ? Vec2(d / len * x[kPace]) : Vec2::Zero();
     x[kVx] = v.x();
     x[kVy] = v.y();
+  }
+
+  // Draws a fresh pace (and the velocity towards the target with it, unless
+  // the model's forces carry the velocity) and the next pace change.
+  void set_velocity(Eigen::VectorXd& x, bool keep_velocity) {
+    x[kPace] = rng.uniform(params.speed_min_m_s, params.speed_max_m_s);
+    if (!keep_velocity) head_for_target(x);
     x[kTimer] = draw_pace_timer();
   }
 
@@ -101,13 +140,14 @@ struct PersonAutomaton::Impl {
                      .flow = [this](const Eigen::VectorXd& x, const Eigen::VectorXd&,
                                     const SharedVariables&, double dt) -> Eigen::VectorXd {
                        Eigen::VectorXd n = x;
-                       const Vec2 p(x[kPx], x[kPy]);
-                       const Vec2 to = waypoint(x[kTarget]) - p;
-                       const double reach = Vec2(x[kVx], x[kVy]).norm() * dt;
-                       const Vec2 q = to.norm() <= reach ? Vec2(waypoint(x[kTarget]))
-                                                         : Vec2(p + Vec2(x[kVx], x[kVy]) * dt);
-                       n[kPx] = q.x();
-                       n[kPy] = q.y();
+                       static const PersonSurroundings kNothing{};
+                       const WalkStep w =
+                           model->walk(walk_state(x), env != nullptr ? *env : kNothing, dt);
+                       n[kPx] = w.position.x();
+                       n[kPy] = w.position.y();
+                       n[kVx] = w.velocity.x();
+                       n[kVy] = w.velocity.y();
+                       n[kArrived] = w.arrived ? 1.0 : 0.0;
                        n[kTimer] -= dt;
                        return n;
                      }});
@@ -122,16 +162,27 @@ struct PersonAutomaton::Impl {
          .invariant = [](const Eigen::VectorXd& x,
                          const SharedVariables&) { return x[kVx] == 0.0 && x[kVy] == 0.0; }});
     ha.add_transition(
+        {.name = "halt",
+         .from = kWalk,
+         .to = kStand,
+         .guard = [this](const Eigen::VectorXd& x, const SharedVariables&) { return halts(x); },
+         .reset = [](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           n[kVx] = n[kVy] = 0.0;
+           n[kHalted] = 1.0;
+           return n;
+         },
+         .priority = 2});
+    ha.add_transition(
         {.name = "arrive",
          .from = kWalk,
          .to = kStand,
-         .guard =
-             [this](const Eigen::VectorXd& x, const SharedVariables&) {
-               return Vec2(x[kPx], x[kPy]) == waypoint(x[kTarget]);
-             },
+         .guard = [this](const Eigen::VectorXd& x,
+                         const SharedVariables&) { return x[kArrived] != 0.0; },
          .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
            Eigen::VectorXd n = x;
            n[kVx] = n[kVy] = 0.0;
+           n[kArrived] = 0.0;
            n[kTimer] = rng.uniform(params.dwell_min_s, params.dwell_max_s);
            return n;
          },
@@ -143,20 +194,34 @@ struct PersonAutomaton::Impl {
          .guard = [](const Eigen::VectorXd& x, const SharedVariables&) { return x[kTimer] <= 0.0; },
          .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
            Eigen::VectorXd n = x;
-           set_velocity(n);
+           set_velocity(n, model->keeps_velocity());
            return n;
          },
          .priority = 0});
     ha.add_transition(
-        {.name = "depart",
+        {.name = "walk_on",
          .from = kStand,
          .to = kWalk,
          .guard = [this](const Eigen::VectorXd& x,
-                         const SharedVariables&) { return x[kTimer] <= 0.0 && !finished(x); },
+                         const SharedVariables&) { return x[kHalted] != 0.0 && !halts(x); },
+         .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           n[kHalted] = 0.0;
+           head_for_target(n);
+           return n;
+         }});
+    ha.add_transition(
+        {.name = "depart",
+         .from = kStand,
+         .to = kWalk,
+         .guard =
+             [this](const Eigen::VectorXd& x, const SharedVariables&) {
+               return x[kTimer] <= 0.0 && x[kHalted] == 0.0 && !finished(x);
+             },
          .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
            Eigen::VectorXd n = x;
            n[kTarget] = next_waypoint(static_cast<int>(x[kTarget]));
-           set_velocity(n);
+           set_velocity(n, false);
            return n;
          }});
   }
@@ -172,14 +237,17 @@ struct PersonAutomaton::Impl {
 
 PersonAutomaton::PersonAutomaton(PersonParams params, Rng rng) {
   check(params);
-  impl_ = std::make_unique<Impl>(std::move(params), rng);
+  // From a derived stream, so that the walk's draws are those of a person
+  // that never asks.
+  const bool sees = rng.derive(1).bernoulli(params.sees_robot);
+  impl_ = std::make_unique<Impl>(std::move(params), rng, sees);
   impl_->start();
 }
 
 // The flows and resets capture their Impl, so a copy builds its own automaton
 // and takes over the state and the generator's position.
 PersonAutomaton::PersonAutomaton(const PersonAutomaton& other)
-    : impl_(std::make_unique<Impl>(other.impl_->params, other.impl_->rng)) {
+    : impl_(std::make_unique<Impl>(other.impl_->params, other.impl_->rng, other.impl_->sees)) {
   impl_->state = other.impl_->state;
 }
 
@@ -192,8 +260,30 @@ PersonAutomaton::PersonAutomaton(PersonAutomaton&&) noexcept = default;
 PersonAutomaton& PersonAutomaton::operator=(PersonAutomaton&&) noexcept = default;
 PersonAutomaton::~PersonAutomaton() = default;
 
-void PersonAutomaton::step(double dt_s) {
+void PersonAutomaton::step(double dt_s, const PersonSurroundings& surroundings) {
+  impl_->env = &surroundings;
   impl_->ha.step(impl_->state, Eigen::VectorXd(), impl_->no_shared, dt_s);
+  impl_->env = nullptr;
+}
+
+void PersonAutomaton::start_at(const Vec2& position, int target) {
+  if (!position.allFinite() || target < 0 || target > impl_->last()) {
+    throw std::invalid_argument("person '" + impl_->params.name + "': bad start");
+  }
+  Impl& m = *impl_;
+  m.state.location = kWalk;
+  m.state.x = Eigen::VectorXd::Zero(kDim);
+  m.state.x[kPx] = position.x();
+  m.state.x[kPy] = position.y();
+  m.state.x[kTarget] = target;
+  m.set_velocity(m.state.x, false);
+}
+
+bool PersonAutomaton::sees_robot() const {
+  return impl_->sees;
+}
+const PersonModel& PersonAutomaton::model() const {
+  return *impl_->model;
 }
 
 Vec2 PersonAutomaton::position() const {

@@ -2,28 +2,40 @@
 /// @file
 /// A person walking through the scene: a hybrid automaton without inputs
 /// (SPEC §1.3, "environment parts are automata without inputs") that follows a
-/// route of waypoints. It does not react to the robot.
+/// route of waypoints. How it walks between them is its PersonModel
+/// (person_model.h: `route` is blind to everything, `social_force` avoids
+/// walls, persons and, if it sees it, the robot, `stop_and_go` stands for the
+/// robot); what it perceives is passed to step().
 ///
-/// State x = (px, py, vx, vy, timer, target), locations and transitions:
+/// State x = (px, py, vx, vy, timer, target, pace, arrived, halted),
+/// locations and transitions:
 ///
-///   walk:  p moves towards route[target] at |v| (landing exactly on it), timer -= Δt
+///   walk:  (p, v) = the model's step towards route[target] at the pace;
+///          arrived = the model says it is there; timer -= Δt
 ///   stand: v = 0, timer -= Δt
 ///
-///   walk → stand  "arrive"      (priority 1) guard p = route[target];
+///   walk → stand  "halt"        (priority 2) guard the model halts for the robot;
+///                                reset v = 0, halted = 1
+///   walk → stand  "arrive"      (priority 1) guard arrived;
 ///                                reset v = 0, timer = dwell ~ U[dwell_min, dwell_max]
 ///   walk → walk   "change_pace" (priority 0) guard timer ≤ 0;
-///                                reset |v| ~ U[speed_min, speed_max], timer ~
-///                                Exp(pace_change_mean_s)
-///   stand → walk  "depart"      guard timer ≤ 0 and the route is not finished;
-///                                reset target = the next waypoint, |v| ~ U[speed_min, speed_max],
+///                                reset pace ~ U[speed_min, speed_max] (and v = pace
+///                                towards the target unless the model keeps v),
 ///                                timer ~ Exp(pace_change_mean_s)
+///   stand → walk  "walk_on"     guard halted and the model no longer halts;
+///                                reset halted = 0, v = pace towards the target
+///   stand → walk  "depart"      guard timer ≤ 0, not halted, the route is not finished;
+///                                reset target = the next waypoint, pace ~ U[speed_min, speed_max],
+///                                v = pace towards it, timer ~ Exp(pace_change_mean_s)
 ///
 /// The next waypoint after i is i + 1, except with probability
 /// skip_probability i + 2 (a skipped waypoint) and with probability
 /// turn_back_probability i − 1 (the person turns back and repeats a leg).
 /// With loop the route is cyclic; without it the person stops for good at the
-/// last waypoint. The person starts standing at route[0] with a drawn dwell.
-/// Every draw comes from the Rng given at construction, so a seed fixes the run.
+/// last waypoint. The person starts standing at route[0] with a drawn dwell
+/// (or, placed by start_at(), walking from a point of the route). Every draw
+/// comes from the Rng given at construction, so a seed fixes the run; whether
+/// it sees the robot is drawn once, from a stream derived from it.
 
 #include <memory>
 #include <string>
@@ -32,6 +44,7 @@
 #include "strata/core/geometry.h"
 #include "strata/core/rng.h"
 #include "strata/hybrid/automaton.h"
+#include "strata/hybrid/person_model.h"
 
 namespace strata {
 
@@ -46,6 +59,15 @@ struct PersonParams {
   double skip_probability = 0.05;                   ///< chance to skip the next waypoint
   double turn_back_probability = 0.05;  ///< chance to walk back to the previous waypoint
   double pace_change_mean_s = 6.0;      ///< mean time between pace changes mid-leg; 0: never
+  std::string model = "route";          ///< a person_model_names() entry
+  /// Probability that the person sees the robot (social_force), drawn once
+  /// per mission. 0.8: the value of the baseline figures.
+  double sees_robot = 0.8;
+  /// stop_and_go: stands while the robot's body is this close in front of
+  /// its own, m. 1.2 m: the outer edge of personal space (Hall 1966), the
+  /// distance at which people react to an approaching body.
+  double alert_distance_m = 1.2;
+  SocialForceParams social_force{};
 };
 
 enum class PersonLocation : int { kWalk = 0, kStand = 1 };
@@ -62,13 +84,22 @@ class PersonAutomaton {
   PersonAutomaton& operator=(PersonAutomaton&&) noexcept;
   ~PersonAutomaton();
 
-  /// One step of the automaton's semantics (automaton.h), dt_s > 0.
-  void step(double dt_s);
+  /// One step of the automaton's semantics (automaton.h), dt_s > 0, with
+  /// what the person perceives at t_k.
+  void step(double dt_s, const PersonSurroundings& surroundings);
+  /// A step with nothing around (no walls, no one, no robot).
+  void step(double dt_s) { step(dt_s, PersonSurroundings{}); }
+  /// Restarts the person walking from `position` towards route[target]
+  /// (a fresh pace and pace timer drawn). For a start redrawn along the route.
+  void start_at(const Vec2& position, int target);
 
   Vec2 position() const;
   /// The walking velocity (zero while standing), m/s.
   Vec2 velocity() const;
   PersonLocation location() const;
+  /// Whether the person sees the robot in this mission (drawn once).
+  bool sees_robot() const;
+  const PersonModel& model() const;
   /// Index of the waypoint walked to (or stood at).
   int target_waypoint() const;
   const PersonParams& params() const;

@@ -1,6 +1,7 @@
 #include "strata/scenario/scenario.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cctype>
@@ -331,7 +332,8 @@ class Loader {
       const YamlField p = f.at(i);
       p.require_map();
       p.check_keys({"name", "radius", "route", "loop", "speed", "dwell", "skip_probability",
-                    "turn_back_probability", "pace_change_mean_s"});
+                    "turn_back_probability", "pace_change_mean_s", "model", "sees_robot",
+                    "alert_distance_m"});
       PersonSpec spec;
       const YamlField name = p.required("name");
       spec.name = name.as_string();
@@ -372,6 +374,18 @@ class Loader {
       }
       if (p["pace_change_mean_s"].present()) {
         spec.pace_change_mean_s = p["pace_change_mean_s"].as_double({0.0, 3600.0});
+      }
+      if (const YamlField m = p["model"]; m.present()) {
+        spec.model = m.as_string();
+        const std::vector<std::string> names = person_model_names();
+        if (std::find(names.begin(), names.end(), spec.model) == names.end()) {
+          m.fail(fmt::format("unknown person model '{}' (one of: {})", spec.model,
+                             fmt::join(names, ", ")));
+        }
+      }
+      if (p["sees_robot"].present()) spec.sees_robot = p["sees_robot"].as_double({0.0, 1.0});
+      if (p["alert_distance_m"].present()) {
+        spec.alert_distance_m = p["alert_distance_m"].as_double({0.0, 100.0});
       }
       person_fields_.push_back(p);
       sc_.persons.push_back(std::move(spec));

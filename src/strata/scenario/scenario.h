@@ -36,6 +36,9 @@
 ///       skip_probability: 0.05    # optional, see hybrid/person.h
 ///       turn_back_probability: 0.05
 ///       pace_change_mean_s: 6.0
+///       model: route              # route (default), social_force or stop_and_go
+///       sees_robot: 0.8           # social_force: probability it sees the robot, drawn per mission
+///       alert_distance_m: 1.2     # stop_and_go: stands while the robot is this close in front
 ///   sensing: {measurement_noise: 0.02}   # std-dev of sensed person positions, m
 ///   tasks:
 ///     - {object: plate, from: kitchenette, to: table}

@@ -82,5 +82,39 @@ TEST(WorldSimulator, SensingAddsNoiseWithoutChangingTheWalk) {
   EXPECT_LT(max_err, 10 * s.measurement_noise_m);
 }
 
+// Two persons whose routes start on the robot's start and on each other.
+const char* kCrowdedStart = R"(name: crowded
+map: {size: [10.0, 4.0], resolution: 0.1, border_walls: 0.1}
+places: {end: {x: 9.0, y: 2.0, phi: 0}}
+robot: {radius: 0.3, start: {x: 2.0, y: 2.0, phi: 0}}
+persons:
+  - {name: a, route: [[2.0, 2.0], [8.0, 2.0]], model: social_force}
+  - {name: b, route: [[2.1, 2.0], [8.0, 3.0], [8.0, 1.0]]}
+)";
+
+TEST(WorldSimulator, NoMissionBeginsWithAContactStartsOnTheRobotAreDrawnAgain) {
+  const Scenario s = load_scenario_text(kCrowdedStart, "crowded.yaml");
+  std::vector<Vec2> first_a;
+  for (std::uint64_t seed = 1; seed <= 50; ++seed) {
+    WorldSimulator sim(s, seed);
+    const std::vector<Vec2> p = sim.person_positions();
+    const Vec2 robot = sim.robot_pose().position();
+    // Clear by one step at both bodies' top speeds, so the first tick is no contact.
+    EXPECT_GE((p[0] - robot).norm(), 0.55 + (1.0 + 1.0) * 0.1) << seed;
+    EXPECT_GE((p[1] - robot).norm(), 0.55 + (1.0 + 1.0) * 0.1) << seed;
+    EXPECT_GE((p[0] - p[1]).norm(), 0.5 + (1.0 + 1.0) * 0.1) << seed;
+    first_a.push_back(p[0]);
+    // On the route: the segment from (2, 2) to (8, 2).
+    EXPECT_NEAR(p[0].y(), 2.0, 1e-9);
+    sim.step(RobotInput::Zero());
+    for (const Vec2& q : sim.person_positions()) {
+      EXPECT_GE((q - robot).norm(), 0.55) << seed;
+    }
+  }
+  // The redrawn start differs between seeds, and is the same for a seed.
+  EXPECT_NE(first_a.front(), first_a.back());
+  EXPECT_EQ(WorldSimulator(s, 1).person_positions(), WorldSimulator(s, 1).person_positions());
+}
+
 }  // namespace
 }  // namespace strata
