@@ -15,6 +15,7 @@
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/executive/simulator.h"
+#include "strata/executive/social_metrics.h"
 #include "strata/executive/task_list.h"
 #include "strata/executive/trajectory_csv.h"
 #include "strata/knowledge/knowledge_base.h"
@@ -181,10 +182,11 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   const double dt = world.dt_s();
   const double rr = sc.robot.radius_m;
   const double resolution = sc.grid.resolution();
-  std::vector<bool> person_contact(sc.persons.size(), false);
   bool static_contact = false;
   MissionSummary& s = result.summary;
-  s.min_person_clearance_m = std::numeric_limits<double>::infinity();
+  SocialMetrics metrics(sc.persons.size());
+  std::vector<double> radii;
+  for (const PersonSpec& p : sc.persons) radii.push_back(p.radius_m);
 
   std::vector<Vec2> before = world.person_positions();
   for (std::int64_t k = 0; k < max_steps && !tasks.done(); ++k) {
@@ -211,27 +213,31 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                                 .mode = controller.current_mode()});
     }
 
-    const Vec2 r0 = world.robot_pose().position();
+    const Pose2 pose0 = world.robot_pose();
+    const PlaceSpec* goal = tasks.goal();
+    const bool en_route =
+        goal != nullptr &&
+        (pose0.position() - goal->approach.position()).norm() >= opt.executive.goal_tolerance_m;
     world.step(u);
-    const Vec2 r1 = world.robot_pose().position();
+    const Pose2 pose1 = world.robot_pose();
+    const Vec2 r0 = pose0.position();
+    const Vec2 r1 = pose1.position();
     const std::vector<Vec2> after = world.person_positions();
     if (csv) csv->write_row(world);
 
-    const double moved = (r1 - r0).norm();
-    s.distance_m += moved;
-    const bool robot_moving = moved / dt > 0.05;
-    for (std::size_t i = 0; i < after.size(); ++i) {
-      const double d = min_distance_linear_motion(r0, r1, before[i], after[i]);
-      const double clearance = d - rr - sc.persons[i].radius_m;
-      s.min_person_clearance_m = std::min(s.min_person_clearance_m, clearance);
-      const bool contact = clearance < 0.0;
-      if (contact && !person_contact[i]) {
-        ++s.collisions_person;
-        if (robot_moving) ++s.collisions_person_moving;
-        trace.event(world.time_s(), "collision_person",
-                    sc.persons[i].name + (robot_moving ? " (robot moving)" : " (robot stopped)"));
-      }
-      person_contact[i] = contact;
+    const std::vector<ContactStart> started = metrics.add({.dt_s = dt,
+                                                           .robot_before = pose0,
+                                                           .robot_after = pose1,
+                                                           .robot_radius_m = rr,
+                                                           .persons_before = before,
+                                                           .persons_after = after,
+                                                           .person_radii = radii,
+                                                           .en_route = en_route});
+    for (const ContactStart& c : started) {
+      trace.event(world.time_s(), "collision_person",
+                  sc.persons[c.person].name +
+                      (c.robot_on_person ? " (robot_on_person" : " (person_on_robot") +
+                      (c.robot_moving ? ", robot moving)" : ", robot stopped)"));
     }
     const bool contact = swept_static_clearance(sc.distance_field, r0, r1, rr, resolution) < 0.0;
     if (contact && !static_contact) {
@@ -265,10 +271,22 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   s.infeasible_solves = trace.infeasible_solves;
   s.kb_hits = trace.kb_hits;
   s.kb_lookups = trace.kb_lookups;
+  s.distance_m = metrics.path_length_m();
+  s.collisions_person = metrics.contacts();
+  s.collisions_person_moving = metrics.contacts_robot_moving();
+  s.contacts_robot_on_person = metrics.contacts_robot_on_person();
+  s.contacts_person_on_robot = metrics.contacts_person_on_robot();
+  s.min_person_clearance_m = metrics.min_clearance_m();
   if (!std::isfinite(s.min_person_clearance_m)) s.min_person_clearance_m = 0.0;
+  s.intimate_intrusion_s = metrics.intimate_intrusion_s();
+  s.personal_intrusion_s = metrics.personal_intrusion_s();
+  s.freezing_s = metrics.freezing_s();
+  s.freezing_fraction = metrics.freezing_fraction();
+  const bool all_done = s.deliveries_done == s.deliveries_total;
+  s.time_to_complete_s = all_done ? s.sim_time_s : std::numeric_limits<double>::quiet_NaN();
+  s.timeout = !sc.tasks.empty() && !tasks.done();
   s.final_mode = controller.current_mode();
-  s.success = s.deliveries_done == s.deliveries_total && s.collisions_static == 0 &&
-              s.collisions_person == 0;
+  s.success = all_done && s.collisions_static == 0 && s.collisions_person == 0;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return result;
 }

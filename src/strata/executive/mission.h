@@ -62,14 +62,30 @@ struct MissionSummary {
   int collisions_static = 0;
   int collisions_person = 0;         ///< contacts (entering contact) with persons
   int collisions_person_moving = 0;  ///< ... while the robot moved faster than 0.05 m/s
+  /// collisions_person by cause (social_metrics.h): the robot moved towards
+  /// the person, or it did not (at rest, or moving away).
+  int contacts_robot_on_person = 0;
+  int contacts_person_on_robot = 0;
   double min_person_clearance_m = 0.0;
+  /// The social-navigation metrics (social_metrics.h).
+  double intimate_intrusion_s = 0.0;
+  double personal_intrusion_s = 0.0;
+  double freezing_s = 0.0;
+  double freezing_fraction = 0.0;  ///< freezing_s / sim_time_s
+  /// sim_time_s when every delivery was done, NaN otherwise.
+  double time_to_complete_s = 0.0;
+  /// The time limit ended the mission with deliveries neither done nor
+  /// found unreachable.
+  bool timeout = false;
   double mpc_median_us = 0.0;
   double mpc_p99_us = 0.0;
   std::int64_t mpc_solves = 0;
   std::int64_t infeasible_solves = 0;
   std::int64_t kb_hits = 0;
   std::int64_t kb_lookups = 0;
-  bool success = false;  ///< every delivery done without a collision
+  /// Every delivery done within the time limit, with no contact of either
+  /// kind and none with a static obstacle.
+  bool success = false;
   std::string final_mode{};
 };
 

@@ -32,6 +32,16 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["collisions_person"] = s.collisions_person;
   j["collisions_person_robot_moving"] = s.collisions_person_moving;
   j["min_person_clearance_m"] = number(s.min_person_clearance_m);
+  j["contacts_robot_on_person"] = s.contacts_robot_on_person;
+  j["contacts_person_on_robot"] = s.contacts_person_on_robot;
+  j["timeout"] = s.timeout;
+  j["time_to_complete_s"] = number(s.time_to_complete_s);
+  j["path_length_m"] = s.distance_m;
+  j["intimate_intrusion_s"] = s.intimate_intrusion_s;
+  j["personal_intrusion_s"] = s.personal_intrusion_s;
+  j["freezing_s"] = s.freezing_s;
+  j["freezing_fraction"] = s.freezing_fraction;
+  j["min_clearance_m"] = number(s.min_person_clearance_m);
   j["mpc_median_us"] = s.mpc_median_us;
   j["mpc_p99_us"] = s.mpc_p99_us;
   j["mpc_solves"] = s.mpc_solves;

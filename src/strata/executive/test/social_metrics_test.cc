@@ -1,0 +1,102 @@
+#include "strata/executive/social_metrics.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+namespace strata {
+namespace {
+
+// One person of radius 0.25 beside a robot of radius 0.3: the bodies touch
+// at 0.55 m between centres.
+struct Trace {
+  SocialMetrics metrics{1};
+  std::vector<ContactStart> add(Pose2 r0, Pose2 r1, Vec2 p0, Vec2 p1, bool en_route = true) {
+    const std::vector<Vec2> before{p0}, after{p1};
+    const std::vector<double> radii{0.25};
+    return metrics.add({.dt_s = 0.1,
+                        .robot_before = r0,
+                        .robot_after = r1,
+                        .robot_radius_m = 0.3,
+                        .persons_before = before,
+                        .persons_after = after,
+                        .person_radii = radii,
+                        .en_route = en_route});
+  }
+};
+
+TEST(SocialMetrics, ARobotDrivingIntoAStandingPersonIsRobotOnPerson) {
+  Trace t;
+  // The robot drives east at 1 m/s towards a person standing at x = 1.5.
+  for (int k = 0; k < 10; ++k) {
+    t.add({0.1 * k, 0, 0}, {0.1 * (k + 1), 0, 0}, Vec2(1.5, 0), Vec2(1.5, 0));
+  }
+  EXPECT_EQ(t.metrics.contacts_robot_on_person(), 1);  // entering contact counts once
+  EXPECT_EQ(t.metrics.contacts_person_on_robot(), 0);
+  EXPECT_EQ(t.metrics.contacts_robot_moving(), 1);
+  EXPECT_NEAR(t.metrics.path_length_m(), 1.0, 1e-12);
+  EXPECT_LT(t.metrics.min_clearance_m(), 0.0);
+}
+
+TEST(SocialMetrics, APersonWalkingIntoAStandingOrRetreatingRobotIsPersonOnRobot) {
+  Trace rest;
+  for (int k = 0; k < 10; ++k) {
+    rest.add({0, 0, 0}, {0, 0, 0}, Vec2(1.5 - 0.12 * k, 0), Vec2(1.5 - 0.12 * (k + 1), 0));
+  }
+  EXPECT_EQ(rest.metrics.contacts_person_on_robot(), 1);
+  EXPECT_EQ(rest.metrics.contacts_robot_on_person(), 0);
+  EXPECT_EQ(rest.metrics.contacts_robot_moving(), 0);
+
+  // The robot backs away west at 0.2 m/s while the person catches up at 1.2.
+  Trace away;
+  for (int k = 0; k < 10; ++k) {
+    away.add({-0.02 * k, 0, 0}, {-0.02 * (k + 1), 0, 0}, Vec2(1.5 - 0.12 * k, 0),
+             Vec2(1.5 - 0.12 * (k + 1), 0));
+  }
+  EXPECT_EQ(away.metrics.contacts_person_on_robot(), 1);
+  EXPECT_EQ(away.metrics.contacts_robot_on_person(), 0);
+  EXPECT_EQ(away.metrics.contacts_robot_moving(), 1);  // 0.2 m/s is moving
+}
+
+TEST(SocialMetrics, IntrusionsCountTheTicksWithinIntimateAndPersonalDistance) {
+  Trace t;
+  const Pose2 r{0, 0, 0};
+  // 3 ticks at 0.3 m body to body (intimate and personal), 5 at 1.0 m
+  // (personal only), 2 at 2.5 m (neither).
+  for (int k = 0; k < 3; ++k) t.add(r, r, Vec2(0.85, 0), Vec2(0.85, 0));
+  for (int k = 0; k < 5; ++k) t.add(r, r, Vec2(1.55, 0), Vec2(1.55, 0));
+  for (int k = 0; k < 2; ++k) t.add(r, r, Vec2(3.05, 0), Vec2(3.05, 0));
+  EXPECT_NEAR(t.metrics.intimate_intrusion_s(), 0.3, 1e-12);
+  EXPECT_NEAR(t.metrics.personal_intrusion_s(), 0.8, 1e-12);
+  EXPECT_NEAR(t.metrics.min_clearance_m(), 0.3, 1e-12);
+  EXPECT_EQ(t.metrics.contacts(), 0);
+  EXPECT_NEAR(t.metrics.time_s(), 1.0, 1e-12);
+}
+
+TEST(SocialMetrics, FreezingIsStandingOnTheWayWithNoOneNear) {
+  Trace t;
+  const Pose2 r{0, 0, 0};
+  // 4 ticks standing on the way, the person 5 m away: freezing.
+  for (int k = 0; k < 4; ++k) t.add(r, r, Vec2(5.55, 0), Vec2(5.55, 0));
+  // 3 ticks standing on the way, the person 1.5 m away: explained, not freezing.
+  for (int k = 0; k < 3; ++k) t.add(r, r, Vec2(2.05, 0), Vec2(2.05, 0));
+  // 2 ticks standing while handling an object: not freezing.
+  for (int k = 0; k < 2; ++k) t.add(r, r, Vec2(5.55, 0), Vec2(5.55, 0), false);
+  // 1 tick turning on the spot at 0.5 rad/s: not standing still.
+  t.add(r, {0, 0, 0.05}, Vec2(5.55, 0), Vec2(5.55, 0));
+  // 1 tick creeping at 0.03 m/s, under the 0.05 m/s threshold: standing still.
+  t.add(r, {0.003, 0, 0}, Vec2(5.55, 0), Vec2(5.55, 0));
+  EXPECT_NEAR(t.metrics.freezing_s(), 0.5, 1e-12);
+  EXPECT_NEAR(t.metrics.freezing_fraction(), 0.5 / 1.1, 1e-12);
+}
+
+TEST(SocialMetrics, RejectsTicksWithTheWrongNumberOfPersons) {
+  SocialMetrics m(2);
+  const std::vector<Vec2> one{Vec2(1, 1)};
+  const std::vector<double> radii{0.25};
+  EXPECT_THROW(m.add({.persons_before = one, .persons_after = one, .person_radii = radii}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace strata
