@@ -1,5 +1,5 @@
 strata_add_library(executive
-  SOURCES simulator.cc trajectory_csv.cc task_list.cc world_components.cc evasion.cc
+  SOURCES simulator.cc social_metrics.cc trajectory_csv.cc task_list.cc world_components.cc evasion.cc
           person_trails.cc way_map.cc
           control_components.cc planner_component.cc mission.cc run_json.cc settings.cc
   PUBLIC_DEPS strata_scenario strata_hybrid strata_core strata_adaptation
@@ -7,11 +7,11 @@ strata_add_library(executive
   PRIVATE_DEPS strata_planning strata_control strata_knowledge fmt::fmt yaml-cpp)
 
 strata_add_test(strata_executive_test
-  SOURCES test/simulator_test.cc
+  SOURCES test/simulator_test.cc test/social_metrics_test.cc
   DEPS strata_executive)
 
 strata_add_test(strata_mission_test
-  SOURCES test/mission_test.cc
+  SOURCES test/mission_test.cc test/scenario_suite_test.cc
   DEPS strata_executive nlohmann_json::nlohmann_json)
 
 strata_add_test(strata_evasion_test

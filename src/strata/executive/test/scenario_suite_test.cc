@@ -1,0 +1,78 @@
+// The scenario suite in scenarios/ (issue 13): every file validates and its
+// mission runs, with its own persons and with social-force persons.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "strata/executive/mission.h"
+#include "strata/executive/planning_layer.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+namespace {
+
+// GCC 12 warns (-Warray-bounds, falsely) on a string literal appended to a
+// temporary string here; a path avoids it.
+std::string scenario_path(const std::string& name) {
+  return (std::filesystem::path(STRATA_SOURCE_DIR) / "scenarios" / (name + ".yaml")).string();
+}
+
+class ScenarioSuite : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ScenarioSuite, ValidatesAndItsMissionRuns) {
+  Scenario sc = load_scenario_file(scenario_path(GetParam()));
+  EXPECT_EQ(sc.name, GetParam());
+  EXPECT_TRUE(sc.warnings.empty());
+  ASSERT_FALSE(sc.tasks.empty());
+  ASSERT_FALSE(sc.persons.empty());
+  PlanningLayer planning(sc);  // Σ once for both runs (the same map and robot)
+  for (const char* model : {"", "social_force"}) {
+    Scenario run = sc;
+    if (*model != '\0') {
+      for (PersonSpec& p : run.persons) p.model = model;
+    }
+    MissionOptions opt{.seed = 10001, .planning = &planning, .record_samples = false};
+    // Half a minute of the mission: enough to drive and meet the persons.
+    opt.executive.max_mission_s = 30.0;
+    const MissionResult r = run_mission(run, opt);
+    const MissionSummary& s = r.summary;
+    EXPECT_GT(s.sim_time_s, 0.0) << model;
+    EXPECT_LE(s.sim_time_s, 30.0 + 1e-9) << model;
+    EXPECT_GT(s.distance_m, 1.0) << model;  // the robot drove
+    EXPECT_EQ(s.deliveries_total, static_cast<int>(sc.tasks.size()));
+    EXPECT_EQ(s.collisions_person, s.contacts_robot_on_person + s.contacts_person_on_robot);
+    EXPECT_LE(s.intimate_intrusion_s, s.personal_intrusion_s + 1e-12);
+    EXPECT_LE(s.freezing_s, s.sim_time_s + 1e-9);
+    EXPECT_TRUE(std::isfinite(s.min_person_clearance_m));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, ScenarioSuite,
+                         ::testing::Values("kitchen", "kitchen_busy", "kitchen_rush",
+                                           "kitchen_workspot", "corridor", "depot"));
+
+// The workspot kitchen keeps its promise: a person's way passes within 0.8 m
+// of a place's pose.
+TEST(ScenarioSuite, TheWorkspotKitchenHasAWayWithin08MetresOfAWorkSpot) {
+  const Scenario sc = load_scenario_file(scenario_path("kitchen_workspot"));
+  double nearest = 1e9;
+  for (const PersonSpec& p : sc.persons) {
+    const std::size_t n = p.route.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 a = p.route[k], b = p.route[(k + 1) % n];
+      for (const PlaceSpec& place : sc.places) {
+        const Vec2 q = place.approach.position();
+        const double t = std::clamp((q - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+        nearest = std::min(nearest, (a + (b - a) * t - q).norm());
+      }
+    }
+  }
+  EXPECT_LT(nearest, 0.8);
+}
+
+}  // namespace
+}  // namespace strata
