@@ -244,8 +244,8 @@ TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
       tmp.path());
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(nlohmann::json::parse(one.out)["per_seed"][0], j["per_seed"][1]);
-  EXPECT_TRUE(fs::exists(tmp.path() / "c" / "seed-6" / "run.json"));
-  EXPECT_GT(fs::file_size(tmp.path() / "c" / "seed-6" / "trajectory.csv"), 1000u);
+  EXPECT_TRUE(fs::exists(tmp.path() / "c" / "kitchen" / "seed-6" / "run.json"));
+  EXPECT_GT(fs::file_size(tmp.path() / "c" / "kitchen" / "seed-6" / "trajectory.csv"), 1000u);
 }
 
 }  // namespace

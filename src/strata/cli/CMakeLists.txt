@@ -6,14 +6,14 @@ add_executable(strata
   validate_command.cc
   map_command.cc
   bench_command.cc kb_command.cc
-  campaign_command.cc mission_output.cc)
+  campaign_command.cc campaign_merge_command.cc campaign_report.cc mission_output.cc)
 target_link_libraries(strata PRIVATE strata_control strata_knowledge strata_planning)
 target_link_libraries(strata PRIVATE
   strata_core strata_world
   strata_planning
   strata_scenario strata_executive
   strata_report
-  CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json
+  CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
   strata_warnings strata_sanitizers strata_driver_flags)
 # CLI11 2.1 is header-only and defines its validators as namespace-scope
 # objects, so every file that includes it compiles all of them again (5 to 8 s a

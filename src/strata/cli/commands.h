@@ -18,6 +18,7 @@ void add_mdp_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_kb_command(CLI::App& app, int& exit_code);
 void add_campaign_command(CLI::App& app, int& exit_code);
+void add_campaign_merge_command(CLI::App& app, int& exit_code);
 
 /// Check of a seed option: digits only. An unsigned option would otherwise
 /// take "-1" and wrap it to 2^64 - 1.

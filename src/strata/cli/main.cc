@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
   strata::cli::add_bench_command(app, exit_code);
   strata::cli::add_kb_command(app, exit_code);
   strata::cli::add_campaign_command(app, exit_code);
+  strata::cli::add_campaign_merge_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

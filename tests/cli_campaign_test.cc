@@ -1,0 +1,133 @@
+// `strata campaign` over several scenarios and threads, sharded and merged
+// (issue 13), and the scenario suite in scenarios/.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_harness.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using strata::test::Outcome;
+
+class TempDir : public strata::test::ScratchDir {
+ public:
+  TempDir() : ScratchDir("strata_cli_campaign_test_") {}
+};
+
+Outcome run_strata(const std::string& args, const fs::path& scratch) {
+  return strata::test::run_strata(args, scratch, STRATA_SOURCE_DIR);
+}
+
+// The JSON without its wall times, the only values measured rather than
+// computed.
+nlohmann::json without_wall_times(nlohmann::json j) {
+  if (j.is_object()) {
+    j.erase("wall_time_s");
+    for (auto& [key, value] : j.items()) value = without_wall_times(value);
+  } else if (j.is_array()) {
+    for (auto& value : j) value = without_wall_times(value);
+  }
+  return j;
+}
+
+// Missions cut at a minute (a timeout then counts), to keep the test short.
+const char* kTwoScenarios =
+    "campaign scenarios/kitchen.yaml scenarios/corridor.yaml --seeds 3 "
+    "--first-seed 10001 --json --no-experience --set executive.max_mission_s=60";
+
+TEST(CampaignCli, ResultsAreIdenticalForAnyNumberOfJobs) {
+  TempDir tmp;
+  const Outcome one = run_strata(std::string(kTwoScenarios) + " --jobs 1", tmp.path());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const Outcome two = run_strata(std::string(kTwoScenarios) + " --jobs 2", tmp.path());
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json a = nlohmann::json::parse(one.out);
+  const nlohmann::json b = nlohmann::json::parse(two.out);
+  EXPECT_EQ(without_wall_times(a), without_wall_times(b));
+
+  ASSERT_EQ(a["scenarios"].size(), 2u);
+  EXPECT_EQ(a["scenarios"][0]["name"], "kitchen");
+  EXPECT_EQ(a["scenarios"][1]["name"], "corridor");
+  EXPECT_EQ(a["scenarios"][1]["file"], "scenarios/corridor.yaml");
+  EXPECT_EQ(a["scenarios"][0]["person_model"], "route");
+  // The totals are over both blocks, and kept at the top level.
+  int successes = 0, robot_on = 0, person_on = 0, collisions = 0;
+  double freezing = 0.0, mission_time = 0.0;
+  for (const nlohmann::json& s : a["scenarios"]) {
+    ASSERT_EQ(s["per_seed"].size(), 3u);
+    for (const nlohmann::json& r : s["per_seed"]) {
+      successes += r["success"].get<bool>() ? 1 : 0;
+      robot_on += r["contacts_robot_on_person"].get<int>();
+      person_on += r["contacts_person_on_robot"].get<int>();
+      collisions += r["collisions"].get<int>();
+      freezing += r["freezing_s"].get<double>();
+      mission_time += r["sim_time_s"].get<double>();
+      EXPECT_EQ(r["collisions"].get<int>(), r["contacts_robot_on_person"].get<int>() +
+                                                r["contacts_person_on_robot"].get<int>() +
+                                                r["collisions_static"].get<int>());
+      EXPECT_LE(r["intimate_intrusion_s"].get<double>(), r["personal_intrusion_s"].get<double>());
+    }
+  }
+  EXPECT_DOUBLE_EQ(a["totals"]["success_rate"].get<double>(), successes / 6.0);
+  EXPECT_EQ(a["totals"]["contacts_robot_on_person"].get<int>(), robot_on);
+  EXPECT_EQ(a["totals"]["contacts_person_on_robot"].get<int>(), person_on);
+  EXPECT_EQ(a["collisions"].get<int>(), collisions);
+  EXPECT_EQ(a["episodes"].get<int>(), 6);
+  EXPECT_NEAR(a["freezing_fraction"].get<double>(), freezing / mission_time, 1e-12);
+  EXPECT_EQ(a["per_seed"].size(), 6u);
+  EXPECT_EQ(a["per_seed"][3]["scenario"], "corridor");
+}
+
+TEST(CampaignCli, ShardsMergeIntoExactlyTheUnshardedCampaign) {
+  TempDir tmp;
+  const std::string base =
+      "campaign scenarios/kitchen.yaml scenarios/kitchen_busy.yaml --seeds 5 "
+      "--first-seed 10011 --json --jobs 2 --person-model social_force "
+      "--set executive.max_mission_s=45";
+  const Outcome whole = run_strata(base, tmp.path());
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  std::string files;
+  // Three shards of five seeds (2, 1, 2 seeds), given out of order.
+  for (int i : {3, 1, 2}) {
+    const Outcome part = run_strata(base + " --shard " + std::to_string(i) + "/3", tmp.path());
+    ASSERT_EQ(part.exit_code, 0) << part.err;
+    const fs::path f = tmp.path() / ("shard-" + std::to_string(i) + ".json");
+    std::ofstream(f) << part.out;
+    files += " '" + f.string() + "'";
+  }
+  const Outcome merged = run_strata("campaign-merge" + files, tmp.path());
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  const nlohmann::json w = nlohmann::json::parse(whole.out);
+  EXPECT_EQ(without_wall_times(nlohmann::json::parse(merged.out)), without_wall_times(w));
+  EXPECT_EQ(w["scenarios"][1]["person_model"], "social_force");
+
+  // A missing shard is named.
+  const fs::path one = tmp.path() / "shard-1.json";
+  const Outcome missing = run_strata("campaign-merge '" + one.string() + "'", tmp.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("shards missing of 3: 2, 3"), std::string::npos) << missing.err;
+}
+
+TEST(CampaignCli, BadPersonModelAndShardAreInputErrors) {
+  TempDir tmp;
+  const Outcome model = run_strata("campaign --seeds 1 --person-model teleport", tmp.path());
+  EXPECT_EQ(model.exit_code, 2);
+  EXPECT_NE(model.err.find("--person-model: unknown person model 'teleport' (one of: route, "
+                           "social_force, stop_and_go)"),
+            std::string::npos)
+      << model.err;
+  for (const char* shard : {"0/2", "3/2", "1-2", "1/0"}) {
+    const Outcome o = run_strata(std::string("campaign --seeds 2 --shard ") + shard, tmp.path());
+    EXPECT_EQ(o.exit_code, 2) << shard;
+    EXPECT_NE(o.err.find("--shard: must be I/N"), std::string::npos) << o.err;
+  }
+}
+
+}  // namespace
