@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs every Debian package Strata needs to build, test and run.
 # Idempotent: packages already present are skipped, apt-get update runs at most once.
+#   --slurm   also Slurm and munge (scripts/slurm-campaign.sh and the `slurm`
+#             CTest label, which starts a one-node cluster on this machine)
 set -euo pipefail
+
+with_slurm=0
+for arg in "$@"; do
+  case "$arg" in
+    --slurm) with_slurm=1 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --slurm)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -10,6 +20,9 @@ packages=(
   libcairo2-dev libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libtbb-dev
 )
+if [ "$with_slurm" -eq 1 ]; then
+  packages+=(slurm-wlm munge)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -7,6 +7,24 @@ if(TARGET strata_cli_test)
   add_dependencies(strata_cli_test strata)
 endif()
 
+# `strata campaign` over scenarios, jobs and shards, and `campaign-merge` (issue 13).
+strata_add_test(strata_cli_campaign_test SOURCES cli_campaign_test.cc
+  DEPS nlohmann_json::nlohmann_json)
+if(TARGET strata_cli_campaign_test)
+  target_compile_definitions(strata_cli_campaign_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
+  add_dependencies(strata_cli_campaign_test strata)
+endif()
+
+# A 4-shard campaign through a one-node Slurm cluster started by the test
+# (issue 13); skipped (exit 77) where Slurm and munge are not installed.
+if(STRATA_BUILD_TESTS)
+  add_test(NAME slurm.four_shard_campaign
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_cluster_test.sh $<TARGET_FILE:strata>
+            ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm.four_shard_campaign PROPERTIES LABELS slurm SKIP_RETURN_CODE 77
+    TIMEOUT 600)
+endif()
+
 # `strata bench mpc` JSON keys and `strata kb stats|clear|export` (issue 4).
 strata_add_test(strata_cli_kb_bench_test SOURCES cli_kb_bench_test.cc
   DEPS strata_knowledge nlohmann_json::nlohmann_json)
