@@ -1,7 +1,17 @@
 #!/usr/bin/env bash
 # Installs every Debian package Strata needs to build, test and run.
 # Idempotent: packages already present are skipped, apt-get update runs at most once.
+#   --slurm   also Slurm and munge (scripts/slurm-campaign.sh and the `slurm`
+#             CTest label, which starts a one-node cluster on this machine)
 set -euo pipefail
+
+with_slurm=0
+for arg in "$@"; do
+  case "$arg" in
+    --slurm) with_slurm=1 ;;
+    *) echo "install-deps: unknown option '$arg' (known: --slurm)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   build-essential cmake ninja-build pkg-config git
@@ -15,6 +25,9 @@ packages=(
 # The browser tests (tests/browser) drive Debian's Chromium with node; a
 # machine whose node came from elsewhere (with its own npm) keeps it.
 if ! command -v npm >/dev/null 2>&1; then packages+=(nodejs npm); fi
+if [ "$with_slurm" -eq 1 ]; then
+  packages+=(slurm-wlm munge)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
