@@ -305,7 +305,7 @@ void record(MissionContext& ctx, double t, const char* component, const std::str
     for (const RobotState& x : r.states) h.predicted.emplace_back(x[0], x[1]);
     for (const RobotState& y : p.reference) h.reference.emplace_back(y[0], y[1]);
     for (std::size_t i = 0; i < p.persons.size(); ++i) {
-      const PersonForecast& f = p.persons[i];
+      const PredictedDisc& f = p.persons[i];
       h.forbidden.push_back(
           {.person = static_cast<int>(i),
            .radius_m = p.robot.radius_m + f.radius_m + p.config.person_margin_m,

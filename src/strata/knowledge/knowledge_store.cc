@@ -105,7 +105,9 @@ bool decode_situation(std::span<const std::uint8_t> bytes, Situation& out) {
   const std::size_t nr = count();
   for (std::size_t r = 0; r < nr && ok; ++r)
     s.reference.push_back(Eigen::Vector3d{next(), next(), next()});  // braces: left to right
-  s.has_goal = next() != 0.0;
+  const double has_goal = next();
+  if (has_goal != 0.0 && has_goal != 1.0) ok = false;  // a flag, written as 0 or 1
+  s.has_goal = has_goal == 1.0;
   s.goal = Eigen::Vector2d{next(), next()};
   const std::size_t nu = count();
   for (std::size_t u = 0; u < nu && ok; ++u) s.inputs.push_back(Eigen::Vector2d{next(), next()});

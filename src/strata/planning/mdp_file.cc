@@ -253,6 +253,40 @@ void check_strict_json(const std::string& text, const std::string& source_name) 
   }
 }
 
+// The line (1-based) where a second YAML document starts, 0 if there is none:
+// a `---` marker after the first document's content, or content after a
+// `...` end marker. Markers stand at the start of a line, followed by white
+// space or the line's end (YAML 1.2, 9.1).
+int second_document_line(const std::string& text) {
+  bool content = false;
+  bool ended = false;
+  int line = 0;
+  std::size_t begin = 0;
+  while (begin <= text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string_view l(text.data() + begin, end - begin);
+    ++line;
+    const auto marker = [&](std::string_view m) {
+      return l.substr(0, 3) == m && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    };
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    const bool blank = first == std::string_view::npos || l[first] == '#';
+    if (marker("---")) {
+      if (content || ended) return line;
+      content = l.find_first_not_of(" \t\r", 3) != std::string_view::npos &&
+                l[l.find_first_not_of(" \t\r", 3)] != '#';
+    } else if (marker("...")) {
+      ended = true;
+    } else if (!blank && !(l[0] == '%' && !content)) {
+      if (ended) return line;
+      content = true;
+    }
+    begin = end + 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 TransitionSystem load_mdp_text(const std::string& text, const std::string& source_name) {
@@ -263,14 +297,15 @@ TransitionSystem load_mdp_text(const std::string& text, const std::string& sourc
     check_strict_json(text, source_name);
   }
   check_yaml_characters(text, source_name);
+  if (const int line = second_document_line(text); line > 0) {
+    throw InputError({source_name, line, 1}, "",
+                     "an MDP file holds one document, this is a second");
+  }
+  // One document: YAML::Load, not LoadAll, which (yaml-cpp 0.7) can run
+  // without end on some malformed streams that Load rejects at once.
   YAML::Node root;
   try {
-    std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      throw InputError({source_name, docs[1].Mark().line + 1, docs[1].Mark().column + 1}, "",
-                       "an MDP file holds one document, this is a second");
-    }
-    if (!docs.empty()) root = docs.front();
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError({source_name, e.mark.line + 1, e.mark.column + 1}, "",
                      "syntax error: " + e.msg);

@@ -1,4 +1,4 @@
-# expect: tests/data/bad/mdp_second_document.yaml:10:1: an MDP file holds one document, this is a second
+# expect: tests/data/bad/mdp_second_document.yaml:9:1: an MDP file holds one document, this is a second
 states: [s0, s1, s2]
 actions: [left, right]
 start: s0

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -221,6 +222,25 @@ TEST(KnowledgeStore, CorruptRecordIsAnInputError) {
   EXPECT_THROW(ks.load(kb), InputError);
   Situation s;
   EXPECT_FALSE(decode_situation(std::vector<std::uint8_t>(16, 0xff), s));
+}
+
+// Found by the store_record fuzz target: a goal flag that is neither 0 nor 1
+// decoded as true, so the record did not encode back to itself.
+TEST(KnowledgeStore, GoalFlagOtherThanZeroOrOneIsCorrupt) {
+  Situation s;
+  s.reference.emplace_back(0.1, 0.0, 0.0);
+  s.inputs.emplace_back(0.5, 0.0);
+  s.has_goal = true;
+  std::vector<std::uint8_t> bytes = encode_situation(s);
+  Situation back;
+  ASSERT_TRUE(decode_situation(bytes, back));
+  EXPECT_EQ(encode_situation(back), bytes);
+  // The flag follows the version, the robot (3), the person count (0), the
+  // reference count and the reference (1 x 3).
+  const std::size_t flag = 1 + 3 + 1 + 1 + 3;
+  const double odd = 5.262466671133e-312;
+  std::memcpy(bytes.data() + flag * sizeof(double), &odd, sizeof odd);
+  EXPECT_FALSE(decode_situation(bytes, back));
 }
 
 }  // namespace
