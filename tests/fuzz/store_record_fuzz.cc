@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -25,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (const auto q = strata::load_q_table(store, "fuzz", states, actions)) {
     if (q->size() != static_cast<std::size_t>(states) * actions) __builtin_trap();
     for (const double v : *q) {
-      if (!std::isfinite(v)) __builtin_trap();  // a poisoned table must be refused
+      // A poisoned table must be refused (−∞ marks a refused action).
+      if (std::isnan(v) || v == std::numeric_limits<double>::infinity()) __builtin_trap();
     }
   }
   return 0;

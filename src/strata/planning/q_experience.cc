@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 
 namespace strata {
 namespace {
@@ -101,8 +102,9 @@ std::optional<std::vector<double>> load_q_table(const ExperienceStore& store,
     std::uint64_t bits = 0;
     for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(p[12 + i * 8 + b]) << (8 * b);
     q[i] = std::bit_cast<double>(bits);
-    // A non-finite value would poison every update that reads it.
-    if (!std::isfinite(q[i])) return std::nullopt;
+    // −∞ marks an action that is refused; NaN or +∞ would poison every
+    // update that reads it.
+    if (std::isnan(q[i]) || q[i] == std::numeric_limits<double>::infinity()) return std::nullopt;
   }
   return q;
 }

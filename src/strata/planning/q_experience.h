@@ -29,7 +29,7 @@ void store_q_table(ExperienceStore& store, const std::string& key, int num_state
                    std::span<const double> q);
 
 /// The stored table, or nullopt if there is none or it does not match |S|, |A|
-/// (a store written by another build) or is corrupt (a non-finite value included).
+/// (a store written by another build) or is corrupt (NaN or +∞ included; −∞ marks a refused action).
 std::optional<std::vector<double>> load_q_table(const ExperienceStore& store,
                                                 const std::string& key, int num_states,
                                                 int num_actions);

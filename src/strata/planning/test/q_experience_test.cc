@@ -20,6 +20,16 @@ TEST(QExperience, StoresAndReloadsAQTable) {
   EXPECT_EQ(store.count_blobs(kQTableKind), 1);
 }
 
+// Found by the store_record fuzz target: a stored NaN was handed to the learner.
+TEST(QExperience, ATableWithNaNOrPlusInfinityIsRefused) {
+  ExperienceStore store(":memory:");
+  for (const double poison :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    store_q_table(store, "k", 2, 1, std::vector<double>{-1.0, poison});
+    EXPECT_FALSE(load_q_table(store, "k", 2, 1).has_value()) << poison;
+  }
+}
+
 TEST(QExperience, KeyDependsOnMapRobotGoalAndParameters) {
   OccupancyGrid g(10, 10, 0.1);
   RobotParams robot;
