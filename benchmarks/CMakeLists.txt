@@ -12,7 +12,8 @@ add_executable(strata_planning_benchmark planning_bench.cc)
 target_link_libraries(strata_planning_benchmark PRIVATE strata_planning strata_scenario strata_world
   benchmark::benchmark benchmark::benchmark_main strata_warnings)
 target_compile_definitions(strata_planning_benchmark PRIVATE
-  STRATA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+  STRATA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(strata_scenario_benchmark scenario_benchmark.cc)
 target_link_libraries(strata_scenario_benchmark PRIVATE strata_executive strata_scenario

@@ -27,7 +27,8 @@ struct KitchenProblems {
 
   KitchenProblems() {
     const Abstraction abstraction(scenario.distance_field, scenario.robot,
-                                  AbstractionParams::from(scenario.planning));
+                                  AbstractionParams::from(scenario.planning),
+                                  lattice_seeds(scenario.robot_start, scenario.places));
     setup.map = &scenario.distance_field;
     setup.robot = scenario.robot;
     setup.control = scenario.control;

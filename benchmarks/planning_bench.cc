@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "strata/core/rng.h"
@@ -23,7 +24,8 @@ namespace {
 struct Kitchen {
   Scenario scenario = builtin_kitchen();
   Abstraction abstraction{scenario.distance_field, scenario.robot,
-                          AbstractionParams::from(scenario.planning)};
+                          AbstractionParams::from(scenario.planning),
+                          lattice_seeds(scenario.robot_start, scenario.places)};
   TransitionSystem system;
 
   Kitchen() {
@@ -107,7 +109,8 @@ void BM_AbstractionBuildKitchen(benchmark::State& state) {
   const Kitchen& k = kitchen();
   const AbstractionParams params = AbstractionParams::from(k.scenario.planning);
   for (auto _ : state) {
-    const Abstraction ab(k.scenario.distance_field, k.scenario.robot, params);
+    const Abstraction ab(k.scenario.distance_field, k.scenario.robot, params,
+                         lattice_seeds(k.scenario.robot_start, k.scenario.places));
     benchmark::DoNotOptimize(ab.system().num_transitions());
   }
   state.counters["states"] = k.system.num_states();
@@ -147,6 +150,83 @@ void BM_AbstractionBuildDepot(benchmark::State& state) {
   state.counters["transitions"] = static_cast<double>(transitions);
 }
 BENCHMARK(BM_AbstractionBuildDepot)->Unit(benchmark::kMillisecond);
+
+// What `strata plan ... --persons none --episodes 0` does after loading: the
+// lattice Σ from the seeds, the goal set, the static solution and the greedy
+// plan grounded in the continuous dynamics.
+struct LegTiming {
+  int states = 0;
+  std::size_t plan_actions = 0;
+  bool reached = false;
+};
+LegTiming plan_leg(const DistanceField& field, const RobotParams& robot, const PlanningConfig& cfg,
+                   std::span<const Pose2> seeds, const Pose2& from, const Pose2& to) {
+  const Abstraction ab(field, robot, AbstractionParams::from(cfg), seeds);
+  std::vector<StateId> goals = ab.states_near(to.position(), cfg.goal_radius_m);
+  const TransitionSystem ts = ab.system().with_start(ab.nearest_state(from)).with_goals(goals);
+  const PlanningProblem problem{.system = &ts, .max_steps = cfg.max_steps};
+  const ValueIterationResult vi = value_iteration(problem, cfg.gamma);
+  const GroundedPlan g = ground_greedy_plan(ab, problem, vi.q, from);
+  return {ts.num_states(), g.actions.size(), g.reached_goal};
+}
+
+// The 30 m x 50 m warehouse at 0.03 m (benchmarks/data/warehouse_30x50.yaml),
+// dock → far corner; the scenario load (map rasterised, distance field) is
+// part of each iteration, as in `strata plan`.
+void BM_PlanLegWarehouse50m(benchmark::State& state) {
+  const std::string path = std::string(STRATA_SOURCE_DIR) + "/benchmarks/data/warehouse_30x50.yaml";
+  LegTiming t;
+  for (auto _ : state) {
+    const Scenario sc = load_scenario_file(path);
+    t = plan_leg(sc.distance_field, sc.robot, sc.planning, lattice_seeds(sc.robot_start, sc.places),
+                 sc.find_place("dock")->approach, sc.find_place("far_corner")->approach);
+    benchmark::DoNotOptimize(t.plan_actions);
+  }
+  if (!t.reached) state.SkipWithError("the warehouse leg did not reach its goal");
+  state.counters["states"] = t.states;
+  state.counters["plan_actions"] = static_cast<double>(t.plan_actions);
+}
+BENCHMARK(BM_PlanLegWarehouse50m)->Unit(benchmark::kMillisecond);
+
+// The depot ROS map (scenarios/depot.yaml if the repository holds it, else
+// the shared maps folder), between its two free poses farthest apart in scan
+// order with 0.6 m clearance, the map's load included.
+void BM_PlanLegDepot(benchmark::State& state) {
+  std::string path = std::string(STRATA_SOURCE_DIR) + "/scenarios/maps/depot.yaml";
+  if (!std::filesystem::exists(path)) path = shared_dir() + "/maps/depot.yaml";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("depot map not found at " + path + " (set STRATA_SHARED_DIR)").c_str());
+    return;
+  }
+  const PlanningConfig cfg;
+  RobotParams robot;
+  robot.radius_m = 0.3;
+  LegTiming t;
+  for (auto _ : state) {
+    const RosMap map = load_ros_map(path);
+    const DistanceField field(map.grid);
+    std::optional<Pose2> first, last;
+    for (int iy = 0; iy < map.grid.height(); iy += 4) {
+      for (int ix = 0; ix < map.grid.width(); ix += 4) {
+        const Vec2 p = map.grid.cell_center(ix, iy);
+        if (field.clearance(p, robot.radius_m) < 0.6) continue;
+        if (!first) first = Pose2{p.x(), p.y(), 0.0};
+        last = Pose2{p.x(), p.y(), 0.0};
+      }
+    }
+    if (!first) {
+      state.SkipWithError("no free pose on the depot map");
+      return;
+    }
+    const Pose2 seeds[] = {*first, *last};
+    t = plan_leg(field, robot, cfg, seeds, *first, *last);
+    benchmark::DoNotOptimize(t.plan_actions);
+  }
+  state.counters["states"] = t.states;
+  state.counters["plan_actions"] = static_cast<double>(t.plan_actions);
+  state.counters["reached_goal"] = t.reached ? 1 : 0;
+}
+BENCHMARK(BM_PlanLegDepot)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace strata

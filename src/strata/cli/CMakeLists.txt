@@ -1,6 +1,7 @@
 add_executable(strata
   main.cc
   plan_command.cc
+  plan_figure.cc
   mdp_command.cc
   run_command.cc
   validate_command.cc

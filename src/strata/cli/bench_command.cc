@@ -37,7 +37,8 @@ struct BenchMpcArgs {
 // every Δt. The legs follow the tasks (from → to, then on to the next task).
 std::vector<std::vector<RobotState>> planned_paths(const Scenario& sc) {
   const PlanningConfig& cfg = sc.planning;
-  const Abstraction abstraction(sc.distance_field, sc.robot, AbstractionParams::from(cfg));
+  const Abstraction abstraction(sc.distance_field, sc.robot, AbstractionParams::from(cfg),
+                                lattice_seeds(sc.robot_start, sc.places));
   std::vector<std::pair<std::string, std::string>> legs;
   std::string at = sc.places.empty() ? "" : sc.places.front().name;
   for (const TaskSpec& t : sc.tasks) {

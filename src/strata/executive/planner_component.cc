@@ -106,13 +106,19 @@ PlanningLayer::PlanningLayer(const Scenario& scenario) : impl_(std::make_unique<
   impl_->scenario = &scenario;
   impl_->config = scenario.planning;
   impl_->params = AbstractionParams::from(scenario.planning);
+  // The mission plans on the grid Σ: its grounding fallbacks, final approach
+  // and replanning around blocked cells are built for cells x headings, and
+  // on the lattice the kitchen mission does not finish its deliveries yet
+  // (issue 12). `strata plan` uses planning.abstraction.
+  impl_->params.kind = "grid";
   try {
     impl_->params.check();
   } catch (const std::invalid_argument& e) {
     throw InputError({scenario.source, 0, 0}, "planning", e.what());
   }
   impl_->abstraction =
-      std::make_unique<Abstraction>(scenario.distance_field, scenario.robot, impl_->params);
+      std::make_unique<Abstraction>(scenario.distance_field, scenario.robot, impl_->params,
+                                    lattice_seeds(scenario.robot_start, scenario.places));
   impl_->build_s = seconds_since(t0);
 }
 

@@ -2,12 +2,16 @@ strata_add_library(planning
   SOURCES
     abstraction.cc
     convergence.cc
+    dyna_q.cc
     learners.cc
     mdp_file.cc
+    model_learner.cc
     person_penalty.cc
     planner.cc
+    prioritized_sweeping.cc
     q_experience.cc
     replanner.cc
+    time_expanded_dp.cc
     transition_system.cc
     value_iteration.cc
   PUBLIC_DEPS strata_core strata_world strata_hybrid strata_knowledge

@@ -37,6 +37,9 @@ AbstractionParams AbstractionParams::from(const PlanningConfig& c) {
   p.heading_samples = c.heading_samples;
   p.step_reward = c.step_reward;
   p.obstacle_reward = c.obstacle_reward;
+  p.kind = c.abstraction;
+  p.merge_distance_m = c.merge_distance_m;
+  p.merge_heading_rad = c.merge_heading_rad;
   return p;
 }
 
@@ -72,10 +75,19 @@ void AbstractionParams::check() const {
   need(position_samples >= 1 && position_samples <= 16, "position_samples must lie in [1, 16]");
   need(heading_samples >= 1 && heading_samples <= 16, "heading_samples must lie in [1, 16]");
   need(std::isfinite(step_reward) && std::isfinite(obstacle_reward), "rewards must be finite");
+  need(kind == "grid" || kind == "lattice", "kind must be grid or lattice");
+  need(merge_distance_m > 0 && std::isfinite(merge_distance_m),
+       "merge_distance_m must be positive");
+  need(merge_heading_rad > 0 && merge_heading_rad <= std::numbers::pi,
+       "merge_heading_rad must lie in (0, π]");
 }
 
 Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
                          const AbstractionParams& params)
+    : Abstraction(field, robot, params, {}) {}
+
+Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
+                         const AbstractionParams& params, std::span<const Pose2> seeds)
     : field_(&field), robot_(robot), params_(params) {
   params_.check();
   const OccupancyGrid& g = field.grid();
@@ -123,6 +135,10 @@ Abstraction::Abstraction(const DistanceField& field, const RobotParams& robot,
                          std::to_string(static_cast<long long>(kMaxAbstractionStates)) +
                          "; use larger cells or fewer heading bins");
   }
+  if (is_lattice()) {
+    build_lattice(seeds);
+    return;
+  }
   if (static_cast<double>(cell_index_.size()) * params_.heading_bins * kPrimitives.size() *
           params_.position_samples * params_.position_samples * params_.heading_samples >
       2.0e9) {
@@ -150,6 +166,13 @@ int Abstraction::cell_linear_of(const Vec2& p) const {
 }
 
 StateId Abstraction::state_of(const Pose2& pose) const {
+  if (is_lattice()) {
+    if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.phi) ||
+        !field_->disc_is_free(pose.position(), robot_.radius_m)) {
+      return kNoState;
+    }
+    return lattice_find(pose, 2.0);
+  }
   const int lin = cell_linear_of(pose.position());
   if (lin < 0 || cell_rank_[lin] < 0 || !std::isfinite(pose.phi)) return kNoState;
   const double w = kTwoPi / params_.heading_bins;
@@ -162,6 +185,22 @@ StateId Abstraction::state_of(const Pose2& pose) const {
 StateId Abstraction::nearest_state(const Pose2& pose) const {
   if (const StateId s = state_of(pose); s != kNoState) return s;
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.phi)) return kNoState;
+  if (is_lattice()) {
+    if (const StateId s = lattice_find(pose, 2.0); s != kNoState) return s;
+    // Far from every representative: the nearest one, position first (in
+    // merge distances) and heading second.
+    StateId best = 0;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (StateId s = 0; s < static_cast<StateId>(reps_.size()); ++s) {
+      const double dp = (reps_[s].position() - pose.position()).norm() / params_.merge_distance_m;
+      const double dh = std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
+      if (const double d = dp * dp + dh * dh; d < best_d) {
+        best_d = d;
+        best = s;
+      }
+    }
+    return best;
+  }
   int best = 0;
   double best_d = std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < cell_index_.size(); ++r) {
@@ -180,6 +219,10 @@ StateId Abstraction::nearest_state(const Pose2& pose) const {
 
 std::vector<StateId> Abstraction::states_of_cell(int lin) const {
   std::vector<StateId> out;
+  if (is_lattice()) {
+    if (lin >= 0 && lin < static_cast<int>(reps_.size())) out.push_back(lin);
+    return out;
+  }
   if (lin < 0 || lin >= static_cast<int>(cell_rank_.size()) || cell_rank_[lin] < 0) return out;
   for (int h = 0; h < params_.heading_bins; ++h)
     out.push_back(cell_rank_[lin] * params_.heading_bins + h);
@@ -188,6 +231,12 @@ std::vector<StateId> Abstraction::states_of_cell(int lin) const {
 
 std::vector<StateId> Abstraction::states_near(const Vec2& p, double radius_m) const {
   std::vector<StateId> out;
+  if (is_lattice()) {
+    for (StateId s = 0; s < static_cast<StateId>(reps_.size()); ++s) {
+      if ((reps_[s].position() - p).norm() <= radius_m) out.push_back(s);
+    }
+    return out;
+  }
   const int own = cell_linear_of(p);
   for (std::size_t r = 0; r < cell_index_.size(); ++r) {
     const int lin = cell_index_[r];
@@ -205,7 +254,23 @@ RobotInput Abstraction::input(ActionId a) const {
           kPrimitives[a].u2 * params_.turn_rate_factor_rad_s};
 }
 
+Pose2 Abstraction::representative(StateId s) const {
+  if (is_lattice()) return reps_[s];
+  const Vec2 c = state_center(s);
+  return {c.x(), c.y(), heading_center(heading_of_state(s))};
+}
+
+double Abstraction::grounding_error(const GroundedPlan& plan) const {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < plan.states.size() && i < plan.poses.size(); ++i) {
+    if (plan.states[i] == kNoState) continue;
+    worst = std::max(worst, (plan.poses[i].position() - state_center(plan.states[i])).norm());
+  }
+  return worst;
+}
+
 std::vector<Pose2> Abstraction::sample_poses(StateId s) const {
+  if (is_lattice()) return {reps_[s]};
   const Vec2 centre = state_center(s);
   const double w = kTwoPi / params_.heading_bins;
   const double phi0 = heading_center(heading_of_state(s));
@@ -224,6 +289,29 @@ std::vector<Pose2> Abstraction::sample_poses(StateId s) const {
     }
   }
   if (out.empty()) out.push_back({centre.x(), centre.y(), phi0});
+  return out;
+}
+
+PrimitiveOutcome Abstraction::simulate_swept(const Pose2& from, ActionId a) const {
+  const RobotInput u = input(a);
+  const double h = substep_s();
+  RobotState x(from.x, from.y, from.phi);
+  PrimitiveOutcome out;
+  // Sphere tracing as in build(): a lookup only once the travel since the
+  // last one could have used up its clearance.
+  double travelled = 0.0;
+  double safe_until = field_->clearance(from.position(), robot_.radius_m) / kLipschitz;
+  if (safe_until < 0) out.hit = true;
+  for (int i = 0; i < substeps_ && !out.hit; ++i) {
+    const RobotState nx = robot_flow(RobotLocation::kZ1, x, u, h);
+    travelled += std::hypot(nx[0] - x[0], nx[1] - x[1]);
+    x = nx;
+    if (travelled < safe_until) continue;
+    const double cl = field_->clearance(Vec2(x[0], x[1]), robot_.radius_m);
+    if (cl < 0) out.hit = true;
+    safe_until = travelled + cl / kLipschitz;
+  }
+  out.end = {x[0], x[1], wrap_angle(x[2])};
   return out;
 }
 
@@ -366,6 +454,127 @@ void Abstraction::build() {
     }
   }
   system_ = std::move(builder).build(1e-9);
+}
+
+std::int64_t Abstraction::lattice_key(int ix, int iy, int ih) const {
+  const int h = ((ih % lattice_heading_cells_) + lattice_heading_cells_) % lattice_heading_cells_;
+  return ((static_cast<std::int64_t>(ix) * 2097152 + iy) * 64) + h;
+}
+
+StateId Abstraction::lattice_find(const Pose2& pose, double reach, StateId exclude) const {
+  const double d = params_.merge_distance_m, hw = kTwoPi / lattice_heading_cells_;
+  const int ix = static_cast<int>(std::floor(pose.x / d)),
+            iy = static_cast<int>(std::floor(pose.y / d));
+  double phi = std::fmod(pose.phi, kTwoPi);
+  if (phi < 0) phi += kTwoPi;
+  const int ih = static_cast<int>(std::floor(phi / hw));
+  // Hash cells are one merge tolerance wide: `reach` tolerances need that
+  // many neighbours on each side.
+  const int r = static_cast<int>(std::ceil(reach));
+  const int rh = static_cast<int>(std::ceil(reach * params_.merge_heading_rad / hw));
+  const bool all_headings = 2 * rh + 1 >= lattice_heading_cells_;
+  const int h_first = all_headings ? 0 : ih - rh;
+  const int h_last = all_headings ? lattice_heading_cells_ - 1 : ih + rh;
+  StateId best = kNoState;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int dx = -r; dx <= r; ++dx) {
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int hh = h_first; hh <= h_last; ++hh) {
+        const auto it = lattice_hash_.find(lattice_key(ix + dx, iy + dy, hh));
+        if (it == lattice_hash_.end()) continue;
+        for (StateId s : it->second) {
+          if (s == exclude) continue;
+          const double ep = (reps_[s].position() - pose.position()).norm() / d;
+          const double eh =
+              std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
+          if (ep > reach || eh > reach) continue;
+          // Ties go to the older state: the order of the build, deterministic.
+          if (const double e = ep * ep + eh * eh; e < best_d || (e == best_d && s < best)) {
+            best_d = e;
+            best = s;
+          }
+        }
+      }
+    }
+  }
+  return best;
+}
+
+void Abstraction::build_lattice(std::span<const Pose2> seeds) {
+  const double hw_target = params_.merge_heading_rad;
+  lattice_heading_cells_ = std::clamp(static_cast<int>(std::floor(kTwoPi / hw_target)), 1, 63);
+  reps_.clear();
+  lattice_hash_.clear();
+  const double d = params_.merge_distance_m, hw = kTwoPi / lattice_heading_cells_;
+  auto add_state = [&](const Pose2& p) {
+    const StateId id = static_cast<StateId>(reps_.size());
+    Pose2 q{p.x, p.y, wrap_angle(p.phi)};
+    reps_.push_back(q);
+    double phi = std::fmod(q.phi, kTwoPi);
+    if (phi < 0) phi += kTwoPi;
+    lattice_hash_[lattice_key(static_cast<int>(std::floor(q.x / d)),
+                              static_cast<int>(std::floor(q.y / d)),
+                              static_cast<int>(std::floor(phi / hw)))]
+        .push_back(id);
+    return id;
+  };
+  for (const Pose2& p : seeds) {
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.phi)) continue;
+    if (!field_->disc_is_free(p.position(), robot_.radius_m)) continue;
+    if (lattice_find(p, 1.0) == kNoState) add_state(p);
+  }
+  if (reps_.empty()) {
+    throw InputError({}, "planning",
+                     "the lattice has no seed pose where the robot's disc is free (start and "
+                     "task places' approach poses)");
+  }
+  struct Edge {
+    StateId from;
+    ActionId action;
+    StateId to;
+    bool hit;
+  };
+  std::vector<Edge> edges;
+  const int na = static_cast<int>(kPrimitives.size());
+  // Breadth first from the seeds: states get their ids in the order they are
+  // found, so the same map and seeds give the same Σ.
+  for (StateId s = 0; s < static_cast<StateId>(reps_.size()); ++s) {
+    const Pose2 from = reps_[s];
+    for (ActionId a = 0; a < na; ++a) {
+      const PrimitiveOutcome o = simulate_swept(from, a);
+      if (o.hit) {
+        edges.push_back({s, a, s, true});
+        continue;
+      }
+      // A primitive that does not hit has moved the robot: it never merges
+      // back into its own state (a step no longer than the merge distance
+      // would otherwise be a self-loop).
+      StateId t = lattice_find(o.end, 1.0, s);
+      if (t == kNoState) {
+        if (static_cast<double>(reps_.size()) >= kMaxAbstractionStates) {
+          throw InputError({}, "planning.merge_distance_m",
+                           "the lattice exceeds " +
+                               std::to_string(static_cast<long long>(kMaxAbstractionStates)) +
+                               " states; use larger merge tolerances");
+        }
+        t = add_state(o.end);
+      }
+      edges.push_back({s, a, t, false});
+    }
+  }
+  TransitionSystemBuilder builder(static_cast<int>(reps_.size()), na);
+  for (ActionId a = 0; a < na; ++a) builder.set_action_name(a, kPrimitives[a].name);
+  builder.reserve(edges.size());
+  for (const Edge& e : edges) {
+    builder.add(e.from, e.action, e.to, 1.0, e.hit ? params_.obstacle_reward : params_.step_reward);
+  }
+  system_ = std::move(builder).build(1e-9);
+}
+
+std::vector<Pose2> lattice_seeds(const Pose2& robot_start, std::span<const Place> places) {
+  std::vector<Pose2> out{robot_start};
+  for (const Place& p : places) out.push_back(p.approach);
+  return out;
 }
 
 std::vector<RobotState> reference_trajectory(const Abstraction& abstraction, const Pose2& start,

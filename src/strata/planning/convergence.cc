@@ -30,6 +30,34 @@ int convergence_episode(double initial_greedy_return, std::span<const EpisodeSta
   return n - e >= window ? e : -1;
 }
 
+int episodes_to_optimum(double initial_greedy_return, std::span<const EpisodeStats> episodes,
+                        double optimal, int window, double tolerance) {
+  if (!std::isfinite(optimal)) return -1;
+  const int n = static_cast<int>(episodes.size());
+  const int w = std::max(window, 1);
+  const double band = tolerance * std::max(std::abs(optimal), 1.0);
+  int run = 0;  // consecutive episodes within the band, ending at e
+  for (int e = 0; e <= n; ++e) {
+    const double g = e == 0 ? initial_greedy_return : episodes[e - 1].greedy_return;
+    run = std::isfinite(g) && std::abs(g - optimal) <= band ? run + 1 : 0;
+    if (run >= w) return e - w + 1;
+  }
+  return -1;
+}
+
+int explore_converge_episode(std::span<const EpisodeStats> episodes, double optimal, int window,
+                             double factor) {
+  if (!std::isfinite(optimal)) return -1;
+  const int w = std::max(window, 1);
+  double sum = 0.0;
+  for (int r = 1; r <= static_cast<int>(episodes.size()); ++r) {
+    sum += episodes[r - 1].total_reward;
+    if (r > w) sum -= episodes[r - 1 - w].total_reward;
+    if (r >= w && sum / w >= factor * optimal - 1e-9 * std::abs(optimal)) return r;
+  }
+  return -1;
+}
+
 void write_learning_curve_csv(std::ostream& out, std::span<const EpisodeStats> episodes) {
   out << "episode,return,steps,reached_goal,epsilon,greedy_return\n";
   int i = 1;

@@ -25,6 +25,20 @@ namespace strata {
 int convergence_episode(double initial_greedy_return, std::span<const EpisodeStats> episodes,
                         int window, double tolerance);
 
+/// Convergence against the optimum (issue 12): the first episode e (g_0 the
+/// initial policy, g_e after episode e) such that g_e .. g_{e+window−1} all
+/// lie within tolerance·max(|optimal|, 1) of `optimal`; −1 if no such run of
+/// `window` episodes exists within the budget.
+int episodes_to_optimum(double initial_greedy_return, std::span<const EpisodeStats> episodes,
+                        double optimal, int window, double tolerance);
+
+/// The paper's Fig. 4 measure: the first run r (1-based, r ≥ window) at which
+/// the mean exploring return of runs r−window+1 .. r is at least `factor`
+/// times the optimal return (returns are negative: within factor·|optimal|);
+/// −1 if none.
+int explore_converge_episode(std::span<const EpisodeStats> episodes, double optimal, int window,
+                             double factor);
+
 /// CSV with header `episode,return,steps,reached_goal,epsilon,greedy_return`,
 /// one row per episode (1-based).
 void write_learning_curve_csv(std::ostream& out, std::span<const EpisodeStats> episodes);

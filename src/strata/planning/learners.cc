@@ -267,7 +267,7 @@ EpisodeStats run_episode(const StepModel& model, double* q, StateId start, int m
     total += r;
     visit<kTraces>(tr, pair);
     if (flags & kGoalFlag) {
-      apply_td<kTraces>(q, pair, r - q[pair], o, tr);
+      apply_td<kTraces>(q, pair, r + o.goal_reward - q[pair], o, tr);
       if constexpr (kMasks) refresh_mask(masks_now, q_now, s);
       st.reached_goal = true;
       ++k;

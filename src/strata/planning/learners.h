@@ -25,5 +25,9 @@ std::unique_ptr<Planner> make_sarsa(const LearnerOptions& options);
 std::unique_ptr<Planner> make_q_learning(const LearnerOptions& options);
 std::unique_ptr<Planner> make_expected_sarsa(const LearnerOptions& options);
 std::unique_ptr<Planner> make_value_iteration_planner(const LearnerOptions& options);
+/// time_expanded_dp.cc, dyna_q.cc, prioritized_sweeping.cc (see their heads).
+std::unique_ptr<Planner> make_time_expanded_dp(const LearnerOptions& options);
+std::unique_ptr<Planner> make_dyna_q(const LearnerOptions& options);
+std::unique_ptr<Planner> make_prioritized_sweeping(const LearnerOptions& options);
 
 }  // namespace strata

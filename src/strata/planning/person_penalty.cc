@@ -68,7 +68,8 @@ StepPenalties person_penalties(const Abstraction& abstraction,
     steps = std::min(steps, static_cast<int>(f.positions.size()));
   const double step_ratio = abstraction.params().primitive_time_s;
   StepPenalties pen(steps, ts.num_states());
-  const int bins = abstraction.params().heading_bins;
+  // A lattice state is its own cell (num_drivable_cells() = |S|).
+  const int bins = abstraction.is_lattice() ? 1 : abstraction.params().heading_bins;
   constexpr int kInstants = 4;
   // The persons' positions at the instants of step k do not depend on the
   // cell: computed once per step, then every cell is tested against them.

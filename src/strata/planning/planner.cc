@@ -156,6 +156,14 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
 const std::vector<PlannerInfo>& planner_registry() {
   static const std::vector<PlannerInfo> registry = [] {
     std::vector<PlannerInfo> r = {
+        {"dyna-q", "Dyna-Q: Q-learning plus planning_steps model backups per real step",
+         make_dyna_q},
+        {"prioritized-sweeping",
+         "prioritized sweeping (Moore & Atkeson 1993): model backups by TD-error priority",
+         make_prioritized_sweeping},
+        {"time-expanded-dp",
+         "exact backward DP over (step, state) with the person penalties (optimal reference)",
+         make_time_expanded_dp},
         {"expected-sarsa", "expected SARSA: TD target is the ε-greedy expectation of Q(s',·)",
          make_expected_sarsa},
         {"q-learning", "Q-learning: off-policy TD with target max Q(s',·)", make_q_learning},
@@ -193,7 +201,9 @@ LearnerOptions learner_options(const PlanningConfig& config) {
                         .epsilon = config.epsilon,
                         .epsilon_decay = config.epsilon_decay,
                         .epsilon_min = config.epsilon_min,
-                        .lambda = config.lambda};
+                        .lambda = config.lambda,
+                        .planning_steps = config.planning_steps,
+                        .goal_reward = config.goal_reward};
 }
 
 }  // namespace strata

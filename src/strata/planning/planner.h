@@ -132,6 +132,11 @@ struct LearnerOptions {
   /// Eligibility-trace decay λ of the TD learners (0: one-step updates, the
   /// paper's SARSA; > 0: SARSA(λ) with replacing traces, Watkins' Q(λ)).
   double lambda = 0.0;
+  /// Model backups per real step of the model-based learners (Dyna-Q, prioritized sweeping).
+  int planning_steps = 50;
+  /// Added to the learners' update target on entering a goal (shaping inside
+  /// the learner; episode returns keep the problem's rewards). 0: the paper's.
+  double goal_reward = 0.0;
   double vi_tolerance = 1e-10;  ///< value iteration stops below this max change
   int vi_max_iterations = 100000;
 };

@@ -4,7 +4,10 @@
 #include <bit>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+
+#include "strata/core/error.h"
 
 namespace strata {
 namespace {
@@ -39,8 +42,24 @@ std::uint32_t get_u32(const std::uint8_t* p) {
 
 }  // namespace
 
+std::string user_experience_path() {
+  if (const char* env = std::getenv("STRATA_EXPERIENCE"); env && *env) return env;
+  std::string base;
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) {
+    base = xdg;
+  } else if (const char* home = std::getenv("HOME"); home && *home) {
+    base = std::string(home) + "/.local/share";
+  } else {
+    throw InputError({}, "--experience",
+                     "neither XDG_DATA_HOME nor HOME is set; give --experience PATH or "
+                     "--no-experience");
+  }
+  return base + "/strata/experience.sqlite";
+}
+
 std::string q_table_key(const OccupancyGrid& map, const RobotParams& robot,
-                        const AbstractionParams& params, std::span<const StateId> goals) {
+                        const AbstractionParams& params, std::span<const StateId> goals,
+                        std::span<const Pose2> seeds) {
   Fnv f;
   f.i64(map.width());
   f.i64(map.height());
@@ -61,6 +80,17 @@ std::string q_table_key(const OccupancyGrid& map, const RobotParams& robot,
   f.i64(params.heading_bins);
   f.i64(params.position_samples);
   f.i64(params.heading_samples);
+  if (params.kind == "lattice") {
+    // A lattice's state ids follow from its seeds and merge tolerances.
+    f.i64(1);
+    f.f64(params.merge_distance_m);
+    f.f64(params.merge_heading_rad);
+    for (const Pose2& p : seeds) {
+      f.f64(p.x);
+      f.f64(p.y);
+      f.f64(p.phi);
+    }
+  }
   std::vector<StateId> sorted(goals.begin(), goals.end());
   std::sort(sorted.begin(), sorted.end());
   for (StateId g : sorted) f.i64(g);

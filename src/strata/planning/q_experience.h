@@ -18,11 +18,18 @@ namespace strata {
 
 inline constexpr const char* kQTableKind = "q_table";
 
+/// Where runs keep their experience: $STRATA_EXPERIENCE if set, else
+/// $XDG_DATA_HOME/strata/experience.sqlite, else
+/// $HOME/.local/share/strata/experience.sqlite (the XDG base directory
+/// default); never the working folder.
+std::string user_experience_path();
+
 /// A stable key: "q1-" and the 64-bit FNV-1a hash (hex) of the map's cells,
 /// size, resolution and origin, the robot's parameters, the abstraction
-/// parameters and the sorted goal states.
+/// parameters (a lattice's seeds too) and the sorted goal states.
 std::string q_table_key(const OccupancyGrid& map, const RobotParams& robot,
-                        const AbstractionParams& params, std::span<const StateId> goals);
+                        const AbstractionParams& params, std::span<const StateId> goals,
+                        std::span<const Pose2> seeds = {});
 
 /// Stores q (|S|·|A| entries) under key, replacing an older table.
 void store_q_table(ExperienceStore& store, const std::string& key, int num_states, int num_actions,

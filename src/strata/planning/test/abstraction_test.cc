@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <set>
 
+#include "strata/core/error.h"
 #include "strata/planning/value_iteration.h"
 #include "strata/scenario/scenario.h"
 
@@ -31,6 +33,13 @@ AbstractionParams small_params() {
           .integration_dt_s = 0.1,
           .position_samples = 3,
           .heading_samples = 2};
+}
+
+// The scenario's planning block with issue 3's grid Σ.
+AbstractionParams grid_params(const PlanningConfig& c) {
+  AbstractionParams p = AbstractionParams::from(c);
+  p.kind = "grid";
+  return p;
 }
 
 RobotParams small_robot() {
@@ -154,7 +163,7 @@ TEST(Abstraction, GroundedGreedyPlanReachesTheGoal) {
 // (4.30, 3.69); the search behind ground_greedy_plan still finds a plan.
 TEST(Abstraction, GroundedPlanSearchesWhenTheGreedyWalkCycles) {
   const Scenario sc = builtin_kitchen();
-  const Abstraction ab(sc.distance_field, sc.robot, AbstractionParams::from(sc.planning));
+  const Abstraction ab(sc.distance_field, sc.robot, grid_params(sc.planning));
   const TransitionSystem ts = ab.system().with_goals(
       ab.states_near(sc.find_place("table")->approach.position(), sc.planning.goal_radius_m));
   const PlanningProblem problem{.system = &ts, .max_steps = 300};
@@ -178,9 +187,9 @@ TEST(Abstraction, GroundedPlanSearchesWhenTheGreedyWalkCycles) {
   EXPECT_DOUBLE_EQ(plan.total_reward, -static_cast<double>(plan.actions.size()));
 }
 
-TEST(Abstraction, KitchenDefaultsGiveThePapersSizes) {
+TEST(Abstraction, KitchenGridGivesThePapersSizes) {
   const Scenario sc = builtin_kitchen();
-  const Abstraction ab(sc.distance_field, sc.robot, AbstractionParams::from(sc.planning));
+  const Abstraction ab(sc.distance_field, sc.robot, grid_params(sc.planning));
   EXPECT_GE(ab.system().num_states(), 800);
   EXPECT_LE(ab.system().num_states(), 1500);
   const Place* from = sc.find_place("kitchenette");
@@ -209,7 +218,7 @@ TEST(Abstraction, RejectsBadParameters) {
   // More states than the cap (a 0.01 m cell on the kitchen): refused before
   // anything large is allocated.
   const Scenario kitchen = builtin_kitchen();
-  AbstractionParams fine = AbstractionParams::from(kitchen.planning);
+  AbstractionParams fine = grid_params(kitchen.planning);
   fine.cell_size_m = 0.01;
   try {
     Abstraction too_big(kitchen.distance_field, kitchen.robot, fine);
@@ -218,6 +227,103 @@ TEST(Abstraction, RejectsBadParameters) {
     EXPECT_EQ(e.field(), "planning.cell_size_m");
     EXPECT_NE(e.message().find("more than 1000000"), std::string::npos) << e.message();
   }
+}
+
+Abstraction kitchen_lattice(const Scenario& sc) {
+  return Abstraction(sc.distance_field, sc.robot, AbstractionParams::from(sc.planning),
+                     lattice_seeds(sc.robot_start, sc.places));
+}
+
+// The default Σ: the lattice grown by the primitives from the places.
+TEST(Lattice, KitchenHasThePapersSizesAndOneSuccessorPerPair) {
+  const Scenario sc = builtin_kitchen();
+  ASSERT_EQ(sc.planning.abstraction, "lattice");
+  const Abstraction ab = kitchen_lattice(sc);
+  ASSERT_TRUE(ab.is_lattice());
+  const TransitionSystem& sys = ab.system();
+  EXPECT_GE(sys.num_states(), 800);
+  EXPECT_LE(sys.num_states(), 1500);
+  for (StateId s = 0; s < sys.num_states(); ++s) {
+    ASSERT_EQ(sys.available_actions(s).size(), 5u);
+    for (ActionId a = 0; a < 5; ++a) {
+      const auto succ = sys.successors(s, a);
+      ASSERT_EQ(succ.size(), 1u) << "state " << s << " action " << a;
+      EXPECT_DOUBLE_EQ(succ[0].probability, 1.0);
+      // A hit stays and costs −10; every other primitive moves and costs −1
+      // (the merge tolerances lie below every primitive's displacement).
+      if (succ[0].reward == -10.0) {
+        EXPECT_EQ(succ[0].to, s);
+        EXPECT_TRUE(ab.simulate(ab.representative(s), a).hit);
+      } else {
+        EXPECT_DOUBLE_EQ(succ[0].reward, -1.0);
+        EXPECT_NE(succ[0].to, s);
+        // The end pose lies within the merge tolerances of its state.
+        const PrimitiveOutcome o = ab.simulate(ab.representative(s), a);
+        EXPECT_FALSE(o.hit);
+        const Pose2 r = ab.representative(succ[0].to);
+        EXPECT_LE((o.end.position() - r.position()).norm(), sc.planning.merge_distance_m + 1e-9);
+        EXPECT_LE(std::abs(wrap_angle(o.end.phi - r.phi)), sc.planning.merge_heading_rad + 1e-9);
+      }
+    }
+    EXPECT_TRUE(sc.distance_field.disc_is_free(ab.state_center(s), sc.robot.radius_m));
+  }
+  // Every seed is a state (the robot's start is state 0).
+  EXPECT_EQ(ab.state_of(sc.robot_start), 0);
+  for (const Place& p : sc.places) {
+    const StateId s = ab.state_of(p.approach);
+    ASSERT_NE(s, kNoState) << p.name;
+    EXPECT_LE((ab.state_center(s) - p.approach.position()).norm(), 0.25);
+  }
+  const Place* from = sc.find_place("kitchenette");
+  const Place* to = sc.find_place("table");
+  ASSERT_TRUE(from && to);
+  const TransitionSystem ts =
+      sys.with_start(ab.nearest_state(from->approach))
+          .with_goals(ab.states_near(to->approach.position(), sc.planning.goal_radius_m));
+  const PlanningProblem problem{.system = &ts, .max_steps = 300};
+  std::vector<ActionId> plan;
+  std::vector<StateId> path;
+  const auto vi = value_iteration(problem, 1.0);
+  ASSERT_TRUE(greedy_path(problem, vi.q, &plan, &path));
+  EXPECT_GE(plan.size(), 10u);
+  EXPECT_LE(plan.size(), 30u);
+  EXPECT_DOUBLE_EQ(optimal_expected_return(problem), -static_cast<double>(plan.size()));
+  // Grounded from the place's pose, the plan reaches the goal and stays near
+  // the representatives.
+  const GroundedPlan g = ground_greedy_plan(ab, problem, vi.q, from->approach);
+  ASSERT_TRUE(g.reached_goal) << g.message;
+  EXPECT_LE(ab.grounding_error(g), 2 * sc.planning.merge_distance_m);
+}
+
+TEST(Lattice, BuiltTwiceIsIdentical) {
+  const Scenario sc = builtin_kitchen();
+  const Abstraction a = kitchen_lattice(sc), b = kitchen_lattice(sc);
+  ASSERT_EQ(a.system().num_states(), b.system().num_states());
+  ASSERT_EQ(a.system().num_transitions(), b.system().num_transitions());
+  for (StateId s = 0; s < a.system().num_states(); ++s) {
+    EXPECT_EQ(a.representative(s).x, b.representative(s).x);
+    EXPECT_EQ(a.representative(s).y, b.representative(s).y);
+    EXPECT_EQ(a.representative(s).phi, b.representative(s).phi);
+  }
+  const auto ta = a.system().successor_states(), tb = b.system().successor_states();
+  EXPECT_TRUE(std::equal(ta.begin(), ta.end(), tb.begin(), tb.end()));
+  const auto ra = a.system().successor_rewards(), rb = b.system().successor_rewards();
+  EXPECT_TRUE(std::equal(ra.begin(), ra.end(), rb.begin(), rb.end()));
+}
+
+TEST(Lattice, NeedsAFreeSeed) {
+  const DistanceField df(small_room());
+  AbstractionParams p = small_params();
+  p.kind = "lattice";
+  EXPECT_THROW(Abstraction(df, small_robot(), p), InputError);
+  const Pose2 in_box[] = {{1.5, 1.0, 0.0}};
+  EXPECT_THROW(Abstraction(df, small_robot(), p, in_box), InputError);
+  const Pose2 free[] = {{0.5, 0.5, 0.0}};
+  const Abstraction ab(df, small_robot(), p, free);
+  EXPECT_GT(ab.system().num_states(), 10);
+  EXPECT_EQ(ab.state_of({0.5, 0.5, 0.0}), 0);
+  p.kind = "hexagon";
+  EXPECT_THROW(Abstraction(df, small_robot(), p, free), std::invalid_argument);
 }
 
 }  // namespace

@@ -30,6 +30,33 @@ TEST(Convergence, FirstEpisodeFromWhichTheMovingMeanStaysInTheBand) {
   EXPECT_EQ(convergence_episode(-20, {}, 10, 0.02), 0);
 }
 
+TEST(Convergence, EpisodesToOptimumNeedsTenEpisodesInTheBand) {
+  // Optimum −20, 5 %: the band is [−21, −19].
+  std::vector<double> g = {-90, -20, -20, -40, -20.5};
+  for (int i = 0; i < 12; ++i) g.push_back(-20);
+  std::vector<EpisodeStats> c;
+  for (double v : g) c.push_back({.greedy_return = v});
+  EXPECT_EQ(episodes_to_optimum(-100, c, -20, 10, 0.05), 5);
+  EXPECT_EQ(episodes_to_optimum(-100, c, -20, 3, 0.05), 5);
+  // g_0 is the initial policy, g_1 = −90, g_2 = g_3 = −20.
+  EXPECT_EQ(episodes_to_optimum(-100, c, -20, 2, 0.05), 2);
+  EXPECT_EQ(episodes_to_optimum(-20, c, -20, 2, 0.05), 2);
+  EXPECT_EQ(episodes_to_optimum(-20, c, -20, 1, 0.05), 0);
+  EXPECT_EQ(episodes_to_optimum(-100, c, -20, 30, 0.05), -1);
+  EXPECT_EQ(episodes_to_optimum(-100, c, -10, 10, 0.05), -1);
+}
+
+TEST(Convergence, ExploreConvergeEpisodeIsTheFig4Measure) {
+  // Optimum −10: the 10-run mean must reach −15.
+  std::vector<EpisodeStats> c;
+  for (int r = 1; r <= 30; ++r) c.push_back({.total_reward = r <= 5 ? -100.0 : -12.0});
+  // Runs 6..15 average −12: run 15 is the first whose last ten are all −12;
+  // run 14's mean is (−100 − 9·12)/10 = −20.8.
+  EXPECT_EQ(explore_converge_episode(c, -10, 10, 1.5), 15);
+  EXPECT_EQ(explore_converge_episode(c, -10, 10, 1.1), -1);
+  EXPECT_EQ(explore_converge_episode(std::span(c).first(9), -100, 10, 1.5), -1);
+}
+
 TEST(Convergence, LearningCurveCsv) {
   std::ostringstream out;
   write_learning_curve_csv(out, curve({-5, -4}));

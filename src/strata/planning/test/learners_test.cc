@@ -40,6 +40,64 @@ TEST_P(EveryPlanner, ReachesTheOptimalGreedyPolicyOnASmallGrid) {
 
 INSTANTIATE_TEST_SUITE_P(Registry, EveryPlanner, ::testing::ValuesIn(planner_names()));
 
+// The time-expanded DP without penalties is value iteration (γ = 1): the
+// same optimum from every start, and a greedy policy that attains it.
+TEST(TimeExpandedDp, EqualsValueIterationWithoutPenalties) {
+  Rng gen(5);
+  const TransitionSystem ts = testing::random_mdp(40, 4, gen);
+  for (StateId start : {0, 7, 19}) {
+    const PlanningProblem problem{.system = &ts, .start = start, .max_steps = 400};
+    const ValueIterationResult vi = value_iteration(problem, 1.0);
+    Rng rng(1);
+    const PlanResult dp = make_planner("time-expanded-dp")->solve(problem, {}, rng);
+    EXPECT_NEAR(optimal_expected_return(problem), vi.values[start], 1e-6) << start;
+    EXPECT_NEAR(dp.greedy_return, vi.values[start], 1e-6) << start;
+    EXPECT_TRUE(dp.episodes.empty());
+    EXPECT_EQ(dp.convergence_episode, 0);
+  }
+}
+
+// With penalties its greedy policy attains the time-expanded optimum, which
+// waits for a penalised state to clear where value iteration walks through it.
+TEST(TimeExpandedDp, AttainsTheOptimumWithPenalties) {
+  const TransitionSystem ts = testing::grid_world(4);
+  StepPenalties pen(8, ts.num_states());
+  for (int k = 1; k < 8; ++k) {
+    for (StateId s = 0; s < ts.num_states(); ++s) {
+      if (s % 4 == 1 || s / 4 == 1) pen.add(k, s, 3.0);
+    }
+  }
+  const PlanningProblem problem{.system = &ts, .penalties = &pen, .max_steps = 60};
+  Rng rng(2);
+  const PlanResult dp = make_planner("time-expanded-dp")->solve(problem, {}, rng);
+  ASSERT_TRUE(dp.ok()) << dp.message;
+  const double optimum = optimal_expected_return(problem);
+  EXPECT_NEAR(dp.greedy_return, optimum, 1e-9);
+  const PlanningProblem no_persons{.system = &ts, .max_steps = 60};
+  const double static_greedy = greedy_expected_return(problem, value_iteration(no_persons, 1.0).q);
+  EXPECT_LT(static_greedy, optimum - 1.0);
+}
+
+// The model-based learners on a deterministic grid from zero: a few episodes suffice.
+TEST(ModelBased, ReachTheOptimumWithinAFewEpisodes) {
+  const TransitionSystem ts = testing::grid_world(8);
+  const PlanningProblem problem{.system = &ts, .max_steps = 200, .episode_max_steps = 5000};
+  for (const char* name : {"dyna-q", "prioritized-sweeping"}) {
+    Rng rng(3);
+    const auto planner =
+        make_planner(name, {.alpha = 1.0, .gamma = 1.0, .epsilon = 0.1, .planning_steps = 50});
+    const PlanResult r = planner->solve(problem, {.max_episodes = 10}, rng);
+    ASSERT_TRUE(r.ok()) << name << ": " << r.message;
+    EXPECT_DOUBLE_EQ(r.greedy_return, optimal_expected_return(problem)) << name;
+    // The planning steps do the work: Q-learning alone is not there yet.
+    Rng rng2(3);
+    const PlanResult plain =
+        make_planner("q-learning", {.alpha = 1.0, .gamma = 1.0, .epsilon = 0.1})
+            ->solve(problem, {.max_episodes = 10}, rng2);
+    EXPECT_LT(plain.greedy_return, r.greedy_return) << name;
+  }
+}
+
 // episode_max_steps caps learning episodes independently of the max_steps
 // horizon of the reported returns: with ε = 1 on a 6x6 grid (10 steps at
 // best) the random walk needs more than 12 steps in some episode, and the

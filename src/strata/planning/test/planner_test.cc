@@ -15,7 +15,7 @@ namespace {
 TEST(Planner, RegistryIsSortedAndRejectsUnknownNames) {
   const auto names = planner_names();
   EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
-  EXPECT_EQ(names.size(), 4u);
+  EXPECT_EQ(names.size(), 7u);
   EXPECT_THROW(make_planner("monte-carlo"), InputError);
 }
 
