@@ -249,3 +249,55 @@ TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
 }
 
 }  // namespace
+
+namespace {
+
+// Issue 12: the lattice's keys, the persons' labels, the experience store in
+// the XDG data folder (a temporary one: tests never write the user's), and
+// no file written that --curve does not ask for.
+TEST(Cli, PlanReportsTheLatticeAndKeepsExperienceInTheDataFolder) {
+  TempDir tmp;
+  const fs::path data = tmp.path() / "data";
+  const fs::path cwd = tmp.path() / "work";
+  fs::create_directories(cwd);
+  const std::string env = "XDG_DATA_HOME='" + data.string() + "' STRATA_EXPERIENCE=";
+  const std::string base = "plan kitchen --from kitchenette --to table --json --episodes 3";
+  const Outcome o = strata::test::run_strata(base + " --persons none", tmp.path(), cwd, env);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  EXPECT_EQ(j["abstraction"], "lattice");
+  EXPECT_EQ(j["deterministic"], true);
+  EXPECT_EQ(j["persons"], "none");
+  EXPECT_GE(j["states"].get<int>(), 800);
+  EXPECT_LE(j["states"].get<int>(), 1500);
+  EXPECT_EQ(j["learning_curve"].size(), 3u);
+  EXPECT_EQ(j["greedy_curve"].size(), 3u);
+  EXPECT_TRUE(j.contains("explore_converge_episode"));
+  EXPECT_GE(j["grounding_error_max_m"].get<double>(), 0.0);
+  const fs::path store = data / "strata" / "experience.sqlite";
+  EXPECT_EQ(j["experience"], store.string());
+  EXPECT_TRUE(fs::exists(store));
+  EXPECT_NE(o.err.find("experience: " + store.string()), std::string::npos) << o.err;
+  EXPECT_TRUE(fs::is_empty(cwd)) << "strata plan wrote into the working folder";
+
+  // Read-only: the store is read, and nothing is written.
+  const auto before = fs::last_write_time(store);
+  const Outcome ro = strata::test::run_strata(base + " --persons oracle --experience-read-only",
+                                              tmp.path(), cwd, env);
+  ASSERT_EQ(ro.exit_code, 0) << ro.err;
+  EXPECT_EQ(nlohmann::json::parse(ro.out)["persons"], "oracle");
+  EXPECT_EQ(fs::last_write_time(store), before);
+
+  // `predicted` is the old name of `oracle` and says so; tracked is the default.
+  const Outcome old =
+      strata::test::run_strata(base + " --persons predicted --no-experience", tmp.path(), cwd, env);
+  ASSERT_EQ(old.exit_code, 0) << old.err;
+  EXPECT_EQ(nlohmann::json::parse(old.out)["persons"], "oracle");
+  EXPECT_NE(old.err.find("--persons predicted"), std::string::npos) << old.err;
+  const Outcome tracked = strata::test::run_strata(base + " --no-experience", tmp.path(), cwd, env);
+  ASSERT_EQ(tracked.exit_code, 0) << tracked.err;
+  EXPECT_EQ(nlohmann::json::parse(tracked.out)["persons"], "tracked");
+  EXPECT_TRUE(fs::is_empty(cwd));
+}
+
+}  // namespace

@@ -2,7 +2,6 @@
 // learner's convergence, the plan and the optimal references.
 
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <cmath>
@@ -193,7 +192,9 @@ int run_plan(const PlanArgs& args) {
   const std::uint64_t seed = args.seed.value_or(sc.seed);
   std::string persons = args.persons;
   if (persons == "predicted") {
-    spdlog::warn("--persons predicted is the old name of --persons oracle (the scenario's routes)");
+    // stderr: stdout may be the JSON.
+    std::cerr << "warning: --persons predicted is the old name of --persons oracle (the "
+                 "scenario's routes)\n";
     persons = "oracle";
   }
   if (!args.figure_path.empty()) return run_figure(args, sc, from, to, cfg, persons);

@@ -181,9 +181,9 @@ class Abstraction {
   PrimitiveOutcome simulate_swept(const Pose2& from, ActionId a) const;
   void build_lattice(std::span<const Pose2> seeds);
   std::int64_t lattice_key(int ix, int iy, int ih) const;
-  /// The lattice state nearest to `pose` within `reach` merge tolerances (both axes), else
-  /// kNoState.
-  StateId lattice_find(const Pose2& pose, double reach) const;
+  /// The lattice state nearest to `pose` within `reach` merge tolerances
+  /// (both axes), other than `exclude`, else kNoState.
+  StateId lattice_find(const Pose2& pose, double reach, StateId exclude = kNoState) const;
   int cell_linear_of(const Vec2& p) const;  // -1 outside
 
   const DistanceField* field_;
