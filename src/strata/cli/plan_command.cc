@@ -240,7 +240,7 @@ int run_plan(const PlanArgs& args) {
   const auto t_init = std::chrono::steady_clock::now();
   if (!args.no_experience) {
     const std::string path =
-        args.experience_path.empty() ? user_experience_path() : args.experience_path;
+        args.experience_path.empty() ? default_experience_path() : args.experience_path;
     if (args.experience_read_only && !std::filesystem::exists(path)) {
       std::cerr << "experience: " << path << " (absent; read-only, nothing read)\n";
     } else {

@@ -167,7 +167,17 @@ void ExperienceStore::Transaction::commit() {
 
 std::string default_experience_path() {
   if (const char* env = std::getenv("STRATA_EXPERIENCE"); env && *env) return env;
-  return ".strata/experience.sqlite";
+  std::string base;
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) {
+    base = xdg;
+  } else if (const char* home = std::getenv("HOME"); home && *home) {
+    base = std::string(home) + "/.local/share";
+  } else {
+    throw InputError({}, "--experience",
+                     "neither XDG_DATA_HOME nor HOME is set; give --experience PATH or "
+                     "--no-experience");
+  }
+  return base + "/strata/experience.sqlite";
 }
 
 }  // namespace strata

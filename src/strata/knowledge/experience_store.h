@@ -76,8 +76,11 @@ class ExperienceStore {
   sqlite3* db_ = nullptr;
 };
 
-/// The default store path: $STRATA_EXPERIENCE if set, else
-/// `.strata/experience.sqlite` in the working directory.
+/// Where runs keep their experience: $STRATA_EXPERIENCE if set, else
+/// $XDG_DATA_HOME/strata/experience.sqlite, else
+/// $HOME/.local/share/strata/experience.sqlite (the XDG base directory
+/// default); never the working folder. Throws InputError when neither
+/// XDG_DATA_HOME nor HOME is set.
 std::string default_experience_path();
 
 }  // namespace strata

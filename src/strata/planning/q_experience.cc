@@ -44,21 +44,6 @@ std::uint32_t get_u32(const std::uint8_t* p) {
 
 }  // namespace
 
-std::string user_experience_path() {
-  if (const char* env = std::getenv("STRATA_EXPERIENCE"); env && *env) return env;
-  std::string base;
-  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) {
-    base = xdg;
-  } else if (const char* home = std::getenv("HOME"); home && *home) {
-    base = std::string(home) + "/.local/share";
-  } else {
-    throw InputError({}, "--experience",
-                     "neither XDG_DATA_HOME nor HOME is set; give --experience PATH or "
-                     "--no-experience");
-  }
-  return base + "/strata/experience.sqlite";
-}
-
 std::string q_table_key(const OccupancyGrid& map, const RobotParams& robot,
                         const AbstractionParams& params, std::span<const StateId> goals,
                         std::span<const Pose2> seeds) {

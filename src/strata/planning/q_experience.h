@@ -18,12 +18,6 @@ namespace strata {
 
 inline constexpr const char* kQTableKind = "q_table";
 
-/// Where runs keep their experience: $STRATA_EXPERIENCE if set, else
-/// $XDG_DATA_HOME/strata/experience.sqlite, else
-/// $HOME/.local/share/strata/experience.sqlite (the XDG base directory
-/// default); never the working folder.
-std::string user_experience_path();
-
 /// A stable key: "q1-" and the 64-bit FNV-1a hash (hex) of the map's cells,
 /// size, resolution and origin, the robot's parameters, the abstraction
 /// parameters (a lattice's seeds too) and the sorted goal states.
