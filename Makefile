@@ -1,5 +1,5 @@
 # The set-up commands of the README. Each installs the Debian packages first.
-.PHONY: demo test install check-readme deps build asan fuzz clean format
+.PHONY: demo test install check-readme deps build asan fuzz soak clean format
 
 PRESET ?= release
 # `make install` puts the strata binary in $(PREFIX)/bin, the libraries,
@@ -33,6 +33,10 @@ check-readme: build
 
 asan:
 	$(MAKE) test PRESET=asan
+
+# 1000 missions in one process: memory and determinism (tests/soak_test.cc).
+soak: build
+	ctest --preset $(PRESET) -L soak --output-on-failure
 
 # libFuzzer targets, FUZZ_S seconds each (default 60): scripts/fuzz.sh.
 fuzz: deps

@@ -3,7 +3,8 @@
 set -uo pipefail
 preset=${1:-release}
 log=$(mktemp)
-ctest --preset "$preset" 2>&1 | tee "$log"
+# The soak test (label soak, minutes long) runs only with `make soak`.
+ctest --preset "$preset" -LE soak 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 summary=$(grep -E "tests passed|No tests were found" "$log" | tail -n 1)
 rm -f "$log"

@@ -68,3 +68,13 @@ strata_add_test(strata_experience_crash_test SOURCES experience_crash_test.cc
 
 # The replay page and the campaign report in headless Chromium (issue 15).
 add_subdirectory(browser)
+
+# 1000 missions in one process (issue 16): memory and determinism. Label
+# `soak`, left out of `make test` (scripts/run-tests.sh); `make soak` runs it.
+if(STRATA_BUILD_TESTS)
+  add_executable(strata_soak_test soak_test.cc)
+  target_link_libraries(strata_soak_test PRIVATE strata_executive strata_scenario spdlog::spdlog GTest::gtest
+    strata_warnings strata_sanitizers strata_driver_flags)
+  add_test(NAME soak.thousand_missions COMMAND strata_soak_test)
+  set_tests_properties(soak.thousand_missions PROPERTIES LABELS soak TIMEOUT 3600)
+endif()
