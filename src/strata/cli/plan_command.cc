@@ -109,6 +109,19 @@ std::vector<RouteForecast> person_forecasts(const Scenario& sc, const PlanningCo
   return out;
 }
 
+// The leg's Σ: the state nearest the start place's approach pose, and as
+// goals the states within the goal radius of the goal place (or, with none
+// that near, those of the goal pose's cell).
+TransitionSystem leg_system(const Abstraction& abstraction, const Place& from, const Place& to,
+                            double goal_radius_m) {
+  const StateId start = abstraction.nearest_state(from.approach);
+  std::vector<StateId> goals = abstraction.states_near(to.approach.position(), goal_radius_m);
+  if (goals.empty())
+    goals = abstraction.states_of_cell(
+        abstraction.cell_of_state(abstraction.nearest_state(to.approach)));
+  return abstraction.system().with_start(start).with_goals(goals);
+}
+
 // --figure: the paper's Fig. 4 over seeds 1..10, SARSA (or the chosen
 // learner) from zero and from the static solution, on one leg.
 int run_figure(const PlanArgs& args, const Scenario& sc, const Place& from, const Place& to,
@@ -117,12 +130,7 @@ int run_figure(const PlanArgs& args, const Scenario& sc, const Place& from, cons
   const AbstractionParams ap = AbstractionParams::from(cfg);
   const std::vector<Pose2> seeds = lattice_seeds(sc.robot_start, sc.places);
   const Abstraction abstraction(sc.distance_field, sc.robot, ap, seeds);
-  const StateId start = abstraction.nearest_state(from.approach);
-  std::vector<StateId> goals = abstraction.states_near(to.approach.position(), cfg.goal_radius_m);
-  if (goals.empty())
-    goals = abstraction.states_of_cell(
-        abstraction.cell_of_state(abstraction.nearest_state(to.approach)));
-  const TransitionSystem system = abstraction.system().with_start(start).with_goals(goals);
+  const TransitionSystem system = leg_system(abstraction, from, to, cfg.goal_radius_m);
   const LearnerOptions lo = learner_options(cfg);
   const std::unique_ptr<Planner> planner = make_planner(cfg.learner, lo);
   std::vector<SeedCurves> curves = {{std::string(planner->name()) + " from zero", {}},
@@ -137,7 +145,7 @@ int run_figure(const PlanArgs& args, const Scenario& sc, const Place& from, cons
                                    cfg.person_penalty, cfg.person_margin_m);
     }
     PlanningProblem problem{.system = &system,
-                            .start = start,
+                            .start = system.start(),
                             .penalties = penalties.empty() ? nullptr : &penalties,
                             .blocked_reward = ap.obstacle_reward,
                             .max_steps = cfg.max_steps,
@@ -204,12 +212,7 @@ int run_plan(const PlanArgs& args) {
   const auto t_build = std::chrono::steady_clock::now();
   const Abstraction abstraction(sc.distance_field, sc.robot, ap, seeds);
   const double build_s = seconds_since(t_build);
-  const StateId start = abstraction.nearest_state(from.approach);
-  std::vector<StateId> goals = abstraction.states_near(to.approach.position(), cfg.goal_radius_m);
-  if (goals.empty())
-    goals = abstraction.states_of_cell(
-        abstraction.cell_of_state(abstraction.nearest_state(to.approach)));
-  const TransitionSystem system = abstraction.system().with_start(start).with_goals(goals);
+  const TransitionSystem system = leg_system(abstraction, from, to, cfg.goal_radius_m);
 
   StepPenalties penalties;
   if (persons != "none" && !sc.persons.empty()) {
@@ -217,7 +220,7 @@ int run_plan(const PlanArgs& args) {
     penalties = person_penalties(abstraction, forecasts, cfg.person_penalty, cfg.person_margin_m);
   }
   PlanningProblem problem{.system = &system,
-                          .start = start,
+                          .start = system.start(),
                           .blocked = {},
                           .penalties = penalties.empty() ? nullptr : &penalties,
                           .blocked_reward = ap.obstacle_reward,
@@ -236,7 +239,7 @@ int run_plan(const PlanArgs& args) {
   // goal) or the static solution (the paper); --init zero: zero.
   std::string init_source = cfg.init;
   std::unique_ptr<ExperienceStore> store;
-  const std::string key = q_table_key(sc.grid, sc.robot, ap, goals, seeds);
+  const std::string key = q_table_key(sc.grid, sc.robot, ap, system.goals(), seeds);
   const auto t_init = std::chrono::steady_clock::now();
   if (!args.no_experience) {
     const std::string path =

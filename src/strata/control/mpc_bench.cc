@@ -12,16 +12,11 @@
 #include "strata/control/experience_policy.h"
 #include "strata/control/mpc_solver.h"
 #include "strata/control/person_prediction.h"
+#include "strata/core/cpu_time.h"
 #include "strata/knowledge/knowledge_base.h"
 
 namespace strata {
 namespace {
-
-double thread_cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
 
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;

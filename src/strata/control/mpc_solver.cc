@@ -7,18 +7,13 @@
 #include "strata/control/ipopt_solver.h"
 #include "strata/control/mppi_solver.h"
 #include "strata/control/native_solver.h"
+#include "strata/core/cpu_time.h"
 #include "strata/core/error.h"
 
 namespace strata {
 namespace {
 
 constexpr double kFeasibleTolerance = 1e-6;
-
-double thread_cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
 
 bool same_dims(const MpcDims& a, const MpcDims& b) {
   return a.horizon == b.horizon && a.persons == b.persons && a.has_map == b.has_map &&

@@ -3,17 +3,12 @@
 #include <ctime>
 #include <vector>
 
+#include "strata/core/cpu_time.h"
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 
 namespace strata {
 namespace {
-
-double thread_cpu_us() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) * 1e6 + static_cast<double>(t.tv_nsec) * 1e-3;
-}
 
 struct Accumulator {
   double ade = 0.0, fde = 0.0;
