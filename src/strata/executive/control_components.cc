@@ -119,10 +119,9 @@ void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, d
                           .positions = {},
                           .primary = false};
         const auto dwell = static_cast<std::size_t>(std::lround(kTurnDwellS / s.dt_s));
-        // Back the way it came, up to where it is now (walking on past it
-        // held the robot longer, with more contacts elsewhere: campaign
-        // seeds 1-100 and 1000-5099, 0.865 and 92 contacts rather than
-        // 0.878 and 83, and a mission timed out).
+        // Back the way it came, up to where it is now: a person turning at
+        // a wall returns along its way, and forecasting it past where it
+        // stands now would block ground it does not reach.
         const Vec2 turn = cv.positions[stop];
         for (std::size_t k = 0; k < cv.positions.size(); ++k) {
           if (k <= stop) {
@@ -361,7 +360,7 @@ class MpcComponent final : public Component {
     if (ref == nullptr || ref->poses.empty()) {
       // No plan to follow (the planner found none this tick): stop. Sending
       // nothing would leave the last command on the output, and the robot
-      // would go on driving it (campaign seed 60 crept into a wall so).
+      // would go on driving it, into a wall if it must.
       // Nothing was solved, so nothing infeasible is reported.
       previous_.clear();
       c.send("command", MpcResultMessage{.feasible = true});

@@ -52,11 +52,9 @@ struct ExecutiveConfig {
   /// stepped onto another way and was walked into there.)
   double forecast_way_bound_m = 0.3;
   /// ... only while the cosine between the person's heading and an earlier
-  /// pass there is at least this (0.866: within 30°). (With 60°, ben
-  /// cutting from his niche straight to the far end, 45° off his way south,
-  /// was forecast to stop at the niche, and walked into the robot at the
-  /// kitchenette. Campaign seeds 1-100: 0.79 -> 0.83, contacts 28 -> 23;
-  /// 1000-1099: 0.90 -> 0.91, 14 -> 10; 2000-2099 and 3000-3099 alike.)
+  /// pass there is at least this (0.866: within 30°). A person who cuts
+  /// across at 45° to a way it walked is not walking that way, and a
+  /// forecast that stops it at the way's end sends it into the robot.
   double forecast_way_bound_min_cos = 0.866;
   /// The plan's reference y is timed for planning.speed_factor_m_s; the
   /// executive runs through it up to this many times faster where the

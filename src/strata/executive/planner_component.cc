@@ -559,16 +559,16 @@ class PlannerComponent final : public Component {
       if (!g.reached_goal && blocked.empty()) {
         // Ground the static solution when learning with the persons'
         // penalties did not reach the goal in the continuous dynamics
-        // — on a new leg and on a replan with no cell blocked by a person (a
-        // robot waiting after a pick replanned "no plan" for 200 s, campaign
-        // seed 2047: the ways' penalties kept the short replans looping).
+        // — on a new leg and on a replan with no cell blocked by a person:
+        // the persons' penalties can make every short replan from a waiting
+        // spot loop, so the robot would wait with "no plan" for good.
         PlanningProblem static_problem = problem;
         static_problem.penalties = nullptr;
         g = ground_greedy_plan(a, static_problem, model_->static_solution.q, from);
         if (!g.reached_goal && start != kNoState && from.x == pose.x && from.y == pose.y) {
           // Grounded from a pose close to a wall, the primitives hit it or
-          // wander (a robot beside the kitchenette waited 500 s with "no
-          // plan", campaign seed 3065): start from its state's centre.
+          // wander, and the robot waits with "no plan": start from its
+          // state's centre, which the abstraction knows to be clear.
           const Vec2 c = a.state_center(start);
           const Pose2 centre{c.x(), c.y(), pose.phi};
           GroundedPlan from_centre =
@@ -615,7 +615,7 @@ class PlannerComponent final : public Component {
   // A plan ends in the goal's cells, which may lie farther from the place
   // than the executive's goal tolerance: a robot that stopped in such a cell
   // (a replan starting in the goal set has no action) stood there for good,
-  // replanning the same empty plan (campaign seeds 30 and 76: 0.43 m off).
+  // replanning the same empty plan, up to half a cell diagonal off.
   // y then goes on in a straight line to the place, `step` metres a substep.
   void append_final_approach(double step) {
     if (reference_.empty() || step <= 0.0) return;

@@ -33,20 +33,13 @@ struct KnowledgeConfig {
   std::string index = "kdtree";  ///< nearest-neighbour backend: kdtree, nanoflann or linear
   /// Beyond this key distance nothing is similar: the lookup searches only
   /// this ball, and "nothing within it" is its exact answer (cold start).
-  /// 0.15 from the mission replay of `strata bench mpc` (kitchen, seeds
-  /// 1–10, only this changed): against 0.5 the mean hit rate rose from 0.599
-  /// to 0.610 and the mean native iterations fell from 1.30 to 1.25 (fewer
-  /// on 7 of 10 seeds), the mean cost was lower on all 10, the feasible rate
-  /// equal within one problem in 400 (0.2: 0.604 and 1.28; 0.1: 0.600 and
-  /// 1.26): there a farther match is no better start than the shifted
-  /// previous solution. In the closed-loop mission (`strata run`, kitchen,
-  /// seeds 2–7) farther matches still pass the hit test at times: the share
-  /// of lookups that hit fell from 0.46 to 0.32 (0.2, seeds 2, 3, 7: 0.35),
-  /// with 6 of 6 deliveries on every seed either way (the other ticks are
-  /// solved). The ball also bounds the lookup: at 10⁵ entries a situation
-  /// unlike the stored ones takes ~1.1 µs in this ball, ~1.8 µs in 0.2 and
-  /// ~2.4 µs in 0.5 (where its nearest stored situation lies at ~0.27;
-  /// loaded machine).
+  /// Why a small ball: a stored input sequence is a useful start only for a
+  /// situation close to its own (in the key's weighted metres: a few
+  /// centimetres of robot position and heading, a few of each near person);
+  /// beyond that the shifted previous solution starts the solver as well,
+  /// and the hit test re-simulates every candidate anyway. The ball also
+  /// bounds the lookup's cost: at 10⁵ entries a situation unlike the stored
+  /// ones takes ~1.1 µs in this ball and ~2.4 µs in 0.5 (`strata bench mpc`).
   double max_distance = 0.15;
   double hit_relative_tolerance = 0.05;  ///< re-simulated cost may exceed the promise by this share
   double hit_absolute_tolerance = 1e-3;  ///< ... plus this much
