@@ -1,11 +1,13 @@
 // Soak (issue 16): 1000 kitchen missions in one process, each from its seed
-// alone (no experience store). Resident memory after the last mission must be
-// within 10 % of that after the 100th (no leak that grows with missions), and
+// alone (no experience store). Resident memory and the heap in use after the
+// last mission must be within 10 % of those after the 100th (no leak that
+// grows with missions), and
 // the last mission's trajectory must equal a fresh process's for its seed
 // (no state carried from one mission to the next). Label `soak`: not part of
 // `make test`; `make soak` runs it (some minutes).
 
 #include <gtest/gtest.h>
+#include <malloc.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -36,7 +38,17 @@ std::string trajectory_of(const Scenario& kitchen, std::uint64_t seed) {
   return csv.str();
 }
 
+// Bytes the program holds on the heap (glibc: in-use chunks and mmapped ones).
+double heap_in_use_mb() {
+  const struct mallinfo2 m = mallinfo2();
+  return static_cast<double>(m.uordblks + m.hblkhd) / 1048576.0;
+}
+
+// Resident memory, after the heap has given freed pages back: without the
+// trim it is a high-water mark of the largest mission so far, since glibc
+// keeps freed pages for reuse.
 double resident_mb() {
+  malloc_trim(0);
   std::ifstream statm("/proc/self/statm");
   long pages = 0, resident = 0;
   statm >> pages >> resident;
@@ -58,7 +70,7 @@ std::string fresh_process_trajectory(std::uint64_t seed) {
 
 TEST(Soak, ThousandMissionsKeepMemoryAndDeterminism) {
   const Scenario kitchen = builtin_kitchen();
-  double early_mb = 0.0;
+  double early_mb = 0.0, early_heap_mb = 0.0;
   std::string last;
   for (std::uint64_t seed = 1; seed <= kMissions; ++seed) {
     if (seed == kMissions) {
@@ -69,13 +81,21 @@ TEST(Soak, ThousandMissionsKeepMemoryAndDeterminism) {
       mo.record_samples = false;
       (void)run_mission(kitchen, mo);
     }
-    if (seed == kEarly) early_mb = resident_mb();
+    if (seed == kEarly) {
+      early_mb = resident_mb();
+      early_heap_mb = heap_in_use_mb();
+    }
   }
   const double late_mb = resident_mb();
-  std::printf("soak: resident %.1f MB after mission %llu, %.1f MB after mission %llu (%+.1f %%)\n",
-              early_mb, static_cast<unsigned long long>(kEarly), late_mb,
-              static_cast<unsigned long long>(kMissions), 100.0 * (late_mb / early_mb - 1.0));
+  const double late_heap_mb = heap_in_use_mb();
+  std::printf(
+      "soak: after mission %llu resident %.1f MB, heap in use %.2f MB; after mission %llu "
+      "resident %.1f MB (%+.1f %%), heap in use %.2f MB (%+.1f %%)\n",
+      static_cast<unsigned long long>(kEarly), early_mb, early_heap_mb,
+      static_cast<unsigned long long>(kMissions), late_mb, 100.0 * (late_mb / early_mb - 1.0),
+      late_heap_mb, 100.0 * (late_heap_mb / early_heap_mb - 1.0));
   EXPECT_LE(late_mb, 1.10 * early_mb);
+  EXPECT_LE(late_heap_mb, 1.10 * early_heap_mb);
   ASSERT_FALSE(last.empty());
   EXPECT_EQ(last, fresh_process_trajectory(kMissions))
       << "mission " << kMissions << " differs from a fresh process's";
