@@ -177,8 +177,8 @@ struct PersonAutomaton::Impl {
         {.name = "arrive",
          .from = kWalk,
          .to = kStand,
-         .guard = [this](const Eigen::VectorXd& x,
-                         const SharedVariables&) { return x[kArrived] != 0.0; },
+         .guard = [](const Eigen::VectorXd& x,
+                     const SharedVariables&) { return x[kArrived] != 0.0; },
          .reset = [this](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
            Eigen::VectorXd n = x;
            n[kVx] = n[kVy] = 0.0;
