@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -25,7 +26,11 @@
 namespace strata {
 namespace {
 
-constexpr std::uint64_t kMissions = 1000;
+// STRATA_SOAK_MISSIONS shortens the run for a heap profile of the growth.
+const std::uint64_t kMissions = [] {
+  const char* n = std::getenv("STRATA_SOAK_MISSIONS");
+  return n ? std::max<std::uint64_t>(std::strtoull(n, nullptr, 10), 101) : 1000;
+}();
 constexpr std::uint64_t kEarly = 100;
 
 std::string trajectory_of(const Scenario& kitchen, std::uint64_t seed) {
