@@ -336,7 +336,7 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "(standing on the way to a place with no one within 2 m), freezing_fraction, replans,\n"
       "infeasible_solves and wall_time_s; with --json the blocks `scenarios` (each with its\n"
       "per_seed rows), `totals`, and the totals' keys at the top level. Re-run one episode with\n"
-      "--first-seed N --seeds 1 (and the same --set seed: scenario_seed is the root of the\n"
+      "--first-seed N --seeds=1 (and the same --set seed: scenario_seed is the root of the\n"
       "randomisation).");
   cmd->add_option("SCENARIO", opt->scenarios, "scenario YAML files, or `kitchen` (default)");
   cmd->add_option("--seeds", opt->seeds, "number of episodes per scenario")

@@ -122,7 +122,7 @@ TransitionSystem leg_system(const Abstraction& abstraction, const Place& from, c
   return abstraction.system().with_start(start).with_goals(goals);
 }
 
-// --figure: the paper's Fig. 4 over seeds 1..10, SARSA (or the chosen
+// --figure: the paper's Fig. 4 as the mean of ten seeded runs, SARSA (or the chosen
 // learner) from zero and from the static solution, on one leg.
 int run_figure(const PlanArgs& args, const Scenario& sc, const Place& from, const Place& to,
                PlanningConfig cfg, const std::string& persons) {
@@ -175,7 +175,7 @@ int run_figure(const PlanArgs& args, const Scenario& sc, const Place& from, cons
   const double optimal = optimal_sum / kSeeds;
   write_fig4_png(
       curves, optimal,
-      fmt::format("{}: {} -> {}, persons {}, mean of seeds 1-{}",
+      fmt::format("{}: {} -> {}, persons {}, mean of {} seeds from 1",
                   sc.name.empty() ? sc.source : sc.name, from.name, to.name, persons, kSeeds),
       args.figure_path);
   nlohmann::json out{{"figure", args.figure_path}, {"runs", summary}};
@@ -475,7 +475,7 @@ void add_plan_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--curve", args->curve_path, "learning-curve CSV to write (default: none)");
   cmd->add_option("--figure", args->figure_path,
                   "draw the paper's Fig. 4 for this leg into FILE (PNG): total reward per run,\n"
-                  "mean over seeds 1-10 with the seeds' spread, from zero and from the static\n"
+                  "mean of the ten seeds from 1 with their spread, from zero and from the static\n"
                   "solution (150 runs unless --episodes)");
   cmd->add_option("--trajectory", args->trajectory_path,
                   "write the plan's reference trajectory y(t) as CSV");
