@@ -19,10 +19,15 @@ static_assert(std::is_same_v<std::variant_alternative_t<int(PortType::kMpcResult
                              MpcResultMessage>);
 static_assert(std::is_same_v<std::variant_alternative_t<int(PortType::kFlag), Message>, bool>);
 static_assert(std::is_same_v<std::variant_alternative_t<int(PortType::kNumber), Message>, double>);
-static_assert(std::variant_size_v<Message> == 7);
+static_assert(std::is_same_v<std::variant_alternative_t<int(PortType::kPersonForecasts), Message>,
+                             PersonForecasts>);
+static_assert(
+    std::is_same_v<std::variant_alternative_t<int(PortType::kVelocity), Message>, RobotVelocity>);
+static_assert(std::variant_size_v<Message> == 9);
 
-constexpr std::array<const char*, 7> kNames = {
-    "pose", "person_tracks", "plan", "reference_trajectory", "mpc_result", "flag", "number"};
+constexpr std::array<const char*, 9> kNames = {
+    "pose",   "person_tracks",    "plan",    "reference_trajectory", "mpc_result", "flag",
+    "number", "person_forecasts", "velocity"};
 
 std::string join(std::string_view port, const char* suffix) {
   std::string out(port);
@@ -63,7 +68,12 @@ std::vector<std::string> variable_names(std::string_view port, PortType type) {
     case PortType::kReferenceTrajectory:
       return {join(port, "length")};
     case PortType::kMpcResult:
-      return {join(port, "feasible"), join(port, "cost"), join(port, "solve_time_us")};
+      return {join(port, "feasible"), join(port, "braking"), join(port, "cost"),
+              join(port, "solve_time_us")};
+    case PortType::kPersonForecasts:
+      return {join(port, "count")};
+    case PortType::kVelocity:
+      return {join(port, "speed"), join(port, "turn_rate")};
     case PortType::kFlag:
     case PortType::kNumber:
       return {std::string(port)};
@@ -92,8 +102,16 @@ void append_variables(std::string_view port, const Message& message, VariableMap
     }
     void operator()(const MpcResultMessage& r) const {
       out[join(port, "feasible")] = as_number(r.feasible);
+      out[join(port, "braking")] = as_number(r.braking);
       out[join(port, "cost")] = r.cost;
       out[join(port, "solve_time_us")] = r.solve_time_us;
+    }
+    void operator()(const PersonForecasts& f) const {
+      out[join(port, "count")] = static_cast<double>(f.size());
+    }
+    void operator()(const RobotVelocity& v) const {
+      out[join(port, "speed")] = v.speed_m_s;
+      out[join(port, "turn_rate")] = v.turn_rate_rad_s;
     }
     void operator()(bool b) const { out[std::string(port)] = as_number(b); }
     void operator()(double d) const { out[std::string(port)] = d; }

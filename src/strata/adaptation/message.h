@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "strata/core/geometry.h"
+#include "strata/core/person_forecast.h"
 
 namespace strata {
 
@@ -30,6 +31,8 @@ enum class PortType : int {
   kMpcResult,            ///< MpcResultMessage: one MPC solve
   kFlag,                 ///< bool: a status flag (goal_reached, ...)
   kNumber,               ///< double: any scalar (a distance, a count, ...)
+  kPersonForecasts,      ///< PersonForecasts: every tracked person's forecast
+  kVelocity,             ///< RobotVelocity: the input the robot is driving now
 };
 
 /// One tracked person: position and velocity estimate (m, m/s).
@@ -57,9 +60,18 @@ struct ReferenceTrajectory {
   std::vector<Pose2> poses{};
 };
 
+/// The input the robot is driving with (odometry): with acceleration limits
+/// the next input can only be a step away from it.
+struct RobotVelocity {
+  double speed_m_s = 0.0;
+  double turn_rate_rad_s = 0.0;
+};
+
 /// The outcome of one MPC solve as the adaptation layer sees it.
 struct MpcResultMessage {
   bool feasible = false;
+  /// The passive-safety check replaced the solver's input by braking.
+  bool braking = false;
   double speed_m_s = 0.0;        ///< first input u1
   double turn_rate_rad_s = 0.0;  ///< first input u2
   double cost = 0.0;             ///< J
@@ -69,7 +81,7 @@ struct MpcResultMessage {
 
 /// A message on a channel; `index()` equals the PortType's value.
 using Message = std::variant<Pose2, PersonTracks, PlanMessage, ReferenceTrajectory,
-                             MpcResultMessage, bool, double>;
+                             MpcResultMessage, bool, double, PersonForecasts, RobotVelocity>;
 
 /// Predicate variables by name (sorted; lookups by string_view).
 using VariableMap = std::map<std::string, double, std::less<>>;
@@ -78,7 +90,8 @@ using VariableMap = std::map<std::string, double, std::less<>>;
 PortType type_of(const Message& message);
 
 /// The YAML/diagnostic spelling: "pose", "person_tracks", "plan",
-/// "reference_trajectory", "mpc_result", "flag", "number".
+/// "reference_trajectory", "mpc_result", "flag", "number", "person_forecasts",
+/// "velocity".
 const char* to_string(PortType type);
 
 /// Parses the spelling of to_string(); nullopt when unknown.
@@ -90,7 +103,9 @@ std::optional<PortType> port_type_from_string(std::string_view text);
 ///   person_tracks     → `port_count`
 ///   plan              → `port_feasible`, `port_length` (number of actions)
 ///   reference_traj.   → `port_length` (number of poses)
-///   mpc_result        → `port_feasible`, `port_cost`, `port_solve_time_us`
+///   mpc_result        → `port_feasible`, `port_braking`, `port_cost`, `port_solve_time_us`
+///   person_forecasts  → `port_count`
+///   velocity          → `port_speed`, `port_turn_rate`
 /// Flags and `*_feasible` are 1 for true and 0 for false.
 std::vector<std::string> variable_names(std::string_view port, PortType type);
 

@@ -49,13 +49,16 @@ nlohmann::json mission_row(std::uint64_t seed, const MissionSummary& s) {
           {"freezing_s", s.freezing_s},
           {"freezing_fraction", s.freezing_fraction},
           {"replans", s.replans},
-          {"infeasible_solves", s.infeasible_solves}};
+          {"infeasible_solves", s.infeasible_solves},
+          {"braking_ticks", s.braking_ticks},
+          {"braking_ics_entered", s.braking_ics_entered}};
 }
 
 nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   const std::size_t n = rows.size();
   std::int64_t successes = 0, blameless = 0, timeouts = 0, collisions = 0, moving = 0;
   std::int64_t robot_on = 0, person_on = 0, statics = 0, replans = 0, infeasible = 0;
+  std::int64_t braking = 0, ics = 0;
   double mission_time = 0.0, path = 0.0, intimate = 0.0, personal = 0.0, freezing = 0.0;
   double complete_sum = 0.0;
   std::int64_t completed = 0;
@@ -72,6 +75,9 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
     person_on += r.at("contacts_person_on_robot").get<std::int64_t>();
     replans += r.at("replans").get<std::int64_t>();
     infeasible += r.at("infeasible_solves").get<std::int64_t>();
+    // Rows merged from an older campaign's shards may lack the braking counts.
+    braking += r.value("braking_ticks", std::int64_t{0});
+    ics += r.value("braking_ics_entered", std::int64_t{0});
     mission_time += r.at("sim_time_s").get<double>();
     path += r.at("path_length_m").get<double>();
     intimate += r.at("intimate_intrusion_s").get<double>();
@@ -116,6 +122,8 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   j["freezing_fraction"] = mission_time > 0.0 ? freezing / mission_time : 0.0;
   j["replans"] = replans;
   j["infeasible_solves"] = infeasible;
+  j["braking_ticks"] = braking;
+  j["braking_ics_entered"] = ics;
   return j;
 }
 

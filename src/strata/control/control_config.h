@@ -99,6 +99,13 @@ struct ControlConfig {
   double static_margin_m = 0.02;  ///< extra clearance from static obstacles
   double heading_weight = 1.0;  ///< weight of the heading error in ‖x − y‖² (1: the paper's)
   double input_rate_weight = 0.0;  ///< ρ of Σ‖u_j − u_{j−1}‖²; 0 in paper mode
+  /// Hypotheses of a person's forecast with at least this weight are checked
+  /// by the braking test (control/passive_safety.h). Of PersonForecaster's,
+  /// 0.15 keeps the two likeliest of a walking person (constant velocity,
+  /// along its way) and of a standing one (stop, drift), and drops the fan's
+  /// side branches, which alone would close a corridor to a robot that must
+  /// pass a person.
+  double hypothesis_min_weight = 0.15;
   NativeSolverConfig native;
   MppiSolverConfig mppi;
   IpoptSolverConfig ipopt;
@@ -119,6 +126,9 @@ struct ControlConfig {
             {.min = 0.0, .max = 1e6});
     v.field("input_rate_weight", input_rate_weight, "input-rate weight ρ (0: paper mode)",
             {.min = 0.0, .max = 1e6});
+    v.field("hypothesis_min_weight", hypothesis_min_weight,
+            "forecast hypotheses with at least this weight are checked by the braking test",
+            {.min = 0.0, .max = 1.0});
     v.block("native", native, "native SQP solver");
     v.block("mppi", mppi, "MPPI sampling solver");
     v.block("ipopt", ipopt, "IPOPT reference solver");

@@ -25,19 +25,11 @@
 #include <vector>
 
 #include "strata/control/control_config.h"
+#include "strata/core/person_forecast.h"
 #include "strata/hybrid/robot.h"
 #include "strata/world/distance_field.h"
 
 namespace strata {
-
-/// One forbidden disc moving over the horizon: a person's positions at
-/// t_k .. t_{k+H} (H + 1 entries) under one hypothesis of its motion. A
-/// person with several hypotheses (control/person_prediction.h,
-/// PersonForecast::append_discs) contributes one disc per hypothesis.
-struct PredictedDisc {
-  double radius_m = 0.25;
-  std::vector<Vec2> positions;
-};
 
 /// A circular goal region for the terminal state.
 struct GoalRegion {

@@ -1,5 +1,5 @@
 strata_add_library(core
-  SOURCES cpu_time.cc error.cc geometry.cc number_text.cc rng.cc version.cc
+  SOURCES cpu_time.cc error.cc geometry.cc number_text.cc person_forecast.cc rng.cc version.cc
   PUBLIC_DEPS Eigen3::Eigen)
 target_compile_definitions(strata_core PRIVATE STRATA_VERSION_STRING="${PROJECT_VERSION}")
 

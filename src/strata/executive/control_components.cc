@@ -19,6 +19,7 @@
 #include "strata/control/experience_policy.h"
 #include "strata/control/mpc_problem.h"
 #include "strata/control/mpc_solver.h"
+#include "strata/control/passive_safety.h"
 #include "strata/control/person_prediction.h"
 #include "strata/executive/components.h"
 #include "strata/executive/evasion.h"
@@ -165,7 +166,9 @@ PortSpecs tracker_ports() {
                           "every person farther than executive.way_clear_distance_m"),
                       out("person_threat", PortType::kFlag,
                           "a walking person's forecast comes too close to the robot's spot "
-                          "(executive.evade_*)")}};
+                          "(executive.evade_*)"),
+                      out("forecasts", PortType::kPersonForecasts,
+                          "the hypotheses above as one forecast per person, equally weighted")}};
 }
 
 // The smallest clearance (beyond both radii) between a robot standing at `c`
@@ -244,6 +247,31 @@ class TrackerComponent final : public Component {
     }
     c.send("person_threat",
            standing_threat(pose->position(), ctx_.scenario->robot.radius_m, forecasts_, s).threat);
+    c.send("forecasts", as_person_forecasts(forecasts_, tracks_, t, s.dt_s));
+  }
+
+  // One PersonForecast per person from its hypotheses (ForecastPath), each
+  // weighted alike: the evasion forecasts carry no probabilities.
+  static PersonForecasts as_person_forecasts(const std::vector<ForecastPath>& paths,
+                                             const PersonTracks& tracks, double t, double dt) {
+    PersonForecasts out(tracks.size());
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      out[i].person = static_cast<int>(i);
+      out[i].name = tracks[i].name;
+      out[i].radius_m = tracks[i].radius_m;
+      out[i].t0_s = t;
+      out[i].step_s = dt;
+    }
+    for (const ForecastPath& f : paths) {
+      if (f.person < 0 || static_cast<std::size_t>(f.person) >= out.size()) continue;
+      out[static_cast<std::size_t>(f.person)].hypotheses.push_back(
+          {.kind = HypothesisKind::kConstantVelocity, .weight = 1.0, .positions = f.positions});
+    }
+    for (PersonForecast& f : out) {
+      for (ForecastHypothesis& h : f.hypotheses)
+        h.weight = 1.0 / static_cast<double>(f.hypotheses.size());
+    }
+    return out;
   }
 
   MissionContext& ctx_;
@@ -318,6 +346,7 @@ void record(MissionContext& ctx, double t, const char* component, const std::str
 
 MpcResultMessage command_of(const MpcResult& r, bool feasible) {
   return {.feasible = feasible,
+          .braking = false,
           .speed_m_s = r.inputs.empty() ? 0.0 : r.inputs.front()[0],
           .turn_rate_rad_s = r.inputs.empty() ? 0.0 : r.inputs.front()[1],
           .cost = r.cost,
@@ -325,11 +354,53 @@ MpcResultMessage command_of(const MpcResult& r, bool feasible) {
           .iterations = r.iterations};
 }
 
+// Every command leaves the robot a braking manoeuvre clear of the persons'
+// forecasts (control/passive_safety.h), or it brakes. `now` is the input
+// applied now (the robot's odometry, or the last one this component sent).
+void send_safe(MissionContext& ctx, ComponentContext& c, const Pose2& pose, RobotInput& now,
+               MpcResultMessage cmd) {
+  const Scenario& sc = *ctx.scenario;
+  if (const RobotVelocity* v = c.input_as<RobotVelocity>("velocity")) {
+    now = RobotInput(v->speed_m_s, v->turn_rate_rad_s);
+  }
+  const PersonForecasts* forecasts = c.input_as<PersonForecasts>("forecasts");
+  const BrakingCheckConfig bc{.dt_s = sc.control.dt_s,
+                              .min_weight = sc.control.hypothesis_min_weight,
+                              .slow_radius_m = sc.robot.slow_radius_m,
+                              .substeps = 10,
+                              .margin_m = 0.0};
+  const SafeCommand safe =
+      passive_safety(sc.robot, RobotState(pose.x, pose.y, pose.phi), now,
+                     RobotInput(cmd.speed_m_s, cmd.turn_rate_rad_s),
+                     forecasts != nullptr ? std::span<const PersonForecast>(*forecasts)
+                                          : std::span<const PersonForecast>(),
+                     c.time_s(), bc);
+  RunTrace& trace = *ctx.trace;
+  if (safe.braking) ++trace.braking_ticks;
+  if (safe.ics) {
+    ++trace.braking_ics_entered;
+    trace.event(c.time_s(), "braking_ics", "no braking manoeuvre stays clear of the forecasts");
+  }
+  cmd.speed_m_s = safe.input[0];
+  cmd.turn_rate_rad_s = safe.input[1];
+  cmd.braking = safe.braking;
+  now = safe.input;
+  c.send("command", cmd);
+}
+
+PortSpec safety_input(const char* name) {
+  return std::string_view(name) == "forecasts"
+             ? in("forecasts", PortType::kPersonForecasts, false,
+                  "the persons' forecasts of the braking check")
+             : in("velocity", PortType::kVelocity, false, "the input applied now (odometry)");
+}
+
 PortSpecs mpc_ports() {
   return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
                      in("reference", PortType::kReferenceTrajectory, true,
                         "y(t_k) .. y(t_k+H) from the planning layer"),
-                     in("tracks", PortType::kPersonTracks, false, "tracked persons")},
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons"),
+                     safety_input("forecasts"), safety_input("velocity")},
           .outputs = {out("command", PortType::kMpcResult,
                           "the first input of the solve and whether it was feasible")}};
 }
@@ -363,7 +434,7 @@ class MpcComponent final : public Component {
       // would go on driving it, into a wall if it must.
       // Nothing was solved, so nothing infeasible is reported.
       previous_.clear();
-      c.send("command", MpcResultMessage{.feasible = true});
+      send_safe(ctx_, c, *pose, sent_, MpcResultMessage{.feasible = true});
       return;
     }
     fill_problem(ctx_, *pose, c.input_as<PersonTracks>("tracks"), problem_);
@@ -403,11 +474,11 @@ class MpcComponent final : public Component {
       record(ctx_, c.time_s(), "mpc_safety", solver_name_, problem_, safe_, "");
       const MpcResult& applied = safe_.ok() ? safe_ : result_;
       previous_ = applied.inputs;
-      c.send("command", command_of(applied, false));
+      send_safe(ctx_, c, *pose, sent_, command_of(applied, false));
       return;
     }
     previous_ = result_.inputs;
-    c.send("command", command_of(result_, true));
+    send_safe(ctx_, c, *pose, sent_, command_of(result_, true));
   }
 
   MissionContext& ctx_;
@@ -419,11 +490,13 @@ class MpcComponent final : public Component {
   MpcResult result_;
   MpcResult safe_;
   std::vector<RobotInput> previous_;
+  RobotInput sent_ = RobotInput::Zero();
 };
 
 PortSpecs holder_ports() {
   return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
-                     in("tracks", PortType::kPersonTracks, false, "tracked persons")},
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons"),
+                     safety_input("forecasts"), safety_input("velocity")},
           .outputs = {out("command", PortType::kMpcResult, "the input that holds the pose"),
                       out("holding", PortType::kFlag, "a pose is being held")}};
 }
@@ -521,7 +594,7 @@ class HoldComponent final : public Component {
     record(ctx_, c.time_s(), "holder", solver_name_, problem_, result_, "");
     const bool ok = result_.ok();
     previous_ = result_.inputs;
-    c.send("command", command_of(result_, ok));
+    send_safe(ctx_, c, *pose, sent_, command_of(result_, ok));
     c.send("holding", true);
   }
 
@@ -532,6 +605,7 @@ class HoldComponent final : public Component {
   MpcProblem problem_;
   MpcResult result_;
   std::vector<RobotInput> previous_;
+  RobotInput sent_ = RobotInput::Zero();
   Pose2 hold_{};
   Pose2 anchor_{};
   double chosen_s_ = -1e9;
@@ -540,7 +614,8 @@ class HoldComponent final : public Component {
 
 PortSpecs evader_ports() {
   return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
-                     in("tracks", PortType::kPersonTracks, true, "tracked persons")},
+                     in("tracks", PortType::kPersonTracks, true, "tracked persons"),
+                     safety_input("forecasts"), safety_input("velocity")},
           .outputs = {out("command", PortType::kMpcResult,
                           "the first input of the chosen escape manoeuvre"),
                       out("evading", PortType::kFlag, "the robot moves out of a person's way")}};
@@ -599,18 +674,21 @@ class EvadeComponent final : public Component {
       ctx_.trace->event(c.time_s(), "evade_brake", "contact looks unavoidable");
     }
     const bool moving = std::abs(u[0]) > 1e-9 || std::abs(u[1]) > 1e-9;
-    c.send("command", MpcResultMessage{.feasible = !planner_.last_braked(),
-                                       .speed_m_s = u[0],
-                                       .turn_rate_rad_s = u[1],
-                                       .cost = -planner_.last_score(),
-                                       .solve_time_us = us,
-                                       .iterations = 1});
+    send_safe(ctx_, c, *pose, sent_,
+              MpcResultMessage{.feasible = !planner_.last_braked(),
+                               .braking = false,
+                               .speed_m_s = u[0],
+                               .turn_rate_rad_s = u[1],
+                               .cost = -planner_.last_score(),
+                               .solve_time_us = us,
+                               .iterations = 1});
     c.send("evading", moving);
   }
 
   MissionContext& ctx_;
   EvasionPlanner planner_;
   std::vector<ForecastPath> forecasts_;
+  RobotInput sent_ = RobotInput::Zero();
 };
 
 }  // namespace

@@ -81,6 +81,10 @@ struct MissionSummary {
   double mpc_p99_us = 0.0;
   std::int64_t mpc_solves = 0;
   std::int64_t infeasible_solves = 0;
+  /// Ticks whose command passive safety replaced by braking, and ticks with
+  /// no braking manoeuvre clear of the forecasts (control/passive_safety.h).
+  std::int64_t braking_ticks = 0;
+  std::int64_t braking_ics_entered = 0;
   std::int64_t kb_hits = 0;
   std::int64_t kb_lookups = 0;
   /// Every delivery done within the time limit, with no contact of either

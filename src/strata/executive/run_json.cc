@@ -46,6 +46,8 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["mpc_p99_us"] = s.mpc_p99_us;
   j["mpc_solves"] = s.mpc_solves;
   j["infeasible_solves"] = s.infeasible_solves;
+  j["braking_ticks"] = s.braking_ticks;
+  j["braking_ics_entered"] = s.braking_ics_entered;
   j["kb_hits"] = s.kb_hits;
   j["kb_lookups"] = s.kb_lookups;
   j["success"] = s.success;

@@ -108,6 +108,11 @@ struct RunTrace {
   std::int64_t kb_hits = 0;
   std::int64_t kb_warm = 0;
   std::int64_t infeasible_solves = 0;
+  /// Ticks whose command the passive-safety check replaced by braking.
+  std::int64_t braking_ticks = 0;
+  /// Ticks where no braking manoeuvre stayed clear of the persons'
+  /// forecasts (an inevitable collision state for them).
+  std::int64_t braking_ics_entered = 0;
   std::int64_t replans = 0;  ///< plan calls after the first of a leg
 
   void event(double time_s, std::string kind, std::string detail = {}) {

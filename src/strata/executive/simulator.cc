@@ -103,7 +103,13 @@ StepResult WorldSimulator::step(const RobotInput& u) {
   const PersonBody robot{.position = robot_pose().position(),
                          .velocity = robot_velocity_,
                          .radius_m = robot_params_.radius_m};
-  const StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(u), shared_, dt_s_);
+  // The base reaches the commanded input only as fast as its acceleration
+  // limits let it; the automaton then saturates to U.
+  const RobotInput du(robot_params_.accel_limit_m_s2 * dt_s_,
+                      robot_params_.turn_accel_limit_rad_s2 * dt_s_);
+  input_ = u.cwiseMax(input_ - du).cwiseMin(input_ + du);
+  input_ = input_.cwiseMax(robot_params_.input_min()).cwiseMin(robot_params_.input_max());
+  const StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(input_), shared_, dt_s_);
   robot_velocity_ = (robot_pose().position() - robot.position) / dt_s_;
   bodies_.clear();
   for (const PersonAutomaton& p : persons_) {

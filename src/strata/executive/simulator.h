@@ -60,6 +60,9 @@ class WorldSimulator {
 
   std::span<const PersonAutomaton> persons() const { return persons_; }
   std::vector<Vec2> person_positions() const;
+  /// The input applied over the last step, after the acceleration limits
+  /// (zero before the first).
+  RobotInput robot_input() const { return input_; }
   /// The robot's velocity over its last step, m/s (zero before the first).
   Vec2 robot_velocity() const { return robot_velocity_; }
   /// The persons' positions as a sensor reports them: each coordinate with
@@ -75,6 +78,7 @@ class WorldSimulator {
   std::vector<PersonBody> others_;  // scratch: all but the one stepped
   const DistanceField* walls_ = nullptr;
   Vec2 robot_velocity_ = Vec2::Zero();
+  RobotInput input_ = RobotInput::Zero();
   SharedVariables shared_;
   Rng sensing_rng_;
   double noise_m_;

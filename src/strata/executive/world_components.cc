@@ -22,7 +22,9 @@ PortSpec out(std::string name, PortType type, std::string description) {
 PortSpecs sensor_ports() {
   return {.outputs = {out("pose", PortType::kPose, "the robot's pose"),
                       out("persons", PortType::kPersonTracks,
-                          "person positions with the scenario's measurement noise")}};
+                          "person positions with the scenario's measurement noise"),
+                      out("velocity", PortType::kVelocity,
+                          "the input the robot drives with now (odometry)")}};
 }
 
 class SensorComponent final : public Component {
@@ -43,6 +45,8 @@ class SensorComponent final : public Component {
     }
     c.send("pose", ctx_.world->robot_pose());
     c.send("persons", std::move(persons));
+    const RobotInput u = ctx_.world->robot_input();
+    c.send("velocity", RobotVelocity{.speed_m_s = u[0], .turn_rate_rad_s = u[1]});
   }
   MissionContext& ctx_;
 };

@@ -10,6 +10,7 @@
 /// while its position lies inside a circle of radius r_slow around any person.
 
 #include <Eigen/Core>
+#include <limits>
 #include <span>
 
 #include "strata/core/geometry.h"
@@ -35,6 +36,10 @@ struct RobotParams {
   /// (scenarios/kitchen.yaml says why), so that a scenario that leaves it out
   /// drives like the kitchen.
   double slow_radius_m = 0.8;
+  /// |u1(t_{k+1}) − u1(t_k)| ≤ accel_limit·Δt, |u2 ...| ≤ turn_accel_limit·Δt
+  /// (∞: the paper's robot, which changes its input at once).
+  double accel_limit_m_s2 = std::numeric_limits<double>::infinity();
+  double turn_accel_limit_rad_s2 = std::numeric_limits<double>::infinity();
 
   RobotInput input_min() const { return {speed_min_m_s, turn_rate_min_rad_s}; }
   RobotInput input_max() const { return {speed_max_m_s, turn_rate_max_rad_s}; }

@@ -43,6 +43,12 @@ class Sender final : public Component {
         case PortType::kNumber:
           ctx.send(p.name, *signal_);
           break;
+        case PortType::kPersonForecasts:
+          ctx.send(p.name, PersonForecasts(2));
+          break;
+        case PortType::kVelocity:
+          ctx.send(p.name, RobotVelocity{.speed_m_s = *signal_});
+          break;
       }
     }
   }

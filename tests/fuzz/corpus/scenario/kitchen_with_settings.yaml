@@ -135,6 +135,12 @@ adaptation:
     - {id: tracks_holder, from: tracker.tracks, to: holder.tracks}
     - {id: pose_evader, from: sensor.pose, to: evader.pose}
     - {id: tracks_evader, from: tracker.tracks, to: evader.tracks}
+    - {id: forecasts_mpc, from: tracker.forecasts, to: mpc.forecasts}
+    - {id: velocity_mpc, from: sensor.velocity, to: mpc.velocity}
+    - {id: forecasts_holder, from: tracker.forecasts, to: holder.forecasts}
+    - {id: velocity_holder, from: sensor.velocity, to: holder.velocity}
+    - {id: forecasts_evader, from: tracker.forecasts, to: evader.forecasts}
+    - {id: velocity_evader, from: sensor.velocity, to: evader.velocity}
   initial: deliver
   modes:
     deliver:

@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// Passive motion safety (Fraichard 2007; Bouraine, Fraichard & Salhi 2012):
+/// if a contact happens, the robot is at rest. A robot with acceleration
+/// limits needs time and room to stop, so every input it applies must leave
+/// a braking manoeuvre — decelerating at the limits to rest — that stays
+/// clear of every forecast hypothesis of every person until the robot
+/// stands. A state from which no such manoeuvre exists is an inevitable
+/// collision state (ICS) for the forecasts; the check keeps the robot out of
+/// them as long as the persons move as one of the hypotheses says.
+///
+/// The same forecasts (core/person_forecast.h) give the threat test of the
+/// mode switch diagram: how close a person's hypotheses come to a robot that
+/// stands where it is.
+
+#include <span>
+
+#include "strata/core/person_forecast.h"
+#include "strata/hybrid/robot.h"
+
+namespace strata {
+
+/// What the braking check looks at.
+struct BrakingCheckConfig {
+  double dt_s = 0.1;           ///< the control step
+  double min_weight = 0.15;    ///< hypotheses below this weight are not checked
+  double slow_radius_m = 0.8;  ///< the z2 guard around the hypotheses
+  int substeps = 10;           ///< checks per Δt along the manoeuvre
+  /// Extra clearance beyond both radii, m.
+  double margin_m = 0.0;
+};
+
+/// The input one step of braking after `u`: each component towards zero at
+/// its acceleration limit (at once with an infinite limit).
+RobotInput braking_input(const RobotParams& robot, const RobotInput& u, double dt_s);
+
+/// `wanted` as the robot can apply it after `current`: within the
+/// acceleration limits of one step, then within the input bounds.
+RobotInput rate_limited(const RobotParams& robot, const RobotInput& current,
+                        const RobotInput& wanted, double dt_s);
+
+struct BrakingCheck {
+  bool safe = true;
+  /// Smallest clearance beyond both radii (and the margin) along the
+  /// manoeuvre while the robot moves, m (+∞ with no person).
+  double clearance_m = 0.0;
+  std::string person{};  ///< whose hypothesis came closest
+  double stop_s = 0.0;   ///< time until rest from now
+};
+
+/// Checks "apply `u` (already rate-limited) for one Δt from state x, then
+/// brake to rest" against every hypothesis of weight ≥ min_weight, at
+/// sub-steps, from time t_s on. The locations follow the z2 guard around the
+/// checked hypotheses (z2 halves the motion). A robot already at rest with
+/// u = 0 is safe by definition: a contact then is not its doing.
+BrakingCheck check_braking(const RobotParams& robot, const RobotState& x, const RobotInput& u,
+                           std::span<const PersonForecast> persons, double t_s,
+                           const BrakingCheckConfig& config);
+
+/// The result of filtering one command.
+struct SafeCommand {
+  RobotInput input = RobotInput::Zero();  ///< what to apply (rate-limited)
+  bool braking = false;                   ///< the wanted input was not safe: braking instead
+  bool ics = false;  ///< not even braking was safe (an inevitable collision state)
+};
+
+/// The passive-safety filter: `wanted` (rate-limited from `current`) if its
+/// braking manoeuvre is safe, else braking; `ics` when braking is not safe
+/// either (the robot brakes anyway: it is the manoeuvre that stops it soonest).
+/// A non-finite `wanted` is never applied.
+SafeCommand passive_safety(const RobotParams& robot, const RobotState& x, const RobotInput& current,
+                           const RobotInput& wanted, std::span<const PersonForecast> persons,
+                           double t_s, const BrakingCheckConfig& config);
+
+/// The threat test: the smallest clearance, beyond both radii, between a robot
+/// standing at `at` and the hypotheses of weight ≥ min_weight over the next
+/// horizon_s, counting only the hypotheses that come closer than they are
+/// now (a person standing or walking away is no threat to a robot at rest).
+/// +∞ when none does.
+double approach_clearance(const Vec2& at, double robot_radius_m,
+                          std::span<const PersonForecast> persons, double t_s, double horizon_s,
+                          double min_weight);
+
+/// The smallest clearance beyond both radii between a robot standing at `at`
+/// and every hypothesis of weight ≥ min_weight over the next horizon_s.
+double standing_clearance(const Vec2& at, double robot_radius_m,
+                          std::span<const PersonForecast> persons, double t_s, double horizon_s,
+                          double min_weight);
+
+}  // namespace strata

@@ -1,0 +1,177 @@
+#include "strata/control/passive_safety.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+namespace strata {
+namespace {
+
+RobotParams limited_robot() {
+  RobotParams r;
+  r.accel_limit_m_s2 = 1.0;
+  r.turn_accel_limit_rad_s2 = 2.0;
+  return r;
+}
+
+// A person walking at constant velocity, forecast exactly: one hypothesis.
+PersonForecast exact_forecast(const Vec2& at, const Vec2& v, double t0, double horizon_s) {
+  PersonForecast f;
+  f.person = 0;
+  f.name = "p";
+  f.radius_m = 0.25;
+  f.t0_s = t0;
+  f.step_s = 0.1;
+  ForecastHypothesis h;
+  const int steps = static_cast<int>(std::lround(horizon_s / f.step_s));
+  for (int k = 0; k <= steps; ++k) h.positions.push_back(at + v * (k * f.step_s));
+  f.hypotheses.push_back(h);
+  return f;
+}
+
+// Closest approach of two points moving linearly over one step.
+double closest(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
+  const Vec2 d0 = a0 - b0;
+  const Vec2 dd = (a1 - b1) - d0;
+  const double den = dd.squaredNorm();
+  const double s = den > 1e-18 ? std::clamp(-d0.dot(dd) / den, 0.0, 1.0) : 0.0;
+  return (d0 + s * dd).norm();
+}
+
+struct Outcome {
+  bool starts_in_ics = false;
+  int contacts_moving = 0;
+  int contacts_at_rest = 0;
+  int ics = 0;
+};
+
+// The robot starts at speed v0 heading north and wants to drive on north at
+// full speed (a controller that ignores the person); the person walks
+// straight at the point where the robot would be after tau seconds at full
+// speed, from direction theta.
+Outcome drive_at(double v0, double theta, double speed, double tau, bool filter) {
+  const RobotParams robot = limited_robot();
+  const double dt = 0.1;
+  const BrakingCheckConfig cfg{.dt_s = dt, .min_weight = 0.15, .slow_radius_m = 0.8};
+  RobotState x(0.0, 0.0, 0.0);
+  RobotInput u(v0, 0.0);
+  const RobotInput wanted(1.0, 0.0);
+  const double reach = v0 * tau + 0.5 * std::max(0.0, tau - (1.0 - v0));  // at full speed
+  const Vec2 meet(0.0, std::min(reach, tau));
+  const Vec2 dir(std::cos(theta), std::sin(theta));
+  Vec2 q = meet + speed * tau * dir;
+  const Vec2 v = -speed * dir;
+  Outcome out;
+  {
+    // Passive safety holds from outside the inevitable collision states:
+    // a person who starts where even braking at once cannot avoid it (one
+    // running up from behind, faster than the robot) is not a case of it.
+    const PersonForecast f = exact_forecast(q, v, 0.0, 3.0);
+    out.starts_in_ics =
+        !check_braking(robot, x, braking_input(robot, u, dt), {&f, 1}, 0.0, cfg).safe;
+  }
+  bool in_contact = false;
+  for (int k = 0; k < 100; ++k) {
+    const double t = k * dt;
+    const PersonForecast f = exact_forecast(q, v, t, 3.0);
+    RobotInput applied = rate_limited(robot, u, wanted, dt);
+    if (filter) {
+      const SafeCommand s = passive_safety(robot, x, u, wanted, {&f, 1}, t, cfg);
+      applied = s.input;
+      out.ics += s.ics ? 1 : 0;
+    }
+    const bool near = (q - x.head<2>()).norm() < cfg.slow_radius_m;
+    const RobotState x1 =
+        robot_flow(near ? RobotLocation::kZ2 : RobotLocation::kZ1, x, applied, dt);
+    const Vec2 q1 = q + v * dt;
+    const bool contact = closest(x.head<2>(), x1.head<2>(), q, q1) < robot.radius_m + f.radius_m;
+    if (contact && !in_contact) {
+      if (std::abs(applied[0]) > 1e-9) {
+        ++out.contacts_moving;
+      } else {
+        ++out.contacts_at_rest;
+      }
+    }
+    in_contact = contact;
+    x = x1;
+    q = q1;
+    u = applied;
+  }
+  return out;
+}
+
+TEST(PassiveSafety, EveryContactFromAnyDirectionAndSpeedHappensAtRest) {
+  int cases = 0, excluded = 0, moving = 0, at_rest = 0, ics = 0, unfiltered_moving = 0;
+  for (const double v0 : {0.0, 1.0}) {
+    for (int d = 0; d < 16; ++d) {
+      const double theta = d * std::numbers::pi / 8.0;
+      for (const double speed : {0.5, 1.0, 1.5, 2.0}) {
+        for (const double tau : {2.0, 3.0, 4.0}) {
+          const Outcome o = drive_at(v0, theta, speed, tau, true);
+          if (o.starts_in_ics) {
+            ++excluded;
+            // Only a person coming from behind the robot can start there.
+            EXPECT_LT(std::sin(theta), 0.0) << "theta " << theta << " speed " << speed;
+            continue;
+          }
+          ++cases;
+          moving += o.contacts_moving;
+          at_rest += o.contacts_at_rest;
+          ics += o.ics;
+          unfiltered_moving += drive_at(v0, theta, speed, tau, false).contacts_moving;
+          EXPECT_EQ(o.contacts_moving, 0)
+              << "v0 " << v0 << " theta " << theta << " speed " << speed << " tau " << tau;
+          EXPECT_EQ(o.ics, 0) << "v0 " << v0 << " theta " << theta << " speed " << speed;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(moving, 0);
+  EXPECT_EQ(ics, 0);
+  EXPECT_LT(excluded, cases / 10);
+  // The persons do walk into the robot (it stood in their way) and without
+  // the check the robot drives into most of them: the test can fail.
+  EXPECT_GT(at_rest, 0);
+  EXPECT_GT(unfiltered_moving, cases / 2);
+}
+
+TEST(PassiveSafety, BrakingFollowsTheAccelerationLimits) {
+  const RobotParams robot = limited_robot();
+  const RobotInput b = braking_input(robot, RobotInput(0.55, -0.1), 0.1);
+  EXPECT_NEAR(b[0], 0.45, 1e-12);
+  EXPECT_NEAR(b[1], 0.0, 1e-12);
+  const RobotParams paper;  // infinite limits: stops at once
+  EXPECT_EQ(braking_input(paper, RobotInput(1.0, 1.0), 0.1), RobotInput::Zero());
+  EXPECT_EQ(rate_limited(paper, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1),
+            RobotInput(0.7, -0.3));
+  EXPECT_NEAR(rate_limited(robot, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1)[0], 0.1, 1e-12);
+}
+
+TEST(PassiveSafety, AStandingRobotIsSafeAndANonFiniteCommandIsNeverApplied) {
+  const RobotParams robot = limited_robot();
+  const PersonForecast f = exact_forecast({0.0, 0.5}, {0.0, -1.0}, 0.0, 3.0);
+  const BrakingCheckConfig cfg{};
+  EXPECT_TRUE(check_braking(robot, RobotState::Zero(), RobotInput::Zero(), {&f, 1}, 0.0, cfg).safe);
+  const SafeCommand s = passive_safety(robot, RobotState::Zero(), RobotInput(0.5, 0.0),
+                                       RobotInput(std::nan(""), 0.0), {&f, 1}, 0.0, cfg);
+  EXPECT_TRUE(s.input.allFinite());
+  EXPECT_TRUE(s.braking);
+  EXPECT_NEAR(s.input[0], 0.4, 1e-12);
+  // Driving at 0.5 m/s towards a person 0.5 m ahead who walks at the robot:
+  // no braking stays clear.
+  EXPECT_TRUE(s.ics);
+}
+
+TEST(PassiveSafety, ThreatCountsOnlyApproachingHypotheses) {
+  const PersonForecast walking = exact_forecast({3.0, 0.0}, {-1.0, 0.0}, 0.0, 3.0);
+  const PersonForecast leaving = exact_forecast({1.0, 0.0}, {1.0, 0.0}, 0.0, 3.0);
+  EXPECT_LT(approach_clearance(Vec2::Zero(), 0.3, {&walking, 1}, 0.0, 3.0, 0.15), 0.0);
+  EXPECT_EQ(approach_clearance(Vec2::Zero(), 0.3, {&leaving, 1}, 0.0, 3.0, 0.15),
+            std::numeric_limits<double>::infinity());
+  EXPECT_NEAR(standing_clearance(Vec2::Zero(), 0.3, {&leaving, 1}, 0.0, 3.0, 0.15), 0.45, 1e-9);
+}
+
+}  // namespace
+}  // namespace strata
