@@ -128,6 +128,10 @@ TEST(PassiveSafety, EveryContactFromAnyDirectionAndSpeedHappensAtRest) {
       }
     }
   }
+  RecordProperty("cases", cases);
+  RecordProperty("excluded_starting_in_ics", excluded);
+  RecordProperty("contacts_at_rest", at_rest);
+  RecordProperty("contacts_moving_without_the_check", unfiltered_moving);
   EXPECT_EQ(moving, 0);
   EXPECT_EQ(ics, 0);
   EXPECT_LT(excluded, cases / 10);
