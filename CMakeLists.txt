@@ -18,6 +18,27 @@ option(STRATA_FUZZ "Build the libFuzzer targets (clang; implies STRATA_SANITIZE)
 if(STRATA_FUZZ)
   set(STRATA_SANITIZE ON)
 endif()
+# The Python package (python/): on by default when Python's headers and
+# pybind11 are found. Debian's interpreter is preferred over one earlier on
+# PATH (pyenv), because Debian's numpy and pytest belong to it.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 3.9 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+# Sanitized builds leave it off: python3 would need the sanitizer runtime preloaded.
+if(Python3_FOUND AND pybind11_FOUND AND NOT STRATA_SANITIZE)
+  set(strata_python_default ON)
+else()
+  set(strata_python_default OFF)
+endif()
+option(STRATA_PYTHON "Build the Python package strata (pybind11)" ${strata_python_default})
+if(STRATA_PYTHON AND NOT (Python3_FOUND AND pybind11_FOUND))
+  message(FATAL_ERROR "STRATA_PYTHON needs Python 3 with its headers (python3-dev) and pybind11 "
+                      "(pybind11-dev): scripts/install-deps.sh installs both")
+endif()
 
 include(GNUInstallDirs)
 include(cmake/StrataDependencies.cmake)
@@ -38,10 +59,14 @@ add_subdirectory(src/strata/control)
 add_subdirectory(src/strata/adaptation)
 add_subdirectory(src/strata/report)
 add_subdirectory(src/strata/executive)
+add_subdirectory(src/strata/experiment)
 add_subdirectory(src/strata/cli)
 
 if(STRATA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(STRATA_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(cmake/StrataInstall.cmake)

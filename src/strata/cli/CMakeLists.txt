@@ -7,14 +7,14 @@ add_executable(strata
   validate_command.cc
   map_command.cc
   bench_command.cc kb_command.cc
-  campaign_command.cc campaign_merge_command.cc campaign_json.cc mission_output.cc
+  campaign_command.cc campaign_merge_command.cc
   forecast_command.cc)
 target_link_libraries(strata PRIVATE strata_control strata_knowledge strata_planning)
 target_link_libraries(strata PRIVATE
   strata_core strata_world
   strata_planning
   strata_scenario strata_executive
-  strata_report
+  strata_report strata_experiment
   CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json TBB::tbb
   strata_warnings strata_sanitizers strata_driver_flags)
 # CLI11 2.1 is header-only and defines its validators as namespace-scope

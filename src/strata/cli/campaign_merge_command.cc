@@ -10,9 +10,9 @@
 #include <string>
 #include <vector>
 
-#include "strata/cli/campaign_json.h"
 #include "strata/cli/commands.h"
 #include "strata/core/error.h"
+#include "strata/experiment/campaign_json.h"
 
 namespace strata::cli {
 namespace {

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "strata/cli/commands.h"
-#include "strata/cli/json_number.h"
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
+#include "strata/experiment/mdp_learn.h"
 #include "strata/planning/convergence.h"
 #include "strata/planning/mdp_file.h"
 #include "strata/planning/planner.h"
@@ -33,54 +33,14 @@ struct MdpArgs {
 
 int run_mdp(const MdpArgs& args) {
   const TransitionSystem system = load_mdp_file(args.file);
-  const LearnerOptions lo{.alpha = args.alpha,
-                          .gamma = args.gamma,
-                          .epsilon = args.epsilon,
-                          .epsilon_decay = args.epsilon_decay,
-                          .epsilon_min = 0.0};
-  const std::unique_ptr<Planner> planner = make_planner(args.learner, lo);
-  const PlanningProblem problem{.system = &system,
-                                .start = system.start(),
-                                .blocked = {},
-                                .penalties = nullptr,
-                                .blocked_reward = -10.0,
-                                .max_steps = args.max_steps,
-                                .initial_q = {},
-                                .greedy_evaluator = {}};
-  Rng rng(args.seed);
-  const PlanResult result = planner->solve(problem, {.max_episodes = args.episodes}, rng);
-  if (result.status == PlanStatus::kInvalidProblem) {
-    throw std::runtime_error("MDP rejected: " + result.message);
-  }
-  const double optimal = optimal_expected_return(problem);
-
-  nlohmann::json out;
-  out["learner"] = std::string(planner->name());
-  out["states"] = system.num_states();
-  out["actions"] = system.num_actions();
-  nlohmann::json returns = nlohmann::json::array();
-  for (const EpisodeStats& e : result.episodes) returns.push_back(e.total_reward);
-  out["returns"] = returns;
-  out["episodes_to_converge"] = result.convergence_episode >= 0
-                                    ? nlohmann::json(result.convergence_episode)
-                                    : nlohmann::json();
-  std::vector<std::string> path;
-  for (StateId s : result.path) path.push_back(system.state_name(s));
-  out["greedy_path"] = path;
-  out["greedy_path_cycle"] = result.plan_cycles;
-  out["greedy_reaches_goal"] = result.ok();
-  out["greedy_return"] = number_or_null(result.greedy_return);
-  out["greedy_path_return"] = number_or_null(result.plan_return);
-  out["optimal_return"] = optimal;
-  if (!planner->capabilities().learns_from_episodes) {
-    const ValueIterationResult vi =
-        value_iteration(problem, args.gamma, lo.vi_tolerance, lo.vi_max_iterations);
-    nlohmann::json values = nlohmann::json::object();
-    for (StateId s = 0; s < system.num_states(); ++s) values[system.state_name(s)] = vi.values[s];
-    out["state_values"] = values;
-    out["value_iterations"] = vi.iterations;
-    out["converged"] = vi.converged;
-  }
+  const nlohmann::json out = learn_mdp(system, {.learner = args.learner,
+                                                .episodes = args.episodes,
+                                                .epsilon = args.epsilon,
+                                                .epsilon_decay = args.epsilon_decay,
+                                                .alpha = args.alpha,
+                                                .gamma = args.gamma,
+                                                .max_steps = args.max_steps,
+                                                .seed = args.seed});
   if (args.json) {
     std::cout << out.dump(2) << "\n";
   } else {

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "strata/cli/commands.h"
-#include "strata/cli/mission_output.h"
 #include "strata/core/error.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/run_json.h"
+#include "strata/experiment/mission_output.h"
 #include "strata/scenario/scenario.h"
 
 namespace strata::cli {

@@ -1,4 +1,4 @@
-#include "strata/cli/mission_output.h"
+#include "strata/experiment/mission_output.h"
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 #include "strata/core/error.h"
 #include "strata/executive/run_json.h"
@@ -13,12 +14,10 @@
 #include "strata/report/figures.h"
 #include "strata/report/replay_page.h"
 
-namespace strata::cli {
+namespace strata {
 
-Scenario load_with_settings(const std::string& path, const std::vector<std::string>& settings,
-                            ExecutiveConfig& executive) {
-  Scenario sc = path.empty() || path == "kitchen" ? builtin_kitchen() : load_scenario_file(path);
-  for (const std::string& w : sc.warnings) spdlog::warn("{}", w);
+Scenario with_settings(Scenario sc, const std::vector<std::string>& settings,
+                       ExecutiveConfig& executive) {
   apply_scenario_executive(sc, executive);  // the file's block, then --set over it
   for (const std::string& s : settings) apply_setting(s, sc, executive);
   // Checked once all are applied: one --set may fix what another spoilt.
@@ -30,6 +29,13 @@ Scenario load_with_settings(const std::string& path, const std::vector<std::stri
                     sc.planning.integration_steps(), kMaxIntegrationStepsPerPrimitive));
   }
   return sc;
+}
+
+Scenario load_with_settings(const std::string& path, const std::vector<std::string>& settings,
+                            ExecutiveConfig& executive) {
+  Scenario sc = path.empty() || path == "kitchen" ? builtin_kitchen() : load_scenario_file(path);
+  for (const std::string& w : sc.warnings) spdlog::warn("{}", w);
+  return with_settings(std::move(sc), settings, executive);
 }
 
 std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResult& r,
@@ -106,4 +112,4 @@ std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResul
   return files;
 }
 
-}  // namespace strata::cli
+}  // namespace strata

@@ -14,7 +14,7 @@
 
 #include "strata/executive/mission.h"
 
-namespace strata::cli {
+namespace strata {
 
 /// The per-seed row of one mission.
 nlohmann::json mission_row(std::uint64_t seed, const MissionSummary& s);
@@ -53,4 +53,4 @@ std::pair<int, int> shard_range(int seeds, int index, int count);
 nlohmann::json merge_campaigns(const std::vector<nlohmann::json>& shards,
                                const std::vector<std::string>& names);
 
-}  // namespace strata::cli
+}  // namespace strata

@@ -1,4 +1,4 @@
-#include "strata/cli/campaign_json.h"
+#include "strata/experiment/campaign_json.h"
 
 #include <fmt/format.h>
 
@@ -8,10 +8,10 @@
 #include <limits>
 #include <map>
 
-#include "strata/cli/json_number.h"
 #include "strata/core/error.h"
+#include "strata/experiment/json_number.h"
 
-namespace strata::cli {
+namespace strata {
 namespace {
 
 double campaign_rate(std::int64_t count, std::size_t n) {
@@ -253,4 +253,4 @@ nlohmann::json merge_campaigns(const std::vector<nlohmann::json>& shards,
   }
 }
 
-}  // namespace strata::cli
+}  // namespace strata

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-namespace strata::cli {
+namespace strata {
 
 // JSON has no NaN or infinity: a figure that does not exist (a return never
 // measured, an optimum of an unreachable goal) is printed as null.
@@ -11,4 +11,4 @@ inline nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
 }
 
-}  // namespace strata::cli
+}  // namespace strata

@@ -9,7 +9,12 @@
 #include "strata/executive/mission.h"
 #include "strata/scenario/scenario.h"
 
-namespace strata::cli {
+namespace strata {
+
+/// `scenario` with its `executive:` block read into `executive` and then
+/// every `key=value` of `settings` applied in order (throws InputError).
+Scenario with_settings(Scenario scenario, const std::vector<std::string>& settings,
+                       ExecutiveConfig& executive);
 
 /// The built-in kitchen when `path` is empty or "kitchen", else the file;
 /// then every `key=value` of `settings` applied in order (throws InputError).
@@ -22,4 +27,4 @@ Scenario load_with_settings(const std::string& path, const std::vector<std::stri
 std::vector<std::string> write_run_folder(const Scenario& scenario, const MissionResult& result,
                                           const std::string& dir, bool figures = true);
 
-}  // namespace strata::cli
+}  // namespace strata
