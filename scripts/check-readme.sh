@@ -11,6 +11,8 @@
 #   paths (scenarios/..., tests/data/...) resolve and outputs (runs/, ...)
 #   land in a temporary folder; build/release/src/strata/cli/strata there
 #   is BINARY, and `strata` is on the PATH, as after `make install`;
+#   build/release/python is the build's Python package (when it has one), and
+#   python3 on the PATH is $STRATA_PYTHON3 when set;
 # - HOME and the XDG folders point into the temporary folder, so nothing is
 #   written to the user's own data folders;
 # - an absolute /tmp/... path is moved into the temporary folder (two checks
@@ -48,6 +50,11 @@ for entry in "$repo"/*; do
 done
 ln -s "$binary" "$clone/build/release/src/strata/cli/strata"
 ln -s "$binary" "$work/bin/strata"
+# The Python package of the same build (issue 17), where the README's PYTHONPATH
+# points, and the interpreter it is built for (STRATA_PYTHON3, set by CTest).
+build_dir=$(cd "$(dirname "$binary")/../../.." && pwd)
+if [ -d "$build_dir/python/strata" ]; then ln -s "$build_dir/python" "$clone/build/release/python"; fi
+if [ -n "${STRATA_PYTHON3:-}" ]; then ln -s "$STRATA_PYTHON3" "$work/bin/python3"; fi
 has_shared=0
 if [ -d "$repo/../shared" ]; then
   ln -s "$(realpath "$repo/../shared")" "$work/shared"

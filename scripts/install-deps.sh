@@ -19,6 +19,7 @@ packages=(
   libspdlog-dev libfmt-dev libnanoflann-dev libsqlite3-dev libmuparser-dev
   libcairo2-dev libpng-dev libgtest-dev libgmock-dev libbenchmark-dev
   coinor-libipopt-dev libtbb-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest python3-matplotlib
   clang libclang-rt-14-dev
   chromium
 )

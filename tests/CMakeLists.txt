@@ -51,8 +51,14 @@ endif()
 # Sanitized static libraries need the sanitizer runtime in the consumer, so the
 # package test runs in the normal builds only.
 if(NOT STRATA_SANITIZE)
+  # With the Python package, the test also imports it from the prefix (issue 17).
+  set(strata_install_python "")
+  if(STRATA_PYTHON)
+    set(strata_install_python ${Python3_EXECUTABLE})
+  endif()
   add_test(NAME install.find_package_consumer
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+            ${strata_install_python})
   set_tests_properties(install.find_package_consumer PROPERTIES TIMEOUT 300)
 endif()
 
@@ -61,6 +67,10 @@ endif()
 add_test(NAME readme.commands
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-readme.sh $<TARGET_FILE:strata> ${PROJECT_SOURCE_DIR}/README.md)
 set_tests_properties(readme.commands PROPERTIES TIMEOUT 300)
+if(STRATA_PYTHON)
+  # The README's Python lines run with the interpreter the package is built for.
+  set_tests_properties(readme.commands PROPERTIES ENVIRONMENT "STRATA_PYTHON3=${Python3_EXECUTABLE}")
+endif()
 
 # The experience store under SIGKILL, two writers and a newer schema (issue 16).
 strata_add_test(strata_experience_crash_test SOURCES experience_crash_test.cc

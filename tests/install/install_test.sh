@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Installs the build tree into a temporary prefix and builds a consumer with find_package(Strata).
+# Installs the build tree into a temporary prefix and builds a consumer with find_package(Strata);
+# with PYTHON3 (the build has the Python package), imports the installed package from the prefix.
+#   install_test.sh BUILD_DIR SOURCE_DIR [PYTHON3]
 set -euo pipefail
 build_dir=$1
 source_dir=$2
+python3=${3:-}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
@@ -13,3 +16,20 @@ cmake -S "$source_dir/tests/install/consumer" -B "$work/build" -DCMAKE_PREFIX_PA
   -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }
 "$work/build/consumer"
+
+if [ -n "$python3" ]; then
+  # Debian's layout under any prefix; run from an empty folder, so that nothing but
+  # PYTHONPATH can find the package.
+  package=$work/prefix/lib/python3/dist-packages/strata
+  for f in __init__.py __init__.pyi _strata.pyi py.typed; do
+    [ -f "$package/$f" ] || { echo "install: $package/$f missing"; exit 1; }
+  done
+  mkdir "$work/empty"
+  (cd "$work/empty" && PYTHONPATH="$work/prefix/lib/python3/dist-packages" "$python3" -c '
+import sys, strata
+assert strata.__file__.startswith(sys.argv[1]), strata.__file__
+assert strata._strata.__doc__ and strata.run.__doc__
+print("strata", strata.__version__, "from", strata.__file__)
+print(strata.Scenario.load(sys.argv[2]).validate())
+' "$package" "$source_dir/scenarios/kitchen.yaml")
+fi
