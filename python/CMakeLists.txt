@@ -37,7 +37,8 @@ if(STRATA_BUILD_TESTS)
   else()
     set(strata_python_env
         "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "STRATA_BINARY=$<TARGET_FILE:strata>"
-        "STRATA_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "STRATA_LOG_LEVEL=warn" "MPLBACKEND=Agg")
+        "STRATA_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "STRATA_LOG_LEVEL=warn" "MPLBACKEND=Agg"
+        "PYTHONDONTWRITEBYTECODE=1")
     # One CTest test per pytest file, so that CTest's jobs run them side by side.
     foreach(t IN ITEMS scenario run planning control)
       add_test(NAME python.${t}

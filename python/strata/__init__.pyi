@@ -9,7 +9,7 @@ from ._strata import (
     Plan,
     Run,
     Scenario,
-    __version__ as __version__,
+    __version__,
     campaign,
     kitchen,
     learners,
@@ -21,3 +21,23 @@ from ._strata import (
     solve,
 )
 
+__all__ = [
+    "Environment",
+    "InputError",
+    "Mdp",
+    "MpcProblem",
+    "MpcResult",
+    "Plan",
+    "Run",
+    "Scenario",
+    "__version__",
+    "campaign",
+    "kitchen",
+    "learners",
+    "mpc_solvers",
+    "person_models",
+    "plan",
+    "run",
+    "set_log_level",
+    "solve",
+]
