@@ -23,7 +23,9 @@
 # - `make ...`: they install packages, build the project, run the whole test
 #   suite (this script is part of it) or install into PREFIX; CI runs them;
 # - lines that use ../shared (the development machine's maps and
-#   recordings) when the clone has no ../shared: a user's clone has none.
+#   recordings) when the clone has no ../shared: a user's clone has none;
+# - lines that run python3 or set PYTHONPATH when the build has no Python
+#   package (STRATA_PYTHON off, as in the sanitized builds).
 # A line may end in a marker that this script obeys, e.g. a campaign of
 # 100 missions run with fewer seeds to keep the check short:
 #   strata campaign --seeds 100 --json   # ... [check-readme: --seeds 2]
@@ -53,7 +55,11 @@ ln -s "$binary" "$work/bin/strata"
 # The Python package of the same build (issue 17), where the README's PYTHONPATH
 # points, and the interpreter it is built for (STRATA_PYTHON3, set by CTest).
 build_dir=$(cd "$(dirname "$binary")/../../.." && pwd)
-if [ -d "$build_dir/python/strata" ]; then ln -s "$build_dir/python" "$clone/build/release/python"; fi
+has_python=0
+if [ -d "$build_dir/python/strata" ]; then
+  ln -s "$build_dir/python" "$clone/build/release/python"
+  has_python=1
+fi
 if [ -n "${STRATA_PYTHON3:-}" ]; then ln -s "$STRATA_PYTHON3" "$work/bin/python3"; fi
 has_shared=0
 if [ -d "$repo/../shared" ]; then
@@ -94,6 +100,11 @@ for block in "$work"/block*.txt; do
     fi
     if [[ $cmd == *../shared* && $has_shared == 0 ]]; then
       echo "check-readme: skip (no ../shared next to this clone): $cmd"
+      skipped=$((skipped + 1))
+      continue
+    fi
+    if [[ ($cmd == *python3\ * || $cmd == *PYTHONPATH*) && $has_python == 0 ]]; then
+      echo "check-readme: skip (this build has no Python package, e.g. a sanitized one): $cmd"
       skipped=$((skipped + 1))
       continue
     fi
