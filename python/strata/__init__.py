@@ -34,6 +34,11 @@ from ._strata import (
     solve,
 )
 
+# The classes read as strata.X (repr, help) wherever they are defined.
+for _cls in (Environment, Mdp, MpcProblem, MpcResult, Plan, Run, Scenario):
+    _cls.__module__ = __name__
+del _cls
+
 __all__ = [
     "Environment",
     "InputError",
