@@ -9,9 +9,10 @@ namespace {
 
 // Indices into the person's continuous state.
 constexpr int kPx = 0, kPy = 1, kVx = 2, kVy = 3, kTimer = 4, kTarget = 5, kPace = 6, kArrived = 7,
-              kHalted = 8, kDim = 9;
+              kHalted = 8, kClock = 9, kDim = 10;
 constexpr LocationId kWalk = static_cast<LocationId>(PersonLocation::kWalk);
 constexpr LocationId kStand = static_cast<LocationId>(PersonLocation::kStand);
+constexpr LocationId kAway = static_cast<LocationId>(PersonLocation::kAway);
 
 bool valid_range(double lo, double hi) {
   return std::isfinite(lo) && std::isfinite(hi) && lo >= 0.0 && lo <= hi;
@@ -20,6 +21,7 @@ bool valid_range(double lo, double hi) {
 void check(const PersonParams& p) {
   const std::string who = "person '" + p.name + "': ";
   if (p.route.empty()) throw std::invalid_argument(who + "empty route");
+  if (p.model == kRecordedPersonModel) check_recorded_path(p.recording, who);
   for (const Vec2& w : p.route) {
     if (!w.allFinite()) throw std::invalid_argument(who + "non-finite waypoint");
   }
@@ -55,7 +57,15 @@ void check(const PersonParams& p) {
 }  // namespace
 
 const char* to_string(PersonLocation z) {
-  return z == PersonLocation::kStand ? "stand" : "walk";
+  switch (z) {
+    case PersonLocation::kStand:
+      return "stand";
+    case PersonLocation::kAway:
+      return "away";
+    case PersonLocation::kWalk:
+      break;
+  }
+  return "walk";
 }
 
 struct PersonAutomaton::Impl {
@@ -67,6 +77,7 @@ struct PersonAutomaton::Impl {
   HybridState state;
   SharedVariables no_shared;                // a person reads no shared variables
   const PersonSurroundings* env = nullptr;  // set for the duration of step()
+  double step_s = 0.0;                      // Δt of the step in progress
 
   Impl(PersonParams p, Rng r, bool sees_robot)
       : params(std::move(p)), rng(r), model(make_person_model(params)), sees(sees_robot) {
@@ -74,7 +85,8 @@ struct PersonAutomaton::Impl {
   }
 
   WalkState walk_state(const Eigen::VectorXd& x) const {
-    return {.position = Vec2(x[kPx], x[kPy]),
+    return {.time_s = x[kClock],
+            .position = Vec2(x[kPx], x[kPy]),
             .velocity = Vec2(x[kVx], x[kVy]),
             .target = waypoint(x[kTarget]),
             .pace_m_s = x[kPace],
@@ -149,6 +161,7 @@ struct PersonAutomaton::Impl {
                        n[kVy] = w.velocity.y();
                        n[kArrived] = w.arrived ? 1.0 : 0.0;
                        n[kTimer] -= dt;
+                       n[kClock] += dt;
                        return n;
                      }});
     ha.add_location(
@@ -157,10 +170,43 @@ struct PersonAutomaton::Impl {
                     double dt) -> Eigen::VectorXd {
            Eigen::VectorXd n = x;
            n[kTimer] -= dt;
+           n[kClock] += dt;
            return n;
          },
          .invariant = [](const Eigen::VectorXd& x,
                          const SharedVariables&) { return x[kVx] == 0.0 && x[kVy] == 0.0; }});
+    ha.add_location(
+        {.name = "away",
+         .flow = [](const Eigen::VectorXd& x, const Eigen::VectorXd&, const SharedVariables&,
+                    double dt) -> Eigen::VectorXd {
+           Eigen::VectorXd n = x;
+           n[kClock] += dt;
+           return n;
+         },
+         .invariant = [](const Eigen::VectorXd& x,
+                         const SharedVariables&) { return x[kVx] == 0.0 && x[kVy] == 0.0; }});
+    const auto gone = [this](const Eigen::VectorXd& x, const SharedVariables&) {
+      return !model->present(x[kClock] + step_s);
+    };
+    const auto stop = [](const Eigen::VectorXd& x, const SharedVariables&) -> Eigen::VectorXd {
+      Eigen::VectorXd n = x;
+      n[kVx] = n[kVy] = 0.0;
+      return n;
+    };
+    for (const LocationId from : {kWalk, kStand}) {
+      ha.add_transition({.name = "leave",
+                         .from = from,
+                         .to = kAway,
+                         .guard = gone,
+                         .reset = stop,
+                         .priority = 3});
+    }
+    ha.add_transition({.name = "appear",
+                       .from = kAway,
+                       .to = kWalk,
+                       .guard = [this](const Eigen::VectorXd& x, const SharedVariables&) {
+                         return model->present(x[kClock] + step_s);
+                       }});
     ha.add_transition(
         {.name = "halt",
          .from = kWalk,
@@ -227,8 +273,18 @@ struct PersonAutomaton::Impl {
   }
 
   void start() {
-    state.location = kStand;
     state.x = Eigen::VectorXd::Zero(kDim);
+    if (!params.recording.empty()) {
+      // Where the recording is at t = 0, and never a pace change.
+      const Vec2 p = params.recording.position_at(0.0);
+      const Vec2 v = params.recording.velocity_at(0.0);
+      state.location = model->present(0.0) ? kWalk : kAway;
+      state.x << p.x(), p.y(), state.location == kWalk ? v.x() : 0.0,
+          state.location == kWalk ? v.y() : 0.0, std::numeric_limits<double>::infinity(), 0.0,
+          v.norm(), 0.0, 0.0, 0.0;
+      return;
+    }
+    state.location = kStand;
     state.x[kPx] = params.route.front().x();
     state.x[kPy] = params.route.front().y();
     state.x[kTimer] = rng.uniform(params.dwell_min_s, params.dwell_max_s);
@@ -262,6 +318,7 @@ PersonAutomaton::~PersonAutomaton() = default;
 
 void PersonAutomaton::step(double dt_s, const PersonSurroundings& surroundings) {
   impl_->env = &surroundings;
+  impl_->step_s = dt_s;
   impl_->ha.step(impl_->state, Eigen::VectorXd(), impl_->no_shared, dt_s);
   impl_->env = nullptr;
 }
@@ -272,10 +329,12 @@ void PersonAutomaton::start_at(const Vec2& position, int target) {
   }
   Impl& m = *impl_;
   m.state.location = kWalk;
+  const double clock = m.state.x[kClock];
   m.state.x = Eigen::VectorXd::Zero(kDim);
   m.state.x[kPx] = position.x();
   m.state.x[kPy] = position.y();
   m.state.x[kTarget] = target;
+  m.state.x[kClock] = clock;
   m.set_velocity(m.state.x, false);
 }
 

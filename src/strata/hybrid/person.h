@@ -7,13 +7,19 @@
 /// walls, persons and, if it sees it, the robot, `stop_and_go` stands for the
 /// robot); what it perceives is passed to step().
 ///
-/// State x = (px, py, vx, vy, timer, target, pace, arrived, halted),
-/// locations and transitions:
+/// State x = (px, py, vx, vy, timer, target, pace, arrived, halted, clock),
+/// locations and transitions (every flow also advances clock += Δt, the time
+/// since the start of the run):
 ///
 ///   walk:  (p, v) = the model's step towards route[target] at the pace;
 ///          arrived = the model says it is there; timer -= Δt
 ///   stand: v = 0, timer -= Δt
+///   away:  not in the scene (p held, v = 0): a recorded person before its
+///          track starts or after it ends
 ///
+///   walk, stand → away  "leave"  (priority 3) guard the model is not present
+///                                at t_{k+1}; reset v = 0
+///   away → walk   "appear"      guard the model is present at t_{k+1}
 ///   walk → stand  "halt"        (priority 2) guard the model halts for the robot;
 ///                                reset v = 0, halted = 1
 ///   walk → stand  "arrive"      (priority 1) guard arrived;
@@ -33,7 +39,11 @@
 /// turn_back_probability i − 1 (the person turns back and repeats a leg).
 /// With loop the route is cyclic; without it the person stops for good at the
 /// last waypoint. The person starts standing at route[0] with a drawn dwell
-/// (or, placed by start_at(), walking from a point of the route). Every draw
+/// (or, placed by start_at(), walking from a point of the route); a recorded
+/// person starts walking where its recording is at t = 0, or away when it is
+/// not present then. Presence looks one step ahead (t_{k+1}, the time of the
+/// state the step produces), so a recorded person is in the scene at exactly
+/// the ticks its track covers. Every draw
 /// comes from the Rng given at construction, so a seed fixes the run; whether
 /// it sees the robot is drawn once, from a stream derived from it.
 
@@ -45,6 +55,7 @@
 #include "strata/core/rng.h"
 #include "strata/hybrid/automaton.h"
 #include "strata/hybrid/person_model.h"
+#include "strata/hybrid/recorded_path.h"
 
 namespace strata {
 
@@ -68,9 +79,12 @@ struct PersonParams {
   /// distance at which people react to an approaching body.
   double alert_distance_m = 1.2;
   SocialForceParams social_force{};
+  /// The walk the `recorded` model replays, in the run's time (s from its
+  /// start) and the world frame; empty for every other model.
+  RecordedPath recording{};
 };
 
-enum class PersonLocation : int { kWalk = 0, kStand = 1 };
+enum class PersonLocation : int { kWalk = 0, kStand = 1, kAway = 2 };
 const char* to_string(PersonLocation z);
 
 class PersonAutomaton {
@@ -93,6 +107,9 @@ class PersonAutomaton {
   /// (a fresh pace and pace timer drawn). For a start redrawn along the route.
   void start_at(const Vec2& position, int target);
 
+  /// In the scene (not away). An absent person's position is not a place it
+  /// occupies: draw it nowhere, sense it nowhere, meet it nowhere.
+  bool present() const { return location() != PersonLocation::kAway; }
   Vec2 position() const;
   /// The walking velocity (zero while standing), m/s.
   Vec2 velocity() const;

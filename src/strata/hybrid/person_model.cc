@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string_view>
 
 #include "strata/hybrid/person.h"
 
@@ -15,6 +16,7 @@ struct Entry {
 
 // Sorted by name.
 constexpr Entry kModels[] = {
+    {kRecordedPersonModel, &make_recorded_walker},
     {"route", &make_route_walker},
     {"social_force", &make_social_force},
     {"stop_and_go", &make_stop_and_go},
@@ -25,6 +27,14 @@ constexpr Entry kModels[] = {
 std::vector<std::string> person_model_names() {
   std::vector<std::string> out;
   for (const Entry& e : kModels) out.emplace_back(e.name);
+  return out;
+}
+
+std::vector<std::string> route_person_model_names() {
+  std::vector<std::string> out;
+  for (const Entry& e : kModels) {
+    if (std::string_view(e.name) != kRecordedPersonModel) out.emplace_back(e.name);
+  }
   return out;
 }
 

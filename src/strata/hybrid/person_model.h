@@ -15,6 +15,9 @@
 ///                 Moussaïd et al. (2009) (social_force.cc)
 ///   stop_and_go   walks like `route` and stands while the robot is within
 ///                 alert_distance_m in front of it (stop_and_go.cc)
+///   recorded      replays a recorded pedestrian (PersonParams::recording, a
+///                 crowd: block's track), blind to the robot as the recording
+///                 is, present only while its track lasts (recorded_walker.cc)
 
 #include <memory>
 #include <optional>
@@ -75,6 +78,7 @@ struct PersonSurroundings {
 
 /// The walking person at t_k.
 struct WalkState {
+  double time_s = 0.0;  ///< t_k, from the start of the run
   Vec2 position = Vec2::Zero();
   Vec2 velocity = Vec2::Zero();
   Vec2 target = Vec2::Zero();  ///< the waypoint walked to
@@ -104,10 +108,20 @@ class PersonModel {
   /// True when the velocity is the model's state (forces accelerate it): a
   /// pace change then changes the desired speed only, not the velocity.
   virtual bool keeps_velocity() const { return false; }
+  /// Whether the person is in the scene at time_s (from the start of the
+  /// run): the automaton's `appear` and `leave` transitions. Route models
+  /// are always present; a recorded person only while its track lasts.
+  virtual bool present(double /*time_s*/) const { return true; }
 };
+
+/// The model that replays PersonParams::recording.
+inline constexpr const char* kRecordedPersonModel = "recorded";
 
 /// The registered model names, sorted.
 std::vector<std::string> person_model_names();
+/// The models that walk a route (every one but `recorded`, which replays a
+/// recording instead), sorted: the choices of a scenario's persons: entry.
+std::vector<std::string> route_person_model_names();
 /// The model `params.model` with the person's parameters. Throws
 /// std::invalid_argument for an unknown name.
 std::unique_ptr<PersonModel> make_person_model(const PersonParams& params);
@@ -116,5 +130,6 @@ std::unique_ptr<PersonModel> make_person_model(const PersonParams& params);
 std::unique_ptr<PersonModel> make_route_walker(const PersonParams& params);
 std::unique_ptr<PersonModel> make_social_force(const PersonParams& params);
 std::unique_ptr<PersonModel> make_stop_and_go(const PersonParams& params);
+std::unique_ptr<PersonModel> make_recorded_walker(const PersonParams& params);
 
 }  // namespace strata

@@ -48,10 +48,17 @@ OccupancyGrid walled_room(bool gap) {
 
 TEST(PersonModels, RegistryListsTheModelsSortedAndRejectsUnknownNames) {
   const std::vector<std::string> names = person_model_names();
-  EXPECT_EQ(names, (std::vector<std::string>{"route", "social_force", "stop_and_go"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"recorded", "route", "social_force", "stop_and_go"}));
+  EXPECT_EQ(route_person_model_names(),
+            (std::vector<std::string>{"route", "social_force", "stop_and_go"}));
   for (const std::string& n : names) {
-    EXPECT_EQ(make_person_model(walker(n, Vec2(0, 0), Vec2(1, 0)))->name(), n);
+    PersonParams p = walker(n, Vec2(0, 0), Vec2(1, 0));
+    if (n == kRecordedPersonModel) p.recording = {.times_s = {0.0}, .positions = {Vec2(0, 0)}};
+    EXPECT_EQ(make_person_model(p)->name(), n);
   }
+  // A recorded person needs its recording.
+  EXPECT_THROW(make_person_model(walker("recorded", Vec2(0, 0), Vec2(1, 0))),
+               std::invalid_argument);
   EXPECT_THROW(make_person_model(walker("teleport", Vec2(0, 0), Vec2(1, 0))),
                std::invalid_argument);
   EXPECT_THROW(PersonAutomaton(walker("teleport", Vec2(0, 0), Vec2(1, 0)), Rng(1)),
