@@ -10,7 +10,7 @@ add_custom_command(
   VERBATIM)
 
 strata_add_library(scenario
-  SOURCES yaml_field.cc scenario.cc builtin_kitchen.cc ${kitchen_cc}
+  SOURCES yaml_field.cc scenario.cc crowd.cc builtin_kitchen.cc ${kitchen_cc}
   PUBLIC_DEPS strata_world strata_hybrid strata_core yaml-cpp
   PRIVATE_DEPS fmt::fmt)
 

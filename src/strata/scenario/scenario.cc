@@ -116,8 +116,9 @@ class Loader {
   Scenario load(const std::string& text) {
     const YamlField root(parse_yaml_document(text, file_), file_);
     root.require_map();
-    root.check_keys({"name", "duration_s", "seed", "map", "places", "robot", "persons", "sensing",
-                     "tasks", "planning", "control", "knowledge_base", "executive", "adaptation"});
+    root.check_keys({"name", "duration_s", "seed", "map", "places", "robot", "persons", "crowd",
+                     "sensing", "tasks", "planning", "control", "knowledge_base", "executive",
+                     "adaptation"});
     sc_.source = file_;
     read_name(root.required("name"));
     if (root["duration_s"].present()) sc_.duration_s = positive(root["duration_s"], 86400.0);
@@ -143,6 +144,7 @@ class Loader {
     read_map(map);
     read_places(root.required("places"));
     read_persons(root["persons"]);
+    read_crowd(root["crowd"]);
     read_sensing(root["sensing"]);
     read_tasks(root["tasks"]);
     const YamlField adaptation = root["adaptation"];
@@ -403,7 +405,13 @@ class Loader {
       }
       if (const YamlField m = p["model"]; m.present()) {
         spec.model = m.as_string();
-        const std::vector<std::string> names = person_model_names();
+        const std::vector<std::string> names = route_person_model_names();
+        if (spec.model == kRecordedPersonModel) {
+          m.fail(fmt::format(
+              "'{}' replays the tracks of a crowd: block; a persons: entry walks its route "
+              "(one of: {})",
+              spec.model, fmt::join(names, ", ")));
+        }
         if (std::find(names.begin(), names.end(), spec.model) == names.end()) {
           m.fail(fmt::format("unknown person model '{}' (one of: {})", spec.model,
                              fmt::join(names, ", ")));
@@ -416,6 +424,77 @@ class Loader {
       person_fields_.push_back(p);
       sc_.persons.push_back(std::move(spec));
     }
+  }
+
+  void read_crowd(const YamlField& f) {
+    if (!f.present()) return;
+    f.require_map();
+    f.check_keys({"tracks", "frame_s", "max_speed_mps", "transform", "start_s", "ids", "radius"});
+    TrackFileOptions options;
+    if (f["frame_s"].present()) options.frame_s = positive(f["frame_s"], 60.0);
+    if (f["max_speed_mps"].present()) options.max_speed_mps = positive(f["max_speed_mps"], 100.0);
+    const YamlField tracks = f.required("tracks");
+    const std::string rel = tracks.as_string();
+    const fs::path path = fs::path(rel).is_absolute() ? fs::path(rel) : base_dir_ / rel;
+    std::error_code ec;
+    if (!fs::is_regular_file(path, ec)) {
+      tracks.fail("tracks file not found: '" + path.lexically_normal().string() + "'");
+    }
+    CrowdSpec crowd;
+    // Problems inside the tracks file are reported at their line there.
+    crowd.tracks = load_pedestrian_tracks(path.lexically_normal().string(), options);
+    if (crowd.tracks.tracks.empty()) tracks.fail("the tracks file has no tracks");
+    std::string stem = path.stem().string();
+    for (char& c : stem) {
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+    }
+    crowd.name_prefix = stem.substr(0, 80);
+    if (const YamlField t = f["transform"]; t.present()) {
+      t.require_map();
+      t.check_keys({"x", "y", "theta"});
+      if (t["x"].present()) crowd.transform.x = t["x"].as_double({-kMaxLengthM, kMaxLengthM});
+      if (t["y"].present()) crowd.transform.y = t["y"].as_double({-kMaxLengthM, kMaxLengthM});
+      if (t["theta"].present()) crowd.transform.theta = t["theta"].as_double({-100.0, 100.0});
+    }
+    if (const YamlField s = f["start_s"]; s.present()) {
+      const double v = s.as_double();
+      if (v < crowd.first_s() || v > crowd.last_s()) {
+        s.fail(fmt::format("must lie within the recording, {} .. {} s, got {}",
+                           format_number(crowd.first_s()), format_number(crowd.last_s()),
+                           format_number(v)));
+      }
+      crowd.start_s = v;
+    }
+    if (const YamlField ids = f["ids"]; ids.present()) {
+      if (ids.is_scalar()) {
+        if (ids.node().Scalar() != "all") ids.fail("expected 'all' or a list of track ids");
+      } else {
+        ids.require_sequence(crowd.tracks.tracks.size());
+        if (ids.size() == 0) ids.fail("an empty list replays no one (give 'all' or track ids)");
+        for (std::size_t i = 0; i < ids.size(); ++i) {
+          const int id = ids.at(i).as_int();
+          if (crowd.tracks.index_of(id) < 0) {
+            ids.at(i).fail(fmt::format("no track with id {} in '{}'", id, crowd.tracks.source));
+          }
+          if (std::find(crowd.ids.begin(), crowd.ids.end(), id) != crowd.ids.end()) {
+            ids.at(i).fail(fmt::format("track id {} is listed twice", id));
+          }
+          crowd.ids.push_back(id);
+        }
+      }
+    }
+    crowd.radius_m = positive_or_default(f["radius"], 2.0, crowd.radius_m);
+    for (const PedestrianTrack* t : crowd.selected()) {
+      const std::string name = crowd.person_name(t->id);
+      for (const PersonSpec& p : sc_.persons) {
+        if (p.name == name) {
+          tracks.fail(fmt::format("track {} would be a person named '{}', as a persons: entry is",
+                                  t->id, name));
+        }
+      }
+    }
+    crowd_field_ = f;
+    sc_.crowd = std::move(crowd);
   }
 
   void read_sensing(const YamlField& f) {
@@ -529,6 +608,24 @@ class Loader {
       }
     }
     for (std::size_t i = 0; i < sc_.persons.size(); ++i) check_route(i);
+    if (sc_.crowd) check_crowd();
+  }
+
+  // Every recorded position of a replayed track must be on the map and
+  // outside obstacles: else the transform (or the map) is wrong.
+  void check_crowd() const {
+    const CrowdSpec& crowd = *sc_.crowd;
+    const YamlField f = *crowd_field_;
+    const YamlField where = f["transform"].present() ? f["transform"] : f["tracks"];
+    for (const PedestrianTrack* t : crowd.selected()) {
+      for (std::size_t k = 0; k < t->frames.size(); ++k) {
+        const Vec2 p = crowd.transform.apply(t->positions[k]);
+        const std::string what =
+            fmt::format("track {} at frame {} lies at {}", t->id, t->frames[k], point_text(p));
+        if (!on_map(p)) where.fail(what + ", outside the map");
+        if (sc_.grid.state_at(p) == CellState::kOccupied) where.fail(what + ", in an obstacle");
+      }
+    }
   }
 
   void check_route(std::size_t i) const {
@@ -565,6 +662,7 @@ class Loader {
   std::optional<YamlField> start_field_;
   std::vector<YamlField> place_fields_;
   std::vector<YamlField> person_fields_;
+  std::optional<YamlField> crowd_field_;
 };
 
 }  // namespace
@@ -610,6 +708,10 @@ std::string scenario_summary(const Scenario& s) {
                   s.name, format_measured(g.width_m(), g.resolution()),
                   format_measured(g.height_m(), g.resolution()), g.width(), g.height(),
                   format_number(g.resolution()), s.places.size(), s.persons.size(), s.tasks.size());
+  if (s.crowd) {
+    line += fmt::format(", a crowd of {} recorded persons ({:.1f} s)", s.crowd->selected().size(),
+                        s.crowd->last_s() - s.crowd->first_s());
+  }
   // A mission's time limit is the executive's (executive.max_mission_s).
   if (s.tasks.empty()) line += fmt::format(", {} s", format_number(s.duration_s));
   return line;

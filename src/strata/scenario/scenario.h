@@ -39,6 +39,12 @@
 ///       model: route              # route (default), social_force or stop_and_go
 ///       sees_robot: 0.8           # social_force: probability it sees the robot, drawn per mission
 ///       alert_distance_m: 1.2     # stop_and_go: stands while the robot is this close in front
+///   crowd:                        # optional: a recorded crowd replayed around the robot
+///     tracks: ../data/pedestrians/eth_hotel.csv   # (scenario/crowd.h), relative to this file
+///     frame_s: 0.4
+///     transform: {x: 5.25, y: 12.31, theta: 0.0}  # scene → world
+///     start_s: 120                # optional; drawn per run (seed) when absent
+///     ids: all                    # or a list of track ids
 ///   sensing: {measurement_noise: 0.02}   # std-dev of sensed person positions, m
 ///   tasks:
 ///     - {object: plate, from: kitchenette, to: table}
@@ -60,12 +66,15 @@
 /// outside the map, the start or a place off the map or overlapping an
 /// obstacle, places unreachable from the start (flood fill with the robot's
 /// radius), person waypoints and route legs through obstacles, unknown place
-/// names in tasks. Type and range errors of every block come before the
-/// geometric checks, which need the whole map.
+/// names in tasks, a crowd's missing or malformed tracks file (its own
+/// `file:line:` error), unknown track ids, a start_s outside the recording
+/// and recorded positions off the map or inside an obstacle. Type and range errors of every block
+/// come before the geometric checks, which need the whole map.
 
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -77,6 +86,7 @@
 #include "strata/hybrid/robot.h"
 #include "strata/knowledge/knowledge_config.h"
 #include "strata/planning/planning_config.h"
+#include "strata/scenario/crowd.h"
 #include "strata/world/distance_field.h"
 #include "strata/world/occupancy_grid.h"
 #include "strata/world/places.h"
@@ -115,6 +125,9 @@ struct Scenario {
   RobotParams robot;
   Pose2 robot_start;
   std::vector<PersonSpec> persons;
+  /// The recorded crowd; its persons are made per run (WorldSimulator),
+  /// after `persons`, since which tracks a run meets depends on its start.
+  std::optional<CrowdSpec> crowd;
   double measurement_noise_m = 0.02;  ///< std-dev of sensed person positions
   std::vector<TaskSpec> tasks;
   double duration_s = 60.0;
