@@ -105,6 +105,12 @@ double swept_static_clearance(const DistanceField& field, const Vec2& a, const V
   return best;
 }
 
+std::vector<std::uint8_t> presence(const WorldSimulator& world) {
+  std::vector<std::uint8_t> out;
+  for (const PersonAutomaton& p : world.persons()) out.push_back(p.present() ? 1 : 0);
+  return out;
+}
+
 }  // namespace
 
 std::string_view default_adaptation_yaml() {
@@ -117,13 +123,16 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   result.scenario = sc.name;
   result.seed = opt.seed.value_or(sc.seed);
   result.robot_radius_m = sc.robot.radius_m;
-  for (const PersonSpec& p : sc.persons) {
-    result.person_names.push_back(p.name);
-    result.person_radii.push_back(p.radius_m);
-  }
   RunTrace& trace = result.trace;
 
-  WorldSimulator world(sc, result.seed);
+  const double limit_s = sc.tasks.empty() ? sc.duration_s : opt.executive.max_mission_s;
+  WorldSimulator world(sc, result.seed, limit_s);
+  // The world's persons: the scenario's, then the recorded ones this run meets.
+  for (const PersonAutomaton& p : world.persons()) {
+    result.person_names.push_back(p.params().name);
+    result.person_radii.push_back(p.params().radius_m);
+  }
+  result.crowd_start_s = world.crowd_start_s();
   TaskList tasks(sc.tasks, sc.places);
   std::unique_ptr<PlanningLayer> own_planning;
   PlanningLayer* planning = opt.planning;
@@ -180,7 +189,6 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     csv->write_row(world);
   }
 
-  const double limit_s = sc.tasks.empty() ? sc.duration_s : opt.executive.max_mission_s;
   // Log lines name the mission: a campaign runs several at once.
   const std::string label = fmt::format("{} seed {}", sc.name, result.seed);
   spdlog::info("{}: {} tasks, at most {} s simulated", label, sc.tasks.size(), limit_s);
@@ -193,9 +201,17 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   const double resolution = sc.grid.resolution();
   bool static_contact = false;
   MissionSummary& s = result.summary;
-  SocialMetrics metrics(sc.persons.size());
-  std::vector<double> radii;
-  for (const PersonSpec& p : sc.persons) radii.push_back(p.radius_m);
+  SocialMetrics metrics(world.persons().size());
+  const std::vector<double>& radii = result.person_radii;
+  // Presence at t_k and over the tick; the samples show an absent person
+  // nowhere (NaN), never where it left or will appear.
+  std::vector<std::uint8_t> present_before = presence(world), present_tick;
+  const auto shown = [](std::vector<Vec2> positions, const std::vector<std::uint8_t>& present) {
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      if (present[i] == 0) positions[i] = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    }
+    return positions;
+  };
 
   std::vector<Vec2> before = world.person_positions();
   for (std::int64_t k = 0; k < max_steps && !tasks.done(); ++k) {
@@ -234,7 +250,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     if (opt.record_samples) {
       result.samples.push_back({.time_s = t,
                                 .robot = world.robot_pose(),
-                                .persons = before,
+                                .persons = shown(before, present_before),
                                 .mode = controller.current_mode(),
                                 .location = world.robot_location()});
     }
@@ -249,6 +265,11 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     const Vec2 r0 = pose0.position();
     const Vec2 r1 = pose1.position();
     const std::vector<Vec2> after = world.person_positions();
+    const std::vector<std::uint8_t> present_after = presence(world);
+    present_tick.resize(present_after.size());
+    for (std::size_t i = 0; i < present_after.size(); ++i) {
+      present_tick[i] = present_before[i] & present_after[i];
+    }
     if (csv) csv->write_row(world);
 
     const std::vector<ContactStart> started = metrics.add({.dt_s = dt,
@@ -258,10 +279,11 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                                                            .persons_before = before,
                                                            .persons_after = after,
                                                            .person_radii = radii,
+                                                           .present = present_tick,
                                                            .en_route = en_route});
     for (const ContactStart& c : started) {
       trace.event(world.time_s(), "collision_person",
-                  sc.persons[c.person].name +
+                  result.person_names[c.person] +
                       (c.robot_on_person ? " (robot_on_person" : " (person_on_robot") +
                       (c.robot_moving ? ", robot moving)" : ", robot stopped)"));
     }
@@ -272,11 +294,12 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     }
     static_contact = contact;
     before = after;
+    present_before = present_after;
   }
   if (opt.record_samples) {
     result.samples.push_back({.time_s = world.time_s(),
                               .robot = world.robot_pose(),
-                              .persons = before,
+                              .persons = shown(before, present_before),
                               .mode = controller.current_mode(),
                               .location = world.robot_location()});
   }

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -93,7 +94,7 @@ struct MissionSummary {
 struct TickSample {
   double time_s = 0.0;
   Pose2 robot{};
-  std::vector<Vec2> persons{};
+  std::vector<Vec2> persons{};  ///< MissionResult::person_names order; NaN: absent
   std::string mode{};
   RobotLocation location = RobotLocation::kZ1;
 };
@@ -101,8 +102,12 @@ struct TickSample {
 struct MissionResult {
   std::string scenario{};
   std::uint64_t seed = 0;
+  /// The world's persons (the scenario's, then the recorded ones of the
+  /// crowd that this run meets), the order of TickSample::persons.
   std::vector<std::string> person_names{};
   std::vector<double> person_radii{};
+  /// The recorded time at t = 0 of the crowd's replay; NaN without a crowd.
+  double crowd_start_s = std::numeric_limits<double>::quiet_NaN();
   double robot_radius_m = 0.0;
   MissionSummary summary{};
   RunTrace trace{};

@@ -59,6 +59,8 @@ nlohmann::json run_json(const MissionResult& r) {
   j["seed"] = r.seed;
   j["summary"] = summary_json(r.summary);
   j["modes"] = r.modes;
+  j["persons"] = r.person_names;
+  if (std::isfinite(r.crowd_start_s)) j["crowd_start_s"] = r.crowd_start_s;
 
   nlohmann::json switches = nlohmann::json::array();
   for (const ModeSwitchRecord& m : r.trace.mode_switches) {

@@ -1,6 +1,7 @@
 #include "strata/executive/simulator.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "strata/core/error.h"
@@ -32,12 +33,22 @@ std::pair<Vec2, int> point_on_route(const PersonSpec& p, Rng& rng) {
   return {p.route.front(), 0};
 }
 
+// The bodies of the persons present at t_k, as the robot's guards read them.
+Eigen::VectorXd present_positions(std::span<const PersonAutomaton> persons) {
+  std::vector<Vec2> out;
+  for (const PersonAutomaton& p : persons) {
+    if (p.present()) out.push_back(p.position());
+  }
+  return flatten_positions(out);
+}
+
 }  // namespace
 
-WorldSimulator::WorldSimulator(const Scenario& scenario, std::uint64_t seed)
+WorldSimulator::WorldSimulator(const Scenario& scenario, std::uint64_t seed, double horizon_s)
     : robot_params_(scenario.robot),
       robot_ha_(make_robot_automaton(scenario.robot)),
       sensing_rng_(Rng(seed).derive(0)),
+      crowd_start_s_(std::numeric_limits<double>::quiet_NaN()),
       noise_m_(scenario.measurement_noise_m),
       dt_s_(scenario.control.dt_s) {
   const Rng root(seed);
@@ -75,8 +86,17 @@ WorldSimulator::WorldSimulator(const Scenario& scenario, std::uint64_t seed)
                            "' is clear of the robot's start and the other persons");
     }
   }
+  if (scenario.crowd) {
+    const double horizon = horizon_s > 0.0 ? horizon_s : scenario.duration_s;
+    const Rng crowd = root.derive(kCrowdStream);
+    crowd_start_s_ = draw_crowd_start_s(*scenario.crowd, horizon, crowd);
+    std::vector<PersonParams> recorded = crowd_persons(*scenario.crowd, crowd_start_s_, horizon);
+    for (std::size_t j = 0; j < recorded.size(); ++j) {
+      persons_.emplace_back(std::move(recorded[j]), crowd.derive(1 + j));
+    }
+  }
   robot_.x = Eigen::Vector3d(start.x, start.y, start.phi);
-  shared_.set(kPersonPositionsVar, flatten_positions(person_positions()));
+  shared_.set(kPersonPositionsVar, present_positions(persons_));
   // z1 and z2 partition X, so exactly one invariant holds.
   robot_.location = robot_ha_.initial_location(robot_.x, shared_).value_or(kRobotZ1);
 }
@@ -90,7 +110,12 @@ std::vector<Vec2> WorldSimulator::person_positions() const {
 
 std::vector<Vec2> WorldSimulator::sense_person_positions() {
   std::vector<Vec2> out = person_positions();
-  for (Vec2& p : out) {
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    Vec2& p = out[i];
+    if (!persons_[i].present()) {
+      p = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
     const double nx = sensing_rng_.normal(0.0, noise_m_);
     const double ny = sensing_rng_.normal(0.0, noise_m_);
     p += Vec2(nx, ny);
@@ -99,7 +124,7 @@ std::vector<Vec2> WorldSimulator::sense_person_positions() {
 }
 
 StepResult WorldSimulator::step(const RobotInput& u) {
-  shared_.set(kPersonPositionsVar, flatten_positions(person_positions()));
+  shared_.set(kPersonPositionsVar, present_positions(persons_));
   const PersonBody robot{.position = robot_pose().position(),
                          .velocity = robot_velocity_,
                          .radius_m = robot_params_.radius_m};
@@ -113,7 +138,7 @@ StepResult WorldSimulator::step(const RobotInput& u) {
   for (std::size_t i = 0; i < persons_.size(); ++i) {
     others_.clear();
     for (std::size_t j = 0; j < bodies_.size(); ++j) {
-      if (j != i) others_.push_back(bodies_[j]);
+      if (j != i && persons_[j].present()) others_.push_back(bodies_[j]);
     }
     persons_[i].step(dt_s_, PersonSurroundings{.walls = walls_, .others = others_, .robot = robot});
   }

@@ -17,10 +17,18 @@
 /// step of closing speed (both at full speed for Δt) of the robot's start or
 /// of a person placed before it; then its start is drawn again, uniformly
 /// along its route, until it is clear (no mission begins with a contact).
+/// Recorded persons (the scenario's crowd, scenario/crowd.h) follow the
+/// persons: entries: the tracks present during the run, which starts at the
+/// recording's draw_crowd_start_s; they start where their recording is and are
+/// never moved. A person is present only while its model says so
+/// (PersonAutomaton::present()): an absent person is no body to the robot's
+/// z2 guard, to the other persons or to the sensor.
 /// Randomness: the persons draw from Rng(seed).derive(1 + i) (person i),
-/// redrawn starts from that stream's derive(2), and sensing from
-/// Rng(seed).derive(0), so the same scenario and seed give the same run bit
-/// for bit, and adding sensing calls does not change the walks.
+/// redrawn starts from that stream's derive(2), the crowd's start from
+/// Rng(seed).derive(kCrowdStream) (its person j from that stream's
+/// derive(1 + j)), and sensing from Rng(seed).derive(0), so the same scenario
+/// and seed give the same run bit for bit, and adding sensing calls does not
+/// change the walks.
 
 #include <cstdint>
 #include <span>
@@ -42,7 +50,12 @@ class WorldSimulator {
   /// Keeps a pointer to scenario.distance_field (the persons' walls): the
   /// scenario must outlive the simulator. Throws InputError when a person's
   /// route has no point clear of the robot's start and the other persons.
-  WorldSimulator(const Scenario& scenario, std::uint64_t seed);
+  /// horizon_s: how long the run may last, for the crowd's start (0: the
+  /// scenario's duration_s).
+  WorldSimulator(const Scenario& scenario, std::uint64_t seed, double horizon_s = 0.0);
+
+  /// The stream of the crowd's draws, beyond the persons' 1 + i.
+  static constexpr std::uint64_t kCrowdStream = 1u << 20;
 
   /// Advances the world by one Δt with robot input u (saturated to U).
   StepResult step(const RobotInput& u);
@@ -59,11 +72,16 @@ class WorldSimulator {
   const RobotParams& robot_params() const { return robot_params_; }
 
   std::span<const PersonAutomaton> persons() const { return persons_; }
+  /// Every person's position, absent ones included (where they left or will
+  /// appear: check persons()[i].present() before using one).
   std::vector<Vec2> person_positions() const;
+  /// The recorded time at t = 0 of the crowd's replay; NaN without a crowd.
+  double crowd_start_s() const { return crowd_start_s_; }
   /// The robot's velocity over its last step, m/s (zero before the first).
   Vec2 robot_velocity() const { return robot_velocity_; }
   /// The persons' positions as a sensor reports them: each coordinate with
-  /// Gaussian noise of the scenario's measurement_noise_m.
+  /// Gaussian noise of the scenario's measurement_noise_m; NaN for an absent
+  /// person (nothing to sense, and no draw).
   std::vector<Vec2> sense_person_positions();
 
  private:
@@ -77,6 +95,7 @@ class WorldSimulator {
   Vec2 robot_velocity_ = Vec2::Zero();
   SharedVariables shared_;
   Rng sensing_rng_;
+  double crowd_start_s_;
   double noise_m_;
   double dt_s_;
   std::int64_t steps_ = 0;

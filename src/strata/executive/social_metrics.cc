@@ -11,7 +11,8 @@ SocialMetrics::SocialMetrics(std::size_t persons, SocialMetricsParams params)
 
 std::vector<ContactStart> SocialMetrics::add(const MetricTick& t) {
   const std::size_t n = in_contact_.size();
-  if (t.persons_before.size() != n || t.persons_after.size() != n || t.person_radii.size() != n) {
+  if (t.persons_before.size() != n || t.persons_after.size() != n || t.person_radii.size() != n ||
+      !(t.present.empty() || t.present.size() == n)) {
     throw std::invalid_argument("SocialMetrics::add: person count differs");
   }
   const Vec2 r0 = t.robot_before.position();
@@ -22,6 +23,10 @@ std::vector<ContactStart> SocialMetrics::add(const MetricTick& t) {
   std::vector<ContactStart> started;
   double nearest = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) {
+    if (!t.present.empty() && t.present[i] == 0) {
+      in_contact_[i] = false;
+      continue;
+    }
     const double d = min_distance_linear_motion(r0, r1, t.persons_before[i], t.persons_after[i]);
     const double clearance = d - t.robot_radius_m - t.person_radii[i];
     nearest = std::min(nearest, clearance);

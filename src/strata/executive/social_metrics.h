@@ -18,8 +18,13 @@
 ///                      person's body within 2 m of its body
 ///   min clearance      the smallest body-to-body distance, m
 ///   path length        the robot's travelled distance, m
+///
+/// A person absent from the scene at either end of a tick (a recorded person
+/// before or after its track) counts for none of them in that tick, and a
+/// contact it was in ends.
 
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <vector>
@@ -46,6 +51,8 @@ struct MetricTick {
   std::span<const Vec2> persons_before{};
   std::span<const Vec2> persons_after{};
   std::span<const double> person_radii{};
+  /// Person i is in the scene at t_k and t_{k+1} (non-zero); empty: all are.
+  std::span<const std::uint8_t> present{};
   /// On its way to a place: a goal is set and the robot is not at it
   /// (handling an object, or done, is not freezing).
   bool en_route = false;
@@ -63,7 +70,8 @@ class SocialMetrics {
   explicit SocialMetrics(std::size_t persons, SocialMetricsParams params = {});
 
   /// Adds one tick; returns the contacts that began in it. The person
-  /// spans must all have the size given at construction.
+  /// spans must all have the size given at construction (`present` may also
+  /// be empty).
   std::vector<ContactStart> add(const MetricTick& tick);
 
   int contacts_robot_on_person() const { return robot_on_person_; }

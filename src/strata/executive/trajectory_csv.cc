@@ -19,6 +19,10 @@ void TrajectoryCsvWriter::write_row(const WorldSimulator& sim) {
       fmt::format("{:.3f},{:.6f},{:.6f},{:.6f},{:.6f},{}", sim.time_s(), pose.x, pose.y, pose.phi,
                   yaw_from_phi(pose.phi), to_string(sim.robot_location()));
   for (const PersonAutomaton& p : sim.persons()) {
+    if (!p.present()) {
+      row += fmt::format(",,,{}", to_string(p.location()));
+      continue;
+    }
     const Vec2 q = p.position();
     row += fmt::format(",{:.6f},{:.6f},{}", q.x(), q.y(), to_string(p.location()));
   }

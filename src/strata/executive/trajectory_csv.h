@@ -5,7 +5,8 @@
 ///   t,robot_x,robot_y,robot_phi,robot_yaw,robot_location,<p>_x,<p>_y,<p>_location,...
 ///
 /// robot_phi is the paper's heading (from +y), robot_yaw the REP-103 yaw
-/// (from +x); robot_location is z1 or z2, a person's location walk or stand.
+/// (from +x); robot_location is z1 or z2, a person's location walk or stand,
+/// or away with empty x and y while a recorded person is not in the scene.
 /// A row's location is the automaton's current location: the one whose flow
 /// produced the row's state. Numbers have fixed precision (t: 3 decimals,
 /// positions and angles: 6), so equal runs give byte-identical files.

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <span>
 #include <string>
 
 #include "strata/executive/components.h"
@@ -32,10 +33,15 @@ class SensorComponent final : public Component {
  private:
   void do_step(ComponentContext& c) override {
     const std::vector<Vec2> sensed = ctx_.world->sense_person_positions();
+    const std::span<const PersonAutomaton> world = ctx_.world->persons();
     PersonTracks persons;
     persons.reserve(sensed.size());
+    // Only the persons in the scene: a recorded one before or after its track
+    // is nowhere to be seen. Tracks are matched by name, not by position in
+    // this list, which changes as persons come and go.
     for (std::size_t i = 0; i < sensed.size(); ++i) {
-      const PersonSpec& spec = ctx_.scenario->persons[i];
+      if (!world[i].present()) continue;
+      const PersonParams& spec = world[i].params();
       persons.push_back({.name = spec.name,
                          .position = sensed[i],
                          .velocity = Vec2::Zero(),

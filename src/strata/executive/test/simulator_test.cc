@@ -116,5 +116,101 @@ TEST(WorldSimulator, NoMissionBeginsWithAContactStartsOnTheRobotAreDrawnAgain) {
   EXPECT_EQ(WorldSimulator(s, 1).person_positions(), WorldSimulator(s, 1).person_positions());
 }
 
+// Issue 19: the recorded crowd of tests/data/crowd/square.csv (person 1
+// 0 .. 4 s, person 2 2 .. 6 s, person 7 4.8 .. 8 s of the recording), shifted
+// by (1, 1), with a social-force walker; the robot stands 0.6 m from where
+// person 7 appears.
+std::string square_crowd(const std::string& start) {
+  std::ostringstream text;  // (a string sum here trips GCC 12's -Warray-bounds)
+  text << R"(name: square
+map: {size: [8.0, 6.0], resolution: 0.05, border_walls: 0.1}
+places: {end: {x: 1.0, y: 5.0, phi: 0}}
+robot: {radius: 0.3, slow_radius: 1.0, start: {x: 6.5, y: 4.6, phi: 0}}
+persons:
+  - {name: sam, route: [[1.0, 5.3], [3.0, 5.3]], model: social_force}
+crowd:
+  tracks: )"
+       << STRATA_SOURCE_DIR << "/tests/data/crowd/square.csv\n  transform: {x: 1.0, y: 1.0}\n"
+       << start;
+  return text.str();
+}
+
+TEST(WorldSimulatorCrowd, RecordedPersonsComeAndGoWithTheirTracks) {
+  const Scenario s = load_scenario_text(square_crowd("  start_s: 2.0\n"), "square.yaml");
+  WorldSimulator sim(s, 1, 10.0);
+  ASSERT_EQ(sim.persons().size(), 4u);
+  EXPECT_EQ(sim.persons()[1].params().name, "square_1");
+  EXPECT_EQ(sim.persons()[3].params().name, "square_7");
+  EXPECT_DOUBLE_EQ(sim.crowd_start_s(), 2.0);
+  // Person 7 waits away where it will appear, 0.6 m from the robot: no z2.
+  EXPECT_EQ(sim.robot_location(), RobotLocation::kZ1);
+  std::vector<double> first(4, -1.0), last(4, -1.0);
+  for (int k = 0; k <= 60; ++k) {
+    const double t = sim.time_s();
+    const std::vector<Vec2> sensed = sim.sense_person_positions();
+    for (std::size_t i = 0; i < 4; ++i) {
+      const PersonAutomaton& p = sim.persons()[i];
+      EXPECT_EQ(sensed[i].allFinite(), p.present()) << i << " at " << t;
+      if (!p.present()) continue;
+      if (first[i] < 0) first[i] = t;
+      last[i] = t;
+      if (i > 0) {
+        EXPECT_LT((p.position() - p.params().recording.position_at(t)).norm(), 1e-9);
+      }
+    }
+    if (k < 60) sim.step(RobotInput::Zero());
+  }
+  EXPECT_EQ(first[0], 0.0);  // the walker is always there
+  EXPECT_NEAR(last[0], 6.0, 1e-9);
+  EXPECT_EQ(first[1], 0.0);  // 2.0 s into person 1's track
+  EXPECT_NEAR(last[1], 2.0, 1e-9);
+  EXPECT_EQ(first[2], 0.0);  // person 2 starts with the run
+  EXPECT_NEAR(last[2], 4.0, 1e-9);
+  EXPECT_NEAR(first[3], 2.8, 1e-9);  // person 7 appears 4.8 − 2.0 s in
+  EXPECT_NEAR(last[3], 6.0, 1e-9);   // and leaves at 8.0 − 2.0 s
+}
+
+TEST(WorldSimulatorCrowd, AnAbsentPersonIsNoBodyToTheRobotsGuard) {
+  const Scenario s =
+      load_scenario_text(square_crowd("  start_s: 2.0\n  ids: [7]\n"), "square.yaml");
+  WorldSimulator sim(s, 1, 10.0);
+  ASSERT_EQ(sim.persons().size(), 2u);
+  for (int k = 0; k < 40; ++k) {
+    const bool present = sim.persons()[1].present();
+    const double gap = (sim.persons()[1].position() - sim.robot_pose().position()).norm();
+    sim.step(RobotInput::Zero());
+    EXPECT_EQ(sim.robot_location(), present && gap < 1.0 ? RobotLocation::kZ2 : RobotLocation::kZ1)
+        << k;
+  }
+}
+
+TEST(WorldSimulatorCrowd, TheSeedDrawsTheStartWithinTheRecordingAndFixesTheRun) {
+  const Scenario s = load_scenario_text(square_crowd(""), "square.yaml");
+  std::vector<double> starts;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const double t0 = WorldSimulator(s, seed, 4.0).crowd_start_s();
+    // The recording lasts 8 s: a run of 4 s starts within its first 4 s.
+    EXPECT_GE(t0, 0.0);
+    EXPECT_LE(t0, 4.0);
+    EXPECT_EQ(std::find(starts.begin(), starts.end(), t0), starts.end()) << seed;
+    starts.push_back(t0);
+  }
+  const auto csv = [&](std::uint64_t seed) {
+    WorldSimulator sim(s, seed, 4.0);
+    std::ostringstream out;
+    TrajectoryCsvWriter w(out, sim);
+    for (int k = 0; k < 40; ++k) {
+      w.write_row(sim);
+      sim.step(RobotInput(0.3, 0.1));
+    }
+    return out.str();
+  };
+  EXPECT_EQ(csv(5), csv(5));
+  EXPECT_NE(csv(5), csv(6));
+  // An absent person's row has no position.
+  const std::string rows = csv(5);
+  EXPECT_NE(rows.find(",,,away"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace strata

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace strata {
@@ -88,6 +89,46 @@ TEST(SocialMetrics, FreezingIsStandingOnTheWayWithNoOneNear) {
   t.add(r, {0.003, 0, 0}, Vec2(5.55, 0), Vec2(5.55, 0));
   EXPECT_NEAR(t.metrics.freezing_s(), 0.5, 1e-12);
   EXPECT_NEAR(t.metrics.freezing_fraction(), 0.5 / 1.1, 1e-12);
+}
+
+// Issue 19: a recorded person away from the scene stands where it left; the
+// robot driving through that spot meets no one.
+TEST(SocialMetrics, AnAbsentPersonHasNoContactNoIntrusionAndNoClearance) {
+  SocialMetrics m(2);
+  const std::vector<double> radii{0.25, 0.25};
+  int contacts = 0;
+  for (int k = 0; k < 10; ++k) {
+    const std::vector<Vec2> persons{Vec2(0.5, 0), Vec2(9, 9)};  // the first is on the way
+    const std::vector<std::uint8_t> present{0, 1};
+    contacts += static_cast<int>(m.add({.dt_s = 0.1,
+                                        .robot_before = {0.1 * k, 0, 0},
+                                        .robot_after = {0.1 * (k + 1), 0, 0},
+                                        .robot_radius_m = 0.3,
+                                        .persons_before = persons,
+                                        .persons_after = persons,
+                                        .person_radii = radii,
+                                        .present = present,
+                                        .en_route = true})
+                                     .size());
+  }
+  EXPECT_EQ(contacts, 0);
+  EXPECT_EQ(m.contacts(), 0);
+  EXPECT_EQ(m.intimate_intrusion_s(), 0.0);
+  EXPECT_EQ(m.personal_intrusion_s(), 0.0);
+  EXPECT_GT(m.min_clearance_m(), 10.0);  // the one present, 9 m away
+  // Once it is in the scene, the same spot is a contact.
+  const std::vector<Vec2> persons{Vec2(1.2, 0), Vec2(9, 9)};
+  const std::vector<std::uint8_t> present{1, 1};
+  EXPECT_EQ(m.add({.dt_s = 0.1,
+                   .robot_before = {1.0, 0, 0},
+                   .robot_after = {1.1, 0, 0},
+                   .robot_radius_m = 0.3,
+                   .persons_before = persons,
+                   .persons_after = persons,
+                   .person_radii = radii,
+                   .present = present})
+                .size(),
+            1u);
 }
 
 TEST(SocialMetrics, RejectsTicksWithTheWrongNumberOfPersons) {
