@@ -209,6 +209,7 @@ void write_trajectory_png(const OccupancyGrid& grid, const TrajectoryFigure& f,
     img.draw_label(mk.robot.position() + Vec2(f.robot_radius_m, -f.robot_radius_m), label,
                    robot_colour, 13);
     for (std::size_t i = 0; i < mk.persons.size(); ++i) {
+      if (!mk.persons[i].allFinite()) continue;  // not in the scene then
       const double r = i < f.person_radii.size() ? f.person_radii[i] : 0.25;
       img.draw_circle(mk.persons[i], r, {palette(i + 1), 2.0, 1.0}, 0.3);
       const std::string name = i < f.person_names.size() ? f.person_names[i] : "person";

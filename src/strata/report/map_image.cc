@@ -115,9 +115,20 @@ void MapImage::draw_polyline(std::span<const Vec2> world, const Stroke& stroke) 
   if (world.size() < 2) return;
   cairo_t* cr = cr_.get();
   cairo_new_path(cr);
+  // A non-finite point (a person away from the scene) breaks the line.
+  bool pen_down = false;
   for (const Vec2& p : world) {
+    if (!p.allFinite()) {
+      pen_down = false;
+      continue;
+    }
     const Vec2 q = to_pixel(p);
-    cairo_line_to(cr, q.x(), q.y());
+    if (pen_down) {
+      cairo_line_to(cr, q.x(), q.y());
+    } else {
+      cairo_move_to(cr, q.x(), q.y());
+      pen_down = true;
+    }
   }
   set_source(stroke.colour, stroke.alpha);
   cairo_set_line_width(cr, stroke.width_px);

@@ -559,17 +559,21 @@
       html += row('plan', 'none yet');
     }
     html += '</table><h2>Persons</h2><table>';
+    // A recorded crowd has many persons away at any tick: count them, list
+    // the ones in the scene.
+    let away = 0;
     for (let p = 0; p < PX.length; ++p) {
       const x = PX[p][k];
       const y = PY[p][k];
-      if (!isFinite(x)) {
-        html += row(persons[p].name, 'not in the scene');
+      if (!isFinite(x) || !isFinite(y)) {
+        ++away;
         continue;
       }
       const c = Math.hypot(x - RX[k], y - RY[k]) - D.robot.radius_m - persons[p].radius_m;
       const cls = c < 0 ? 'bad' : c < 0.45 ? 'warn' : '';
       html += row(persons[p].name, 'clearance <span class="' + cls + '">' + fmt(c, 2) + ' m</span>');
     }
+    if (away > 0) html += row(away === PX.length ? 'persons' : 'others', away + ' not in the scene');
     let done = 0;
     for (const d of D.deliveries) if (d.placed_t !== null && d.placed_t <= ms) ++done;
     html += '</table><h2>Deliveries</h2><table>';
