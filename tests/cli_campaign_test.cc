@@ -115,6 +115,43 @@ TEST(CampaignCli, ShardsMergeIntoExactlyTheUnshardedCampaign) {
   EXPECT_NE(missing.err.find("shards missing of 3: 2, 3"), std::string::npos) << missing.err;
 }
 
+// The plazas (issue 19) run in campaigns like the rest of the suite: each
+// seed is its own moment of the recorded crowd, for any number of jobs.
+TEST(CampaignCli, ThePlazasRunWithTheirRecordedCrowds) {
+  TempDir tmp;
+  const std::string base =
+      "campaign scenarios/plaza_hotel.yaml scenarios/plaza_zara.yaml --seeds 2 "
+      "--first-seed 10001 --json --no-experience --set executive.max_mission_s=15";
+  const Outcome one = run_strata(base + " --jobs 1", tmp.path());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const Outcome two = run_strata(base + " --jobs 2", tmp.path());
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json a = nlohmann::json::parse(one.out);
+  EXPECT_EQ(without_wall_times(a), without_wall_times(nlohmann::json::parse(two.out)));
+  ASSERT_EQ(a["scenarios"].size(), 2u);
+  for (const nlohmann::json& s : a["scenarios"]) {
+    EXPECT_EQ(s["person_model"], "recorded");
+    ASSERT_EQ(s["per_seed"].size(), 2u);
+    // Two moments of the crowd: the nearest person came at another distance.
+    EXPECT_NE(s["per_seed"][0]["min_clearance_m"], s["per_seed"][1]["min_clearance_m"])
+        << s["name"];
+    for (const nlohmann::json& r : s["per_seed"]) {
+      EXPECT_NEAR(r["sim_time_s"].get<double>(), 15.0, 1e-9);
+      EXPECT_GT(r["path_length_m"].get<double>(), 0.5);
+    }
+  }
+  // `--person-model` leaves the crowd's recorded persons as they are.
+  const Outcome sf = run_strata(
+      "campaign scenarios/plaza_zara.yaml --seeds 1 --first-seed 10001 --json --no-experience "
+      "--set executive.max_mission_s=15 --person-model social_force",
+      tmp.path());
+  ASSERT_EQ(sf.exit_code, 0) << sf.err;
+  const nlohmann::json b = nlohmann::json::parse(sf.out);
+  EXPECT_EQ(b["scenarios"][0]["person_model"], "recorded");
+  EXPECT_EQ(without_wall_times(b["scenarios"][0]["per_seed"][0]),
+            without_wall_times(a["scenarios"][1]["per_seed"][0]));
+}
+
 TEST(CampaignCli, BadPersonModelAndShardAreInputErrors) {
   TempDir tmp;
   const Outcome model = run_strata("campaign --seeds 1 --person-model teleport", tmp.path());

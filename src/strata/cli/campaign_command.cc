@@ -175,6 +175,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 std::string models_of(const Scenario& sc) {
   std::set<std::string> names;
   for (const PersonSpec& p : sc.persons) names.insert(p.model);
+  if (sc.crowd) names.insert(kRecordedPersonModel);
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : "+") + n;
   return out.empty() ? "none" : out;
@@ -214,7 +215,8 @@ int run_campaign(const CampaignOptions& opt) {
     throw InputError({}, "--first-seed", "the seeds would wrap around past 2^64 - 1");
   }
   if (!opt.person_model.empty()) {
-    const std::vector<std::string> names = person_model_names();
+    // A recorded crowd keeps its model; the others walk routes.
+    const std::vector<std::string> names = route_person_model_names();
     if (std::find(names.begin(), names.end(), opt.person_model) == names.end()) {
       throw InputError({}, "--person-model",
                        fmt::format("unknown person model '{}' (one of: {})", opt.person_model,
@@ -240,7 +242,7 @@ int run_campaign(const CampaignOptions& opt) {
       // sees_robot keeps the file's value, else its default 0.8.
       for (PersonSpec& p : cs->base.persons) p.model = opt.person_model;
     }
-    cs->person_model = opt.person_model.empty() ? models_of(cs->base) : opt.person_model;
+    cs->person_model = models_of(cs->base);
     // Built here, so that a bad planning block fails before any mission.
     cs->planning.push(std::make_unique<PlanningLayer>(cs->base));
     scenarios.push_back(std::move(cs));
@@ -349,7 +351,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);
   cmd->add_option("--person-model", opt->person_model,
                   "walk every person with this model (route, social_force, stop_and_go);\n"
-                  "social_force persons see the robot with the file's sees_robot, else 0.8");
+                  "social_force persons see the robot with the file's sees_robot, else 0.8;\n"
+                  "a crowd's recorded persons keep replaying their tracks");
   cmd->add_option("--jobs,-j", opt->jobs, "threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--shard", opt->shard,

@@ -11,7 +11,7 @@ strata_add_test(strata_executive_test
   DEPS strata_executive)
 
 strata_add_test(strata_mission_test
-  SOURCES test/mission_test.cc test/scenario_suite_test.cc
+  SOURCES test/mission_test.cc test/scenario_suite_test.cc test/crowd_mission_test.cc
   DEPS strata_executive nlohmann_json::nlohmann_json)
 
 strata_add_test(strata_evasion_test

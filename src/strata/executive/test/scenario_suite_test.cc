@@ -1,5 +1,7 @@
 // The scenario suite in scenarios/ (issue 13): every file validates and its
-// mission runs, with its own persons and with social-force persons.
+// mission runs, with its own persons and with social-force persons (a
+// plaza's recorded crowd, issue 19, replays its tracks either way, so it runs
+// once).
 
 #include <gtest/gtest.h>
 
@@ -7,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
@@ -28,9 +31,10 @@ TEST_P(ScenarioSuite, ValidatesAndItsMissionRuns) {
   EXPECT_EQ(sc.name, GetParam());
   EXPECT_TRUE(sc.warnings.empty());
   ASSERT_FALSE(sc.tasks.empty());
-  ASSERT_FALSE(sc.persons.empty());
+  ASSERT_TRUE(!sc.persons.empty() || sc.crowd.has_value());
   PlanningLayer planning(sc);  // Σ once for both runs (the same map and robot)
   for (const char* model : {"", "social_force"}) {
+    if (sc.persons.empty() && *model != '\0') continue;
     Scenario run = sc;
     if (*model != '\0') {
       for (PersonSpec& p : run.persons) p.model = model;
@@ -53,7 +57,44 @@ TEST_P(ScenarioSuite, ValidatesAndItsMissionRuns) {
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ScenarioSuite,
                          ::testing::Values("kitchen", "kitchen_busy", "kitchen_rush",
-                                           "kitchen_workspot", "corridor", "depot"));
+                                           "kitchen_workspot", "corridor", "depot", "plaza_hotel",
+                                           "plaza_zara"));
+
+// Every scenario file in scenarios/ is in the suite above (a new one must be
+// added there, and so runs in the suite's tests).
+TEST(ScenarioSuite, ListsEveryScenarioFile) {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(
+           std::filesystem::path(STRATA_SOURCE_DIR) / "scenarios")) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path().stem().string());
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"corridor", "depot", "kitchen", "kitchen_busy",
+                                             "kitchen_rush", "kitchen_workspot", "plaza_hotel",
+                                             "plaza_zara"}));
+}
+
+// The plazas' places lie on opposite sides of the recorded crowd's main flow:
+// the straight line between them crosses the ways of most of its persons.
+TEST(ScenarioSuite, ThePlazasPlacesLieOnOppositeSidesOfTheMainFlow) {
+  for (const char* name : {"plaza_hotel", "plaza_zara"}) {
+    const Scenario sc = load_scenario_file(scenario_path(name));
+    ASSERT_TRUE(sc.crowd.has_value()) << name;
+    ASSERT_EQ(sc.places.size(), 2u) << name;
+    const Vec2 a = sc.places[0].approach.position(), b = sc.places[1].approach.position();
+    const Vec2 n(-(b - a).y(), (b - a).x());  // normal of the line between the places
+    int crossing = 0, tracks = 0;
+    for (const PedestrianTrack* t : sc.crowd->selected()) {
+      const Vec2 p = sc.crowd->transform.apply(t->positions.front());
+      const Vec2 q = sc.crowd->transform.apply(t->positions.back());
+      if ((q - p).norm() < 2.0) continue;  // standing, not walking through
+      ++tracks;
+      const bool sides = (p - a).dot(n) * (q - a).dot(n) < 0.0;  // across the line's side
+      crossing += sides ? 1 : 0;
+    }
+    EXPECT_GT(crossing, tracks / 2) << name << ": " << crossing << " of " << tracks;
+  }
+}
 
 // The workspot kitchen keeps its promise: a person's way passes within 0.8 m
 // of a place's pose.
