@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <numbers>
 #include <string>
 #include <typeinfo>
@@ -332,6 +333,65 @@ TEST(Scenario, KitchenPassagesAreAtLeast1_2mWide) {
     const Vec2 behind = p.approach.position() - 0.35 * facing;
     EXPECT_TRUE(wide.contains(behind)) << p.name << " at " << behind.transpose();
   }
+}
+
+}  // namespace
+}  // namespace strata
+
+namespace strata {
+namespace {
+
+// Issue 19: a crowd: block, its tracks relative to the scenario file.
+TEST(ScenarioCrowd, TheBlockLoadsTheTracksTransformAndSelection) {
+  const std::string dir = std::string(STRATA_SOURCE_DIR) + "/tests/data/crowd";
+  const Scenario all = load_scenario_file(dir + "/square.yaml");
+  ASSERT_TRUE(all.crowd.has_value());
+  const CrowdSpec& c = *all.crowd;
+  EXPECT_EQ(c.tracks.tracks.size(), 3u);
+  EXPECT_EQ(c.selected().size(), 3u);
+  EXPECT_DOUBLE_EQ(c.tracks.frame_s, 0.4);
+  EXPECT_DOUBLE_EQ(c.first_s(), 0.0);
+  EXPECT_DOUBLE_EQ(c.last_s(), 8.0);
+  EXPECT_FALSE(c.start_s.has_value());
+  EXPECT_EQ(c.person_name(7), "square_7");
+  EXPECT_EQ(c.transform.apply(Vec2(0.5, 1.0)), Vec2(1.5, 2.0));
+  EXPECT_NE(scenario_summary(all).find("a crowd of 3 recorded persons (8.0 s)"), std::string::npos);
+
+  std::ifstream in(dir + "/square.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "  transform: {x: 1.0, y: 1.0, theta: 0.0}\n";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(),
+               "  transform: {x: 6.0, y: 0.0, theta: 1.5707963267948966}\n"
+               "  start_s: 2.4\n  ids: [7, 2]\n  radius: 0.3\n");
+  text.replace(text.find("tracks: square.csv"), 18, "tracks: " + dir + "/square.csv");
+  const Scenario some = load_scenario_text(text, "some.yaml");
+  const CrowdSpec& s = *some.crowd;
+  EXPECT_EQ(s.start_s, 2.4);
+  EXPECT_EQ(s.ids, (std::vector<int>{7, 2}));
+  ASSERT_EQ(s.selected().size(), 2u);
+  EXPECT_EQ(s.selected()[0]->id, 2);  // in id order
+  EXPECT_DOUBLE_EQ(s.radius_m, 0.3);
+  // A quarter turn: the scene's (1, 0) is the world's (6, 1).
+  EXPECT_LT((s.transform.apply(Vec2(1.0, 0.0)) - Vec2(6.0, 1.0)).norm(), 1e-12);
+
+  // The replay from 2.4 s: the tracks of [2.4, 2.4 + 3] s in the run's time.
+  const std::vector<PersonParams> p = crowd_persons(s, 2.4, 3.0);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_EQ(p[0].name, "square_2");
+  EXPECT_EQ(p[0].model, kRecordedPersonModel);
+  EXPECT_DOUBLE_EQ(p[0].radius_m, 0.3);
+  EXPECT_NEAR(p[0].recording.times_s.front(), 2.0 - 2.4, 1e-12);
+  EXPECT_NEAR(p[1].recording.times_s.front(), 4.8 - 2.4, 1e-12);
+  EXPECT_NEAR(p[0].speed_max_m_s, 3.0 / 4.0, 1e-9);      // 3 m in 4 s, standing at the end
+  EXPECT_TRUE(crowd_persons(s, 2.4, 2.0).size() == 1u);  // person 7 comes after 4.4 s
+  // The file's start is every run's; without it the draw stays in the recording.
+  EXPECT_EQ(draw_crowd_start_s(s, 3.0, Rng(1)), 2.4);
+  const double drawn = draw_crowd_start_s(c, 3.0, Rng(1));
+  EXPECT_GE(drawn, 0.0);
+  EXPECT_LE(drawn, 5.0);
+  EXPECT_EQ(drawn, draw_crowd_start_s(c, 3.0, Rng(1)));
+  EXPECT_NE(drawn, draw_crowd_start_s(c, 3.0, Rng(2)));
 }
 
 }  // namespace
