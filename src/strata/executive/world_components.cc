@@ -37,8 +37,8 @@ class SensorComponent final : public Component {
     PersonTracks persons;
     persons.reserve(sensed.size());
     // Only the persons in the scene: a recorded one before or after its track
-    // is nowhere to be seen. Tracks are matched by name, not by position in
-    // this list, which changes as persons come and go.
+    // is nowhere to be seen. A person's place in this list changes as others
+    // come and go; person_tracker matches measurements to filters by name.
     for (std::size_t i = 0; i < sensed.size(); ++i) {
       if (!world[i].present()) continue;
       const PersonParams& spec = world[i].params();
