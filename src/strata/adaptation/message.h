@@ -38,6 +38,9 @@ enum class PortType : int {
 /// One tracked person: position and velocity estimate (m, m/s).
 struct PersonTrack {
   std::string name{};
+  /// The tracker's number for the person, stable for a mission while the
+  /// person comes and goes (−1: not assigned); its place in a list is not.
+  int id = -1;
   Vec2 position = Vec2::Zero();
   Vec2 velocity = Vec2::Zero();
   double radius_m = 0.25;

@@ -51,7 +51,7 @@ void person_forecasts(const MissionContext& ctx, const PersonTracks& tracks, dou
   out.clear();
   const EvasionSettings s = evasion_settings(ctx);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const int person = static_cast<int>(i);
+    const int person = tracks[i].id >= 0 ? tracks[i].id : static_cast<int>(i);
     if (ctx.trails != nullptr && ctx.config->evade_trail_hypotheses > 0 &&
         ctx.trails->estimate(person) != nullptr) {
       ctx.trails->forecasts(person, t, s, out);
@@ -76,7 +76,7 @@ void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, d
                         const EvasionSettings& s, std::vector<ForecastPath>& out) {
   out.clear();
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const int person = static_cast<int>(i);
+    const int person = tracks[i].id >= 0 ? tracks[i].id : static_cast<int>(i);
     const std::size_t first = out.size();
     const MovingDisc* est = ctx.trails != nullptr ? ctx.trails->estimate(person) : nullptr;
     const MovingDisc track = est != nullptr ? *est : disc_of(tracks[i]);
@@ -213,7 +213,9 @@ class TrackerComponent final : public Component {
                  .first;
       }
       it->second.update(m.position, dt > 0 ? dt : ctx_.scenario->control.dt_s);
+      const auto id = ids_.try_emplace(m.name, static_cast<int>(ids_.size())).first->second;
       PersonTrack tr{.name = m.name,
+                     .id = id,
                      .position = it->second.position(),
                      .velocity = it->second.velocity(),
                      .radius_m = m.radius_m};
@@ -231,7 +233,7 @@ class TrackerComponent final : public Component {
     if (ctx_.trails != nullptr) {
       for (std::size_t i = 0; i < measured->size(); ++i) {
         const PersonTrack& m = (*measured)[i];
-        ctx_.trails->observe(static_cast<int>(i), m.position, m.radius_m, t, s);
+        ctx_.trails->observe(tracks_[i].id, m.position, m.radius_m, t, s);
       }
     }
     person_forecasts(ctx_, tracks_, t, forecasts_);
@@ -255,16 +257,19 @@ class TrackerComponent final : public Component {
   static PersonForecasts as_person_forecasts(const std::vector<ForecastPath>& paths,
                                              const PersonTracks& tracks, double t, double dt) {
     PersonForecasts out(tracks.size());
+    std::map<int, std::size_t> index;
     for (std::size_t i = 0; i < tracks.size(); ++i) {
-      out[i].person = static_cast<int>(i);
+      index[tracks[i].id] = i;
+      out[i].person = tracks[i].id;
       out[i].name = tracks[i].name;
       out[i].radius_m = tracks[i].radius_m;
       out[i].t0_s = t;
       out[i].step_s = dt;
     }
     for (const ForecastPath& f : paths) {
-      if (f.person < 0 || static_cast<std::size_t>(f.person) >= out.size()) continue;
-      out[static_cast<std::size_t>(f.person)].hypotheses.push_back(
+      const auto it = index.find(f.person);
+      if (it == index.end()) continue;
+      out[it->second].hypotheses.push_back(
           {.kind = HypothesisKind::kConstantVelocity, .weight = 1.0, .positions = f.positions});
     }
     for (PersonForecast& f : out) {
@@ -276,6 +281,7 @@ class TrackerComponent final : public Component {
 
   MissionContext& ctx_;
   std::map<std::string, PersonTracker, std::less<>> trackers_;
+  std::map<std::string, int, std::less<>> ids_;  // PersonTrack::id by name
   PersonTracks tracks_;
   std::vector<ForecastPath> forecasts_;
   double last_s_ = -1.0;

@@ -370,7 +370,9 @@ class PlannerComponent final : public Component {
       cross_forecasts_.clear();
       for (std::size_t i = 0; i < tracks.size(); ++i) {
         const MovingDisc* est =
-            ctx_.trails != nullptr ? ctx_.trails->estimate(static_cast<int>(i)) : nullptr;
+            ctx_.trails != nullptr
+                ? ctx_.trails->estimate(tracks[i].id >= 0 ? tracks[i].id : static_cast<int>(i))
+                : nullptr;
         const MovingDisc d = est != nullptr ? *est
                                             : MovingDisc{.position = tracks[i].position,
                                                          .velocity = tracks[i].velocity,
