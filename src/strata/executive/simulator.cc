@@ -103,7 +103,9 @@ StepResult WorldSimulator::step(const RobotInput& u) {
   const PersonBody robot{.position = robot_pose().position(),
                          .velocity = robot_velocity_,
                          .radius_m = robot_params_.radius_m};
-  const StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(u), shared_, dt_s_);
+  applied_input_ = limit_input_rate(robot_params_, applied_input_, u, dt_s_);
+  StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(applied_input_), shared_, dt_s_);
+  result.input_saturated = result.input_saturated || (applied_input_.array() != u.array()).any();
   robot_velocity_ = (robot_pose().position() - robot.position) / dt_s_;
   bodies_.clear();
   for (const PersonAutomaton& p : persons_) {

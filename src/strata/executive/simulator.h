@@ -44,8 +44,13 @@ class WorldSimulator {
   /// route has no point clear of the robot's start and the other persons.
   WorldSimulator(const Scenario& scenario, std::uint64_t seed);
 
-  /// Advances the world by one Δt with robot input u (saturated to U).
+  /// Advances the world by one Δt with robot input u commanded: the base
+  /// applies limit_input_rate(robot, robot_input(), u, Δt) (hybrid/robot.h),
+  /// so it cannot stop or turn at once when its acceleration is limited.
   StepResult step(const RobotInput& u);
+  /// The input applied in the last step (zero before the first: the robot
+  /// starts at rest). What the MPC's previous_input is.
+  const RobotInput& robot_input() const { return applied_input_; }
 
   double dt_s() const { return dt_s_; }
   /// t_k = k·Δt (computed from k, so it does not drift).
@@ -75,6 +80,7 @@ class WorldSimulator {
   std::vector<PersonBody> others_;  // scratch: all but the one stepped
   const DistanceField* walls_ = nullptr;
   Vec2 robot_velocity_ = Vec2::Zero();
+  RobotInput applied_input_ = RobotInput::Zero();
   SharedVariables shared_;
   Rng sensing_rng_;
   double noise_m_;

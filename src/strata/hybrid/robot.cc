@@ -1,5 +1,6 @@
 #include "strata/hybrid/robot.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace strata {
@@ -28,6 +29,23 @@ void robot_flow_jacobians(RobotLocation z, const RobotState& x, const RobotInput
     (*b)(1, 0) = k * c;
     (*b)(2, 1) = k;
   }
+}
+
+RobotInput limit_input_rate(const RobotParams& robot, const RobotInput& previous,
+                            const RobotInput& wanted, double dt_s) {
+  const RobotInput step = robot.input_step_limit(dt_s);
+  const RobotInput lo = robot.input_min(), hi = robot.input_max();
+  RobotInput u;
+  for (int c = 0; c < 2; ++c) {
+    // An infinite step leaves `wanted` as it is (no inf − inf arithmetic);
+    // max/min rather than std::clamp: bounds of a bad problem may be crossed.
+    double v = wanted[c];
+    if (std::isfinite(step[c]) && step[c] >= 0.0 && std::isfinite(previous[c])) {
+      v = std::min(std::max(v, previous[c] - step[c]), previous[c] + step[c]);
+    }
+    u[c] = std::min(std::max(v, lo[c]), hi[c]);
+  }
+  return u;
 }
 
 bool near_any_person(const Vec2& position, std::span<const Vec2> persons, double slow_radius_m) {

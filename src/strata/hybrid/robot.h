@@ -10,6 +10,8 @@
 /// while its position lies inside a circle of radius r_slow around any person.
 
 #include <Eigen/Core>
+#include <limits>
+#include <numbers>
 #include <span>
 
 #include "strata/core/geometry.h"
@@ -35,10 +37,36 @@ struct RobotParams {
   /// (scenarios/kitchen.yaml says why), so that a scenario that leaves it out
   /// drives like the kitchen.
   double slow_radius_m = 0.8;
+  /// |dv/dt| and |dω/dt| the base can follow. The paper's robot changes its
+  /// input at once (infinity gives back exactly that model). The defaults are
+  /// those of PAL Robotics' PMB2 base (the base of TIAGo), whose speed bounds
+  /// the defaults above already are: its diff_drive_controller configuration
+  /// (pal-robotics/pmb2_robot, pmb2_controller_configuration/config/
+  /// mobile_base_controller.yaml) limits linear acceleration to 1.0 m/s² and
+  /// angular acceleration to 120 °/s² = 2π/3 rad/s². From full speed the
+  /// robot then needs 1 s and 0.5 m to stop.
+  double accel_limit_m_s2 = 1.0;
+  double turn_accel_limit_rad_s2 = 2.0 * std::numbers::pi / 3.0;
 
   RobotInput input_min() const { return {speed_min_m_s, turn_rate_min_rad_s}; }
   RobotInput input_max() const { return {speed_max_m_s, turn_rate_max_rad_s}; }
+  /// (|dv/dt|, |dω/dt|) limits; components may be infinite.
+  RobotInput input_rate_limit() const { return {accel_limit_m_s2, turn_accel_limit_rad_s2}; }
+  /// The largest change of each input component in one step of dt_s (a·Δt;
+  /// infinite when the limit is).
+  RobotInput input_step_limit(double dt_s) const { return input_rate_limit() * dt_s; }
+  bool has_rate_limit() const {
+    return accel_limit_m_s2 < std::numeric_limits<double>::infinity() ||
+           turn_accel_limit_rad_s2 < std::numeric_limits<double>::infinity();
+  }
 };
+
+/// The input the base applies when `wanted` is commanded after `previous`
+/// for one step of dt_s: each component moved towards `wanted` by at most
+/// a·Δt (the acceleration limits), then clamped to the input bounds. With
+/// infinite limits this is the paper's model: `wanted` clamped to the bounds.
+RobotInput limit_input_rate(const RobotParams& robot, const RobotInput& previous,
+                            const RobotInput& wanted, double dt_s);
 
 /// Speed factor of a location: 1 in z1, 0.5 in z2.
 inline double location_speed_factor(RobotLocation z) {

@@ -48,6 +48,29 @@ double positive_or_default(const YamlField& f, double max, double fallback) {
   return f.present() ? positive(f, max) : fallback;
 }
 
+// An acceleration limit: positive, or `.inf` (YAML's infinity) for the
+// paper's robot that changes its input at once. No finite upper bound: a
+// large limit is a stiff base, not an error.
+double rate_limit_or_default(const YamlField& f, double fallback) {
+  if (!f.present()) return fallback;
+  if (f.is_scalar() && f.node().Tag() != "!") {  // "!": a quoted string
+    const std::string& text = f.node().Scalar();
+    std::string word;
+    for (char c : text) word += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool negative = !word.empty() && word[0] == '-';
+    if (!word.empty() && (word[0] == '+' || word[0] == '-')) word.erase(0, 1);
+    const bool dotted = !word.empty() && word[0] == '.';
+    if (dotted) word.erase(0, 1);
+    if (word == "inf" || word == "infinity" || word == "nan") {
+      if (dotted && word == "inf" && !negative) return std::numeric_limits<double>::infinity();
+      f.fail("must be positive or .inf, got '" + one_line(text) + "'");
+    }
+  }
+  const double v = f.as_double();
+  if (!(v > 0.0)) f.fail("must be positive or .inf, got " + format_number(v));
+  return v;
+}
+
 // A pose {x, y, phi} or {x, y, yaw}; φ is the paper's heading, yaw REP-103's.
 Pose2 read_pose(const YamlField& f) {
   f.require_map();
@@ -191,7 +214,8 @@ class Loader {
 
   void read_robot(const YamlField& f) {
     f.require_map();
-    f.check_keys({"radius", "speed", "turn_rate", "slow_radius", "start"});
+    f.check_keys({"radius", "speed", "turn_rate", "slow_radius", "accel_limit", "turn_accel_limit",
+                  "start"});
     RobotParams& r = sc_.robot;
     r.radius_m = positive_or_default(f["radius"], 5.0, r.radius_m);
     if (const YamlField s = f["speed"]; s.present()) {
@@ -212,6 +236,9 @@ class Loader {
     if (const YamlField s = f["slow_radius"]; s.present()) {
       r.slow_radius_m = s.as_double({0.0, 100.0});
     }
+    r.accel_limit_m_s2 = rate_limit_or_default(f["accel_limit"], r.accel_limit_m_s2);
+    r.turn_accel_limit_rad_s2 =
+        rate_limit_or_default(f["turn_accel_limit"], r.turn_accel_limit_rad_s2);
     start_field_ = f.required("start");
     sc_.robot_start = read_pose(*start_field_);
   }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -52,6 +53,35 @@ TEST(WorldSimulator, RobotEntersZ2WhileThePersonPassesAndStandsStill) {
   EXPECT_EQ(sim.robot_pose().x, 5.0);
   EXPECT_EQ(sim.robot_pose().y, 0.6);
   EXPECT_DOUBLE_EQ(sim.time_s(), 12.0);
+}
+
+// The base follows a command only as fast as its acceleration limits let it:
+// from rest, full speed comes after 1 s (1 m/s², the PMB2's), a stop too; with
+// infinite limits it is at once (the paper's robot).
+TEST(WorldSimulator, TheRobotAcceleratesAndBrakesAtItsLimits) {
+  Scenario s = load_scenario_text(kCorridor, "corridor.yaml");
+  s.persons.clear();
+  WorldSimulator sim(s, 1);
+  EXPECT_EQ(sim.robot_input(), RobotInput::Zero());
+  const double dv = s.robot.accel_limit_m_s2 * sim.dt_s();
+  for (int k = 1; k <= 12; ++k) {
+    sim.step(RobotInput(1.0, 0.0));
+    EXPECT_NEAR(sim.robot_input()[0], std::min(1.0, k * dv), 1e-12) << k;
+  }
+  const double x_before = sim.robot_pose().y;
+  sim.step(RobotInput::Zero());  // a stop command: still 0.9 m/s for this step
+  EXPECT_NEAR(sim.robot_input()[0], 1.0 - dv, 1e-12);
+  EXPECT_NEAR(sim.robot_pose().y - x_before, (1.0 - dv) * sim.dt_s(), 1e-12);
+  sim.step(RobotInput(0.0, 1.0));
+  EXPECT_NEAR(sim.robot_input()[1], s.robot.turn_accel_limit_rad_s2 * sim.dt_s(), 1e-12);
+
+  s.robot.accel_limit_m_s2 = s.robot.turn_accel_limit_rad_s2 =
+      std::numeric_limits<double>::infinity();
+  WorldSimulator paper(s, 1);
+  paper.step(RobotInput(1.0, 0.5));
+  EXPECT_EQ(paper.robot_input(), RobotInput(1.0, 0.5));
+  paper.step(RobotInput(-5.0, 0.0));  // clamped to the bounds only
+  EXPECT_EQ(paper.robot_input(), RobotInput(s.robot.speed_min_m_s, 0.0));
 }
 
 TEST(WorldSimulator, SameSeedGivesByteIdenticalCsvAndAnotherSeedDiffers) {

@@ -143,6 +143,26 @@ TEST(Scenario, ReportsProblemsOnOneLineWithPosition) {
             "cap (20000 per side, 67108864 in all)");
 }
 
+// The acceleration limits: a PMB2 base by default, a positive number, or
+// .inf for the paper's robot that changes its input at once.
+TEST(Scenario, RobotAccelerationLimits) {
+  const Scenario plain = load_scenario_text(kRoom, "s.yaml");
+  EXPECT_DOUBLE_EQ(plain.robot.accel_limit_m_s2, 1.0);
+  EXPECT_DOUBLE_EQ(plain.robot.turn_accel_limit_rad_s2, 2.0 * std::numbers::pi / 3.0);
+  std::string text = kRoom;
+  text.replace(text.find("robot:\n"), 7, "robot:\n  accel_limit: 0.5\n  turn_accel_limit: .inf\n");
+  const Scenario s = load_scenario_text(text, "s.yaml");
+  EXPECT_DOUBLE_EQ(s.robot.accel_limit_m_s2, 0.5);
+  EXPECT_TRUE(std::isinf(s.robot.turn_accel_limit_rad_s2));
+  EXPECT_TRUE(s.robot.has_rate_limit());
+  for (const char* bad : {"0", "-1.5", "-.inf", ".nan", "\".inf\"", "fast"}) {
+    text = kRoom;
+    text.replace(text.find("robot:\n"), 7, std::string("robot:\n  accel_limit: ") + bad + "\n");
+    const std::string e = error_of(text);
+    EXPECT_EQ(e.rfind("s.yaml:10:16: robot.accel_limit: ", 0), 0u) << bad << ": " << e;
+  }
+}
+
 TEST(Scenario, MissingFileAndMapFile) {
   try {
     load_scenario_file("no/such/file.yaml");
