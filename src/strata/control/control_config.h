@@ -61,17 +61,28 @@ struct MppiSolverConfig {
   }
 };
 
-/// The IPOPT reference solver (control/ipopt_solver.h).
+/// The IPOPT reference solver (control/ipopt_solver.h), set up as a user
+/// would tune it for MPC: KKT tolerance 1e-6, the adaptive barrier update,
+/// and warm starts from the previous solve.
 struct IpoptSolverConfig {
   int max_iterations = 300;
-  double tolerance = 1e-9;
-  double constraint_tolerance = 1e-9;
+  double tolerance = 1e-6;
+  /// Below the 1e-6 at which every answer is verified (mpc_solver.h), so that
+  /// a converged answer passes the check.
+  double constraint_tolerance = 1e-7;
+  std::string mu_strategy = "adaptive";
+  /// When the initial guess is the previous solve's answer shifted one step,
+  /// start from it with the shifted multipliers (IPOPT's warm_start_init_point).
+  bool warm_start = true;
 
   void visit_params(ParamVisitor& v) {
     v.field("max_iterations", max_iterations, "IPOPT max_iter", {.min = 1, .max = 100000});
     v.field("tolerance", tolerance, "IPOPT tol", {.min = 1e-14, .max = 1.0});
     v.field("constraint_tolerance", constraint_tolerance, "IPOPT constr_viol_tol",
             {.min = 1e-14, .max = 1e-6});
+    v.choice("mu_strategy", mu_strategy, "IPOPT mu_strategy", {"adaptive", "monotone"});
+    v.field("warm_start", warm_start,
+            "start from the shifted previous solution and its multipliers when given it");
   }
 };
 

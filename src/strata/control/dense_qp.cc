@@ -15,6 +15,7 @@ DenseQp::DenseQp(int n, int max_constraints)
       normals(n, max_constraints),
       b(max_constraints),
       unit(static_cast<std::size_t>(max_constraints), 0),
+      pair(static_cast<std::size_t>(max_constraints), 0),
       n_(n),
       llt_(n),
       j_(n, n),
@@ -31,6 +32,14 @@ DenseQp::DenseQp(int n, int max_constraints)
       active_(static_cast<std::size_t>(n), -1),
       lambda_(static_cast<std::size_t>(max_constraints), 0.0),
       excluded_(static_cast<std::size_t>(max_constraints), 0) {}
+
+double DenseQp::normal_dot(int i, const Eigen::VectorXd& v) const {
+  const int u = unit[static_cast<std::size_t>(i)];
+  if (u == 0) return normals.col(i).dot(v);
+  const int l = pair[static_cast<std::size_t>(i)];
+  const double t = l == 0 ? v[std::abs(u) - 1] : v[std::abs(u) - 1] - v[l - 1];
+  return u > 0 ? t : -t;
+}
 
 bool DenseQp::factor() {
   // G = L Lᵀ = Uᵀ U, then J0 = L⁻ᵀ = U⁻¹ (upper triangular).
@@ -105,7 +114,9 @@ DenseQp::Status DenseQp::solve() {
   if (!factor()) return Status::kNotConvex;
   const int max_iter = 10 * (n_ + num_constraints) + 20;
   for (int i = 0; i < num_constraints; ++i) {
-    const double nn = normals.col(i).norm();
+    const std::size_t is = static_cast<std::size_t>(i);
+    const double nn =
+        unit[is] == 0 ? normals.col(i).norm() : (pair[is] == 0 ? 1.0 : std::sqrt(2.0));
     norm_inv_[i] = nn > 0.0 ? 1.0 / nn : 1.0;
   }
   bool restart = true;
@@ -120,9 +131,7 @@ DenseQp::Status DenseQp::solve() {
       double s_p = 0.0;
       for (int i = 0; i < num_constraints; ++i) {
         if (excluded_[static_cast<std::size_t>(i)]) continue;
-        const int u = unit[static_cast<std::size_t>(i)];
-        const double s =
-            (u == 0 ? normals.col(i).dot(x_) : (u > 0 ? x_[u - 1] : -x_[-u - 1])) - b[i];
+        const double s = normal_dot(i, x_) - b[i];
         const double scaled = s * norm_inv_[i];
         if (scaled < worst - 1e-12) {
           bool active = false;
@@ -141,10 +150,13 @@ DenseQp::Status DenseQp::solve() {
       for (;;) {
         if (++iterations_ > max_iter) return Status::kIterationLimit;
         const int up = unit[static_cast<std::size_t>(p)];
+        const int lp = pair[static_cast<std::size_t>(p)];
         if (up == 0) {
           d_.noalias() = j_.transpose() * normals.col(p);
-        } else {
+        } else if (lp == 0) {
           d_ = (up > 0 ? 1.0 : -1.0) * j_.row(std::abs(up) - 1).transpose();
+        } else {
+          d_ = (up > 0 ? 1.0 : -1.0) * (j_.row(std::abs(up) - 1) - j_.row(lp - 1)).transpose();
         }
         z_.noalias() = j_.rightCols(n_ - q_) * d_.tail(n_ - q_);
         for (int i = q_ - 1; i >= 0; --i) {
@@ -163,7 +175,7 @@ DenseQp::Status DenseQp::solve() {
             }
           }
         }
-        const double zn = z_.dot(normals.col(p));
+        const double zn = normal_dot(p, z_);
         const double t2 = std::abs(zn) > 1e-14 * (1.0 + d_.squaredNorm()) ? -s_p / zn : kInf;
         const double t = std::min(t1, t2);
         if (t == kInf) {
@@ -182,7 +194,7 @@ DenseQp::Status DenseQp::solve() {
           continue;
         }
         x_.noalias() += t * z_;
-        s_p = normals.col(p).dot(x_) - b[p];
+        s_p = normal_dot(p, x_) - b[p];
         if (t == t2) {
           u_[q_] = u_p;
           add_constraint(p);

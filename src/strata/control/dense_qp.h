@@ -34,9 +34,13 @@ class DenseQp {
   Eigen::VectorXd a;
   Eigen::MatrixXd normals;
   Eigen::VectorXd b;
-  /// Optional fast path for bound constraints: unit[i] = k + 1 if n_i = +e_k,
-  /// −(k + 1) if n_i = −e_k (the column of `normals` must still hold it), 0 otherwise.
+  /// Optional fast path for bound and difference constraints: unit[i] = k + 1
+  /// if n_i = +e_k, −(k + 1) if n_i = −e_k, 0 otherwise (a general column of
+  /// `normals`); with pair[i] = l + 1 (l ≠ k) the normal is ±(e_k − e_l)
+  /// instead (the sign of unit[i]). The column of a fast-path constraint is
+  /// never read and need not be filled.
   std::vector<int> unit;
+  std::vector<int> pair;
   int num_constraints = 0;
 
   Status solve();
@@ -55,6 +59,8 @@ class DenseQp {
   void start();
   void add_constraint(int p);
   void drop_constraint(int l);
+  // n_iᵀ v through the fast paths.
+  double normal_dot(int i, const Eigen::VectorXd& v) const;
 
   int n_;
   Eigen::LLT<Eigen::MatrixXd> llt_;

@@ -35,6 +35,8 @@ const char* to_string(ConstraintKind k) {
       return "input_bound";
     case ConstraintKind::kInvalid:
       return "invalid";
+    case ConstraintKind::kInputRate:
+      return "input_rate";
   }
   return "unknown";
 }
@@ -65,6 +67,10 @@ std::string validate_problem(const MpcProblem& p) {
   }
   if (r.speed_min_m_s > r.speed_max_m_s || r.turn_rate_min_rad_s > r.turn_rate_max_rad_s) {
     return "empty input bounds";
+  }
+  // Infinity is allowed: the paper's robot without acceleration limits.
+  if (!(r.accel_limit_m_s2 > 0.0) || !(r.turn_accel_limit_rad_s2 > 0.0)) {
+    return "acceleration limits must be positive";
   }
   for (const PredictedDisc& f : p.persons) {
     if (static_cast<int>(f.positions.size()) != h + 1) return "prediction must have H+1 entries";
@@ -130,6 +136,8 @@ MpcEvaluation evaluate(const MpcProblem& p, std::span<const RobotInput> inputs,
   const double wh = p.config.heading_weight;
   const double rho = p.config.input_rate_weight;
   const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
+  const RobotInput rate_step = p.robot.input_step_limit(dt);
+  const bool rate_v = std::isfinite(rate_step[0]), rate_w = std::isfinite(rate_step[1]);
   auto note = [&ev](double amount, ConstraintKind kind, int person, int step) {
     if (amount > ev.max_violation) {
       ev.max_violation = amount;
@@ -166,6 +174,8 @@ MpcEvaluation evaluate(const MpcProblem& p, std::span<const RobotInput> inputs,
     for (int c = 0; c < 2; ++c) {
       note(std::max(lo[c] - u[c], u[c] - hi[c]), ConstraintKind::kInputBound, -1, j);
     }
+    if (rate_v) note(std::abs(u[0] - prev[0]) - rate_step[0], ConstraintKind::kInputRate, -1, j);
+    if (rate_w) note(std::abs(u[1] - prev[1]) - rate_step[1], ConstraintKind::kInputRate, -1, j);
     if (rho > 0.0) ev.cost += rho * (u - prev).squaredNorm();
     prev = u;
     x = robot_flow(z, x, u, dt);
@@ -185,9 +195,19 @@ MpcEvaluation evaluate(const MpcProblem& p, std::span<const RobotInput> inputs,
 }
 
 void braking_fallback(const MpcProblem& p, std::span<RobotInput> out) {
-  const RobotInput u(clamp_toward_zero(p.robot.speed_min_m_s, p.robot.speed_max_m_s),
-                     clamp_toward_zero(p.robot.turn_rate_min_rad_s, p.robot.turn_rate_max_rad_s));
-  std::fill(out.begin(), out.end(), u);
+  const RobotInput rest(
+      clamp_toward_zero(p.robot.speed_min_m_s, p.robot.speed_max_m_s),
+      clamp_toward_zero(p.robot.turn_rate_min_rad_s, p.robot.turn_rate_max_rad_s));
+  if (!p.robot.has_rate_limit()) {
+    std::fill(out.begin(), out.end(), rest);
+    return;
+  }
+  // An unknown current input (a problem that failed validation): stand still.
+  RobotInput prev = p.previous_input.allFinite() ? p.previous_input : rest;
+  for (RobotInput& u : out) {
+    u = limit_input_rate(p.robot, prev, rest, p.config.dt_s);
+    prev = u;
+  }
 }
 
 std::vector<RobotInput> braking_fallback(const MpcProblem& p) {
@@ -199,7 +219,8 @@ std::vector<RobotInput> braking_fallback(const MpcProblem& p) {
 void reference_guess(const MpcProblem& p, std::span<RobotInput> out) {
   const int h = p.horizon();
   const double dt = p.config.dt_s;
-  const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
+  const bool rate = p.robot.has_rate_limit();
+  RobotInput u_prev = p.previous_input;
   RobotState prev = p.x0;
   for (int j = 0; j < h; ++j) {
     const RobotState& y = p.reference[static_cast<std::size_t>(j)];
@@ -207,10 +228,12 @@ void reference_guess(const MpcProblem& p, std::span<RobotInput> out) {
     // Speed along the current heading; the paper's φ: direction (sin φ, cos φ).
     const double v = (std::sin(prev[2]) * d[0] + std::cos(prev[2]) * d[1]) / dt;
     const double w = wrap_angle(y[2] - prev[2]) / dt;
-    RobotInput u(v, w);
-    u = u.cwiseMax(lo).cwiseMin(hi);
-    if (!u.allFinite()) u.setZero();
+    RobotInput u = limit_input_rate(p.robot, u_prev, RobotInput(v, w), dt);
+    if (!u.allFinite()) {
+      u = rate ? limit_input_rate(p.robot, u_prev, RobotInput::Zero(), dt) : RobotInput::Zero();
+    }
     out[static_cast<std::size_t>(j)] = u;
+    u_prev = u;
     prev = y;
   }
 }
@@ -222,20 +245,44 @@ void shift_inputs(const MpcProblem& p, std::span<const RobotInput> previous,
     reference_guess(p, out);
     return;
   }
-  const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
+  const bool rate = p.robot.has_rate_limit();
+  const double dt = p.config.dt_s;
+  RobotInput u_prev = p.previous_input;
   for (std::size_t j = 0; j < h; ++j) {
     const std::size_t src = std::min(j + 1, previous.size() - 1);
-    RobotInput u = previous[src].cwiseMax(lo).cwiseMin(hi);
-    if (!u.allFinite()) u.setZero();
+    RobotInput u = limit_input_rate(p.robot, u_prev, previous[src], dt);
+    if (!u.allFinite()) {
+      u = rate ? limit_input_rate(p.robot, u_prev, RobotInput::Zero(), dt) : RobotInput::Zero();
+    }
     out[j] = u;
+    u_prev = u;
   }
 }
 
-bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> inputs) {
+void make_rate_feasible(const MpcProblem& p, std::span<RobotInput> inputs) {
+  const double dt = p.config.dt_s;
+  RobotInput u_prev = p.previous_input;
+  for (RobotInput& u : inputs) {
+    u = limit_input_rate(p.robot, u_prev, u.allFinite() ? u : RobotInput::Zero(), dt);
+    if (!u.allFinite()) u = limit_input_rate(p.robot, u_prev, RobotInput::Zero(), dt);
+    u_prev = u;
+  }
+}
+
+bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> inputs,
+                          double rate_tolerance) {
   const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
+  const RobotInput step = p.robot.input_step_limit(p.config.dt_s);
+  RobotInput prev = p.previous_input;
   for (const RobotInput& u : inputs) {
     if (!u.allFinite()) return false;
     if ((u.array() < lo.array()).any() || (u.array() > hi.array()).any()) return false;
+    for (int c = 0; c < 2; ++c) {
+      if (std::isfinite(step[c]) && std::abs(u[c] - prev[c]) > step[c] + rate_tolerance) {
+        return false;
+      }
+    }
+    prev = u;
   }
   return true;
 }
@@ -355,10 +402,32 @@ void DiscGrid::query(const Vec2& center, double radius_m, std::vector<int>& out)
   std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
 }
 
+namespace {
+// Per thread, so that keep_reachable_discs stays allocation-free after its first call.
+std::vector<double>& reach_scratch() {
+  thread_local std::vector<double> reach;
+  return reach;
+}
+}  // namespace
+
 int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratch) {
   const int h = p.horizon();
-  const double step_reach =
-      p.config.dt_s * std::max(std::abs(p.robot.speed_min_m_s), std::abs(p.robot.speed_max_m_s));
+  const double v_max = std::max(std::abs(p.robot.speed_min_m_s), std::abs(p.robot.speed_max_m_s));
+  const double step_reach = p.config.dt_s * v_max;
+  // reach[j]: how far the robot can get in j steps. With a finite
+  // acceleration limit its speed after k + 1 steps is at most
+  // |v_{−1}| + (k + 1)·a·Δt; without one the paper's j·Δt·max|u1| (computed
+  // as before, so that the answer is the same bit for bit).
+  const double dv = p.robot.accel_limit_m_s2 * p.config.dt_s;
+  const bool accel = std::isfinite(dv) && p.previous_input.allFinite();
+  auto& reach = reach_scratch();
+  reach.assign(static_cast<std::size_t>(std::max(h, 0)) + 1, 0.0);
+  for (int j = 1; j <= h; ++j) {
+    reach[static_cast<std::size_t>(j)] =
+        accel ? reach[static_cast<std::size_t>(j - 1)] +
+                    p.config.dt_s * std::min(v_max, std::abs(p.previous_input[0]) + j * dv)
+              : j * step_reach;
+  }
   double clear_max = p.robot.slow_radius_m;
   for (const PredictedDisc& f : p.persons) {
     clear_max = std::max(clear_max, p.robot.radius_m + f.radius_m + p.config.person_margin_m);
@@ -368,7 +437,7 @@ int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratc
   const Vec2 x0 = p.x0.head<2>();
   grid.build(p.persons);
   scratch.clear();
-  grid.query(x0, h * step_reach + clear_max + kTol, scratch);
+  grid.query(x0, reach[static_cast<std::size_t>(std::max(h, 0))] + clear_max + kTol, scratch);
   std::size_t kept = 0;
   for (const int i : scratch) {
     PredictedDisc& f = p.persons[static_cast<std::size_t>(i)];
@@ -378,9 +447,9 @@ int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratc
     // solver's validation refuses the problem rather than the query hiding it.
     bool near = static_cast<int>(f.positions.size()) != h + 1;
     for (int j = 0; j <= h && j < static_cast<int>(f.positions.size()) && !near; ++j) {
-      const double reach = j * step_reach + clear + kTol;
+      const double r = reach[static_cast<std::size_t>(j)] + clear + kTol;
       const Vec2& q = f.positions[static_cast<std::size_t>(j)];
-      near = !q.allFinite() || (q - x0).squaredNorm() <= reach * reach;
+      near = !q.allFinite() || (q - x0).squaredNorm() <= r * r;
     }
     if (!near) continue;
     if (static_cast<std::size_t>(i) != kept) std::swap(p.persons[kept], f);

@@ -13,6 +13,7 @@
 ///   D(pos(x_j)) ≥ r + m_s                       static clearance (world/distance_field.h)
 ///   ‖pos(x_H) − g‖ ≤ r_g                        the goal region, when it is set
 ///   u_min ≤ u_j ≤ u_max
+///   |u_j − u_{j−1}| ≤ a·Δt (per component)    j = 0..H−1, u_{−1} = previous_input
 ///
 /// W weights the heading error (1 in the paper) and the heading error is
 /// wrapped to (−π, π]. Locations: z_0 is the given current location; for
@@ -20,6 +21,11 @@
 /// person at t_{k+j} (the guard of hybrid/robot.h), so the z1 → z2 switch is
 /// part of the prediction. evaluate() is the exact simulation every solver's
 /// answer is verified by.
+///
+/// The input-rate bounds are the robot's acceleration limits
+/// (RobotParams::accel_limit_m_s2, turn_accel_limit_rad_s2); with infinite
+/// limits they vanish and the problem is the paper's. They are linear in u,
+/// so every convex combination of rate-feasible sequences is rate-feasible.
 
 #include <span>
 #include <vector>
@@ -55,7 +61,10 @@ struct MpcProblem {
   const DistanceField* map = nullptr;  ///< borrowed; nullptr: no static constraint
   bool has_goal = false;               ///< enforce the goal region on x_H
   GoalRegion goal;
-  RobotInput previous_input = RobotInput::Zero();  ///< u_{−1}, for the input-rate term
+  /// u_{−1}: the input the robot currently applies (the world simulator's
+  /// robot_input(), not the first input of the last solution unless that was
+  /// applied unchanged). It anchors the input-rate bounds and the ρ term.
+  RobotInput previous_input = RobotInput::Zero();
 
   int horizon() const { return config.horizon; }
   int num_persons() const { return static_cast<int>(persons.size()); }
@@ -66,7 +75,16 @@ struct MpcProblem {
   }
 };
 
-enum class ConstraintKind : int { kNone = 0, kPerson, kStatic, kGoal, kInputBound, kInvalid };
+/// kInputRate: |u_j − u_{j−1}| > a·Δt (appended: the older values keep their numbers).
+enum class ConstraintKind : int {
+  kNone = 0,
+  kPerson,
+  kStatic,
+  kGoal,
+  kInputBound,
+  kInvalid,
+  kInputRate
+};
 const char* to_string(ConstraintKind k);
 
 /// The worst violated constraint: what, which person (−1 if none), which step.
@@ -104,17 +122,22 @@ RobotLocation location_at_step(const MpcProblem& p, const Vec2& pos, int step);
 double constraint_value(const MpcProblem& p, std::span<const RobotState> states, int l,
                         Vec2* grad_pos, int* step, ConstraintKind* kind, int* person);
 
-/// Braking fallback: stand still (zero speed and turn rate, or the bound
-/// nearest zero when zero is outside the bounds) for all H steps. Always
-/// within the input bounds.
+/// Braking fallback: decelerate at the acceleration limits from
+/// previous_input towards standing still (zero speed and turn rate, or the
+/// bound nearest zero when zero is outside the bounds) and stay there. Always
+/// within the input bounds and, when previous_input is, the rate bounds; with
+/// infinite limits it stands still from the first step (the paper's).
 void braking_fallback(const MpcProblem& p, std::span<RobotInput> out);
 std::vector<RobotInput> braking_fallback(const MpcProblem& p);
 
 /// A feed-forward initial guess from the reference (speed from consecutive
-/// reference positions, turn rate from headings), clamped to the bounds.
+/// reference positions, turn rate from headings), passed through
+/// limit_input_rate from previous_input: within the bounds and rate-feasible.
 void reference_guess(const MpcProblem& p, std::span<RobotInput> out);
 
-/// The previous solution shifted one step (last input repeated), clamped.
+/// The previous solution shifted one step (last input repeated), passed
+/// through limit_input_rate from previous_input (rate-feasible; with infinite
+/// limits simply clamped to the bounds).
 void shift_inputs(const MpcProblem& p, std::span<const RobotInput> previous,
                   std::span<RobotInput> out);
 
@@ -154,14 +177,23 @@ class DiscGrid {
 /// Removes from p.persons every disc that cannot matter to the problem, and
 /// returns how many were kept. A disc matters only if at some step j = 0..H it
 /// comes within reach_j + max(r_slow, r + r_i + m) of the robot's start, where
-/// reach_j = j·Δt·max|u1| bounds how far the robot can get in j steps: farther
+/// reach_j = j·Δt·max|u1| bounds how far the robot can get in j steps (with a
+/// finite acceleration limit a: Σ_{k<j} Δt·min(max|u1|, |u1,−1| + (k+1)·a·Δt),
+/// the speed it can have reached by then): farther
 /// ones can neither bind a constraint nor trigger the z2 guard for any input
 /// sequence within the bounds, so dropping them leaves the problem's solution
 /// unchanged. The candidates come from `grid` (built from p.persons here);
 /// only they are checked step by step. Order of the kept discs is preserved.
 int keep_reachable_discs(MpcProblem& p, DiscGrid& grid, std::vector<int>& scratch);
 
-/// True when every input is finite and within the bounds.
-bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> inputs);
+/// True when every input is finite, within the bounds and within the rate
+/// bounds from previous_input (tolerance `rate_tolerance`, for round-off).
+bool inputs_within_bounds(const MpcProblem& p, std::span<const RobotInput> inputs,
+                          double rate_tolerance = 1e-9);
+
+/// Makes `inputs` rate-feasible in place: each u_j = limit_input_rate(u_{j−1}, u_j)
+/// from u_{−1} = previous_input (non-finite entries become the step towards
+/// zero). Leaves rate-feasible sequences within the bounds unchanged.
+void make_rate_feasible(const MpcProblem& p, std::span<RobotInput> inputs);
 
 }  // namespace strata

@@ -108,6 +108,9 @@ void MpcSolver::solve_into(const MpcProblem& problem, std::span<const RobotInput
       u[static_cast<std::size_t>(j)] =
           w.allFinite() ? RobotInput(w.cwiseMax(lo).cwiseMin(hi)) : RobotInput::Zero();
     }
+    // The hooks start from a point within the rate bounds too (a no-op
+    // without acceleration limits).
+    if (problem.robot.has_rate_limit()) make_rate_feasible(problem, u);
   } else {
     reference_guess(problem, u);
   }

@@ -6,7 +6,8 @@
 /// rejects non-finite answers, verifies the answer by exact simulation
 /// (mpc_problem.h evaluate) and replaces anything unusable by the braking
 /// fallback — so every command leaving the control layer is finite and within
-/// the input bounds, never clamped into range.
+/// the input bounds and the input-rate bounds from previous_input, never
+/// clamped into range.
 
 #include <functional>
 #include <memory>
@@ -97,7 +98,8 @@ class MpcSolver {
 
  private:
   virtual std::unique_ptr<MpcWorkspace> do_make_workspace(const MpcDims& dims) const = 0;
-  /// Improve `inputs` (holding the initial guess, within bounds) in place.
+  /// Improve `inputs` (holding the initial guess, within the bounds and the
+  /// rate bounds) in place.
   /// The problem is valid and the workspace matches its dimensions.
   virtual MpcHookResult do_solve(const MpcProblem& problem, MpcWorkspace& workspace,
                                  std::span<RobotInput> inputs) const = 0;

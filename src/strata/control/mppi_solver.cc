@@ -31,12 +31,13 @@ class MppiWorkspace final : public MpcWorkspace {
         tmp2(samples),
         mean(static_cast<std::size_t>(d.horizon)),
         candidate(static_cast<std::size_t>(d.horizon)),
+        brake(static_cast<std::size_t>(d.horizon)),
         rng(seed) {}
 
   int k, h;
   Batch v, w, px, py, phi;
   Eigen::ArrayXd factor, cost, violation, weight, tmp, tmp2;
-  std::vector<RobotInput> mean, candidate;
+  std::vector<RobotInput> mean, candidate, brake;
   Rng rng;
 };
 
@@ -113,6 +114,11 @@ class MppiSolver final : public MpcSolver {
     const int h = ws.h, k = ws.k;
     const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
     std::copy(inputs.begin(), inputs.end(), ws.mean.begin());
+    // Input-rate bounds: each sample is limited step by step from the applied
+    // input (a no-op without acceleration limits, so the draws stay the same).
+    const RobotInput step = p.robot.input_step_limit(p.config.dt_s);
+    const bool rate_v = std::isfinite(step[0]), rate_w = std::isfinite(step[1]);
+    braking_fallback(p, ws.brake);
     MpcHookResult out;
     double best_cost = std::numeric_limits<double>::infinity();
     bool have_best = false;
@@ -123,12 +129,26 @@ class MppiSolver final : public MpcSolver {
         // Sample 0 is the mean itself, sample 1 brakes: both always in the batch.
         ws.v(0, j) = m[0];
         ws.w(0, j) = m[1];
-        ws.v(1, j) = std::clamp(0.0, lo[0], hi[0]);
-        ws.w(1, j) = std::clamp(0.0, lo[1], hi[1]);
+        ws.v(1, j) = ws.brake[static_cast<std::size_t>(j)][0];
+        ws.w(1, j) = ws.brake[static_cast<std::size_t>(j)][1];
         for (int i = 2; i < k; ++i) {
           ws.v(i, j) = std::clamp(m[0] + cfg_.noise_speed_m_s * ws.rng.normal(), lo[0], hi[0]);
           ws.w(i, j) =
               std::clamp(m[1] + cfg_.noise_turn_rate_rad_s * ws.rng.normal(), lo[1], hi[1]);
+        }
+        if (rate_v || rate_w) {
+          for (int i = 2; i < k; ++i) {
+            const double pv = j > 0 ? ws.v(i, j - 1) : p.previous_input[0];
+            const double pw = j > 0 ? ws.w(i, j - 1) : p.previous_input[1];
+            if (rate_v) {
+              ws.v(i, j) =
+                  std::clamp(std::clamp(ws.v(i, j), pv - step[0], pv + step[0]), lo[0], hi[0]);
+            }
+            if (rate_w) {
+              ws.w(i, j) =
+                  std::clamp(std::clamp(ws.w(i, j), pw - step[1], pw + step[1]), lo[1], hi[1]);
+            }
+          }
         }
       }
       rollout(p, ws);
@@ -153,6 +173,9 @@ class MppiSolver final : public MpcSolver {
                      (ws.weight * ws.w.col(j)).sum() / total);
         ws.mean[static_cast<std::size_t>(j)] = m.cwiseMax(lo).cwiseMin(hi);
       }
+      // A weighted mean of rate-feasible samples is rate-feasible; this
+      // removes round-off only.
+      if (rate_v || rate_w) make_rate_feasible(p, ws.mean);
     }
     const MpcEvaluation ev = evaluate(p, ws.mean, {}, {});
     const bool mean_ok = ev.finite && ev.max_violation <= 1e-9;

@@ -17,7 +17,8 @@ class NativeWorkspace final : public MpcWorkspace {
         h(d.horizon),
         n(2 * d.horizon),
         m(d.horizon * (d.persons + (d.has_map ? 1 : 0)) + (d.has_goal ? 1 : 0)),
-        qp(2 * d.horizon, 4 * d.horizon + m),
+        // Box (4 per step), input rate (4 per step), nonlinear constraints.
+        qp(2 * d.horizon, 8 * d.horizon + m),
         states(static_cast<std::size_t>(h) + 1),
         trial_states(static_cast<std::size_t>(h) + 1),
         locations(static_cast<std::size_t>(h) + 1),
@@ -125,6 +126,16 @@ class NativeSolver final : public MpcSolver {
     const double wh = p.config.heading_weight;
     const double rho = p.config.input_rate_weight;
     const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
+    // The rate bounds of u_0 against the applied input tighten its box; those
+    // of u_j − u_{j−1} (j ≥ 1) are general linear constraints of the QP.
+    const RobotInput rate_step = p.robot.input_step_limit(p.config.dt_s);
+    const bool rate_limited = p.robot.has_rate_limit();
+    RobotInput lo0 = lo, hi0 = hi;
+    for (int c = 0; c < 2; ++c) {
+      if (!std::isfinite(rate_step[c])) continue;
+      lo0[c] = std::max(lo[c], p.previous_input[c] - rate_step[c]);
+      hi0[c] = std::min(hi[c], p.previous_input[c] + rate_step[c]);
+    }
     const double sqrt_wh = std::sqrt(wh);
     double mu = 10.0;
     Merit cur = simulate(p, w.u, w.states, w.locations, &w.slack);
@@ -168,15 +179,29 @@ class NativeSolver final : public MpcSolver {
       int k = 0;
       for (int j = 0; j < h; ++j) {
         for (int c = 0; c < 2; ++c) {
+          // Bounds and differences go through the QP's fast paths (no column).
           const int i = 2 * j + c;
-          qp.normals.col(k).setZero();
-          qp.normals(i, k) = 1.0;
           qp.unit[static_cast<std::size_t>(k)] = i + 1;
-          qp.b[k++] = lo[c] - w.u[static_cast<std::size_t>(j)][c];
-          qp.normals.col(k).setZero();
-          qp.normals(i, k) = -1.0;
+          qp.pair[static_cast<std::size_t>(k)] = 0;
+          qp.b[k++] = (j == 0 ? lo0[c] : lo[c]) - w.u[static_cast<std::size_t>(j)][c];
           qp.unit[static_cast<std::size_t>(k)] = -(i + 1);
-          qp.b[k++] = w.u[static_cast<std::size_t>(j)][c] - hi[c];
+          qp.pair[static_cast<std::size_t>(k)] = 0;
+          qp.b[k++] = w.u[static_cast<std::size_t>(j)][c] - (j == 0 ? hi0[c] : hi[c]);
+        }
+      }
+      for (int j = 1; j < h && rate_limited; ++j) {
+        for (int c = 0; c < 2; ++c) {
+          if (!std::isfinite(rate_step[c])) continue;
+          const int i = 2 * j + c;
+          const double diff =
+              w.u[static_cast<std::size_t>(j)][c] - w.u[static_cast<std::size_t>(j - 1)][c];
+          // −s ≤ (u_j + Δu_j) − (u_{j−1} + Δu_{j−1}) ≤ s
+          qp.unit[static_cast<std::size_t>(k)] = i + 1;
+          qp.pair[static_cast<std::size_t>(k)] = i - 1;  // index i − 2, one-based
+          qp.b[k++] = -rate_step[c] - diff;
+          qp.unit[static_cast<std::size_t>(k)] = -(i + 1);
+          qp.pair[static_cast<std::size_t>(k)] = i - 1;
+          qp.b[k++] = diff - rate_step[c];
         }
       }
       const int first_nl = k;
@@ -184,6 +209,7 @@ class NativeSolver final : public MpcSolver {
         if (w.slack[l] > cfg_.relevance_distance_m) continue;
         constraint_gradient(p, w.states, w.s, l, qp.normals.col(k));
         qp.unit[static_cast<std::size_t>(k)] = 0;
+        qp.pair[static_cast<std::size_t>(k)] = 0;
         qp.b[k++] = -w.slack[l];
       }
       qp.num_constraints = k;
@@ -203,6 +229,9 @@ class NativeSolver final : public MpcSolver {
           const std::size_t js = static_cast<std::size_t>(j);
           w.trial[js] = (w.u[js] + alpha * du.segment<2>(2 * j)).cwiseMax(lo).cwiseMin(hi);
         }
+        // A convex combination of rate-feasible points is rate-feasible; this
+        // removes round-off, and a step of a QP that skipped a constraint.
+        if (rate_limited) make_rate_feasible(p, w.trial);
         trial_merit = simulate(p, w.trial, w.trial_states, w.trial_locations, nullptr);
         const double phi_t = trial_merit.cost + mu * trial_merit.violation_sum;
         if (phi_t <= phi + 1e-4 * alpha * std::min(slope, 0.0) &&

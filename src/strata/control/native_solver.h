@@ -15,7 +15,8 @@
 /// Gauss-Newton Hessian 2 SᵀWS (+ the input-rate term), the constraints
 /// linearised through S (person separation and static clearance at every step,
 /// the goal region at the end; constraints with more slack than
-/// `relevance_distance_m` are left out), the input box kept exactly, and the
+/// `relevance_distance_m` are left out), the input box and the input-rate
+/// bounds (|u_j − u_{j−1}| ≤ a·Δt, linear in u) kept exactly, and the
 /// QP solved by a dense dual active-set method (dense_qp.h).
 ///
 /// Locations (z1/z2): within one linearisation the location sequence is

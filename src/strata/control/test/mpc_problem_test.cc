@@ -43,6 +43,7 @@ TEST(MpcProblem, WorstViolationNamesKindPersonAndStep) {
   MpcProblem p = test::straight_problem();
   p.persons.push_back(test::standing_person(Vec2(5.0, 5.0), p.horizon()));
   p.persons.push_back(test::standing_person(Vec2(0.0, 0.9), p.horizon()));
+  p.previous_input = RobotInput(1.0, 0.0);  // already driving: no rate violation
   std::vector<RobotInput> u(10, RobotInput(1.0, 0.0));
   const MpcEvaluation ev = evaluate(p, u, {}, {});
   EXPECT_EQ(ev.worst.kind, ConstraintKind::kPerson);
@@ -67,9 +68,136 @@ TEST(MpcProblem, NaNInStateOrPredictionIsInvalid) {
   EXPECT_EQ(validate_problem(bad), "reference must have H entries");
 }
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(LimitInputRate, MovesEachComponentByAtMostADtThenClampsToTheBounds) {
+  RobotParams r;
+  r.accel_limit_m_s2 = 1.0;
+  r.turn_accel_limit_rad_s2 = 2.0;
+  // 0.1 s: at most 0.1 m/s and 0.2 rad/s per step.
+  RobotInput u = limit_input_rate(r, RobotInput(0.5, 0.0), RobotInput(1.0, -1.0), 0.1);
+  EXPECT_DOUBLE_EQ(u[0], 0.6);
+  EXPECT_DOUBLE_EQ(u[1], -0.2);
+  u = limit_input_rate(r, RobotInput(0.5, 0.0), RobotInput(0.55, 0.1), 0.1);
+  EXPECT_DOUBLE_EQ(u[0], 0.55);  // within the step: as wanted
+  EXPECT_DOUBLE_EQ(u[1], 0.1);
+  // The bounds win over the rate: from 0.95 towards 3 stops at speed_max.
+  u = limit_input_rate(r, RobotInput(0.95, 0.0), RobotInput(3.0, 0.0), 0.1);
+  EXPECT_DOUBLE_EQ(u[0], r.speed_max_m_s);
+  // Infinite limits: the paper's model, the wanted input clamped to the bounds.
+  r.accel_limit_m_s2 = r.turn_accel_limit_rad_s2 = kInf;
+  EXPECT_FALSE(r.has_rate_limit());
+  u = limit_input_rate(r, RobotInput(1.0, 1.0), RobotInput(-5.0, 0.3), 0.1);
+  EXPECT_DOUBLE_EQ(u[0], r.speed_min_m_s);
+  EXPECT_DOUBLE_EQ(u[1], 0.3);
+}
+
+TEST(MpcProblem, EvaluateCountsAnInputRateViolation) {
+  MpcProblem p = test::straight_problem();
+  p.previous_input = RobotInput(0.5, 0.0);
+  std::vector<RobotInput> u(10, RobotInput(0.5, 0.0));
+  EXPECT_LE(evaluate(p, u, {}, {}).max_violation, 1e-6);
+  EXPECT_TRUE(inputs_within_bounds(p, u));
+  u[4] = RobotInput(0.5, 0.7);  // a jump of 0.7 rad/s in 0.1 s, then back: 2π/3·0.1 allowed
+  const MpcEvaluation ev = evaluate(p, u, {}, {});
+  EXPECT_EQ(ev.worst.kind, ConstraintKind::kInputRate);
+  EXPECT_EQ(ev.worst.step, 4);
+  EXPECT_NEAR(ev.max_violation, 0.7 - p.robot.turn_accel_limit_rad_s2 * 0.1, 1e-12);
+  EXPECT_FALSE(inputs_within_bounds(p, u));
+  EXPECT_STREQ(to_string(ConstraintKind::kInputRate), "input_rate");
+  // The first input is bound by the applied one.
+  u.assign(10, RobotInput(0.0, 0.0));
+  EXPECT_EQ(evaluate(p, u, {}, {}).worst.kind, ConstraintKind::kInputRate);
+  EXPECT_EQ(evaluate(p, u, {}, {}).worst.step, 0);
+  // Without limits none of this is a violation.
+  p.robot.accel_limit_m_s2 = p.robot.turn_accel_limit_rad_s2 = kInf;
+  EXPECT_EQ(evaluate(p, u, {}, {}).max_violation, 0.0);
+  EXPECT_TRUE(inputs_within_bounds(p, u));
+}
+
+TEST(MpcProblem, BrakingFallbackDeceleratesAtTheLimits) {
+  MpcProblem p = test::straight_problem();
+  p.previous_input = RobotInput(0.85, -0.5);
+  const auto u = braking_fallback(p);
+  ASSERT_EQ(u.size(), 10u);
+  EXPECT_TRUE(inputs_within_bounds(p, u));
+  const double dv = p.robot.accel_limit_m_s2 * 0.1, dw = p.robot.turn_accel_limit_rad_s2 * 0.1;
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    const double jj = static_cast<double>(j + 1);
+    EXPECT_NEAR(u[j][0], std::max(0.85 - jj * dv, 0.0), 1e-12) << j;
+    EXPECT_NEAR(u[j][1], std::min(-0.5 + jj * dw, 0.0), 1e-12) << j;
+  }
+  EXPECT_EQ(u.back(), RobotInput(0.0, 0.0));  // 0.85 m/s stops within 9 steps
+  p.robot.accel_limit_m_s2 = p.robot.turn_accel_limit_rad_s2 = kInf;
+  for (const RobotInput& v : braking_fallback(p)) EXPECT_EQ(v, RobotInput(0.0, 0.0));
+}
+
+TEST(MpcProblem, GuessesAreRateFeasible) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    MpcProblem p = test::random_problem(seed);
+    Rng rng(seed + 100);
+    p.previous_input = RobotInput(rng.uniform(-0.2, 1.0), rng.uniform(-1.0, 1.0));
+    std::vector<RobotInput> guess(10), shifted(10), previous;
+    reference_guess(p, guess);
+    EXPECT_TRUE(inputs_within_bounds(p, guess)) << seed;
+    for (int j = 0; j < 10; ++j) {
+      previous.emplace_back(rng.uniform(-0.2, 1.0), rng.uniform(-1.0, 1.0));  // anything
+    }
+    shift_inputs(p, previous, shifted);
+    EXPECT_TRUE(inputs_within_bounds(p, shifted)) << seed;
+    // A rate-feasible sequence is left as it is.
+    std::vector<RobotInput> again = guess;
+    make_rate_feasible(p, again);
+    EXPECT_EQ(again, guess);
+  }
+}
+
+// With infinite limits the helpers are the paper's: the bound-clamped
+// feed-forward, the clamped shift, standing still, and evaluate() without a
+// rate term — checked against those definitions bit for bit.
+TEST(MpcProblem, InfiniteLimitsAreThePapersModelBitForBit) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    MpcProblem p = test::random_problem(seed);
+    p.robot.accel_limit_m_s2 = p.robot.turn_accel_limit_rad_s2 = kInf;
+    Rng rng(seed + 200);
+    p.previous_input = RobotInput(rng.uniform(-0.2, 1.0), rng.uniform(-1.0, 1.0));
+    const RobotInput lo = p.robot.input_min(), hi = p.robot.input_max();
+    std::vector<RobotInput> guess(10), previous, shifted(10);
+    reference_guess(p, guess);
+    RobotState prev = p.x0;
+    for (int j = 0; j < 10; ++j) {
+      const RobotState& y = p.reference[static_cast<std::size_t>(j)];
+      const Vec2 d = y.head<2>() - prev.head<2>();
+      const RobotInput ff((std::sin(prev[2]) * d[0] + std::cos(prev[2]) * d[1]) / 0.1,
+                          wrap_angle(y[2] - prev[2]) / 0.1);
+      EXPECT_EQ(guess[static_cast<std::size_t>(j)], RobotInput(ff.cwiseMax(lo).cwiseMin(hi)));
+      prev = y;
+    }
+    for (int j = 0; j < 10; ++j) previous.emplace_back(rng.uniform(-1, 2), rng.uniform(-2, 2));
+    shift_inputs(p, previous, shifted);
+    for (std::size_t j = 0; j < 10; ++j) {
+      EXPECT_EQ(shifted[j],
+                RobotInput(previous[std::min<std::size_t>(j + 1, 9)].cwiseMax(lo).cwiseMin(hi)));
+    }
+    for (const RobotInput& v : braking_fallback(p)) EXPECT_EQ(v, RobotInput(0.0, 0.0));
+    // evaluate(): the same numbers whatever the applied input (ρ = 0).
+    std::vector<RobotInput> u(10);
+    for (RobotInput& v : u) v = RobotInput(rng.uniform(-0.2, 1.0), rng.uniform(-1.0, 1.0));
+    const MpcEvaluation a = evaluate(p, u, {}, {});
+    MpcProblem q = p;
+    q.previous_input = RobotInput(-0.2, 1.0);
+    const MpcEvaluation b = evaluate(q, u, {}, {});
+    EXPECT_EQ(a.cost, b.cost);
+    EXPECT_EQ(a.max_violation, b.max_violation);
+    EXPECT_EQ(a.worst.kind, b.worst.kind);
+    EXPECT_NE(a.worst.kind, ConstraintKind::kInputRate);
+  }
+}
+
 TEST(MpcProblem, BrakingFallbackIsWithinBounds) {
   MpcProblem p = test::straight_problem();
   p.robot.speed_min_m_s = 0.1;  // zero outside the bounds: nearest bound
+  p.previous_input = RobotInput(0.1, 0.0);
   const auto u = braking_fallback(p);
   ASSERT_EQ(u.size(), 10u);
   EXPECT_TRUE(inputs_within_bounds(p, u));
@@ -175,9 +303,24 @@ TEST(DiscGrid, QueryFindsEveryDiscWhosePathComesNear) {
 
 // Dropping the discs the robot cannot reach leaves the solution unchanged
 // (issue 19: constraints only for persons that can come near the robot).
-TEST(MpcProblem, KeepReachableDiscsDropsOnlyDiscsThatCannotMatter) {
+class KeepReachable : public ::testing::TestWithParam<bool> {};
+
+TEST_P(KeepReachable, DropsOnlyDiscsThatCannotMatter) {
   Rng rng(3);
   MpcProblem p = test::straight_problem();
+  const bool limited = GetParam();
+  if (!limited) p.robot.accel_limit_m_s2 = p.robot.turn_accel_limit_rad_s2 = kInf;
+  p.previous_input = RobotInput(0.3, 0.0);
+  // How far the robot can get in j steps (the speed it can have by then).
+  auto reach = [&](int j) {
+    double r = 0.0;
+    for (int k = 0; k < j; ++k) {
+      r += 0.1 * (limited ? std::min(p.robot.speed_max_m_s,
+                                     0.3 + (k + 1) * 0.1 * p.robot.accel_limit_m_s2)
+                          : p.robot.speed_max_m_s);
+    }
+    return r;
+  };
   for (int i = 0; i < 60; ++i) {
     PredictedDisc d;
     Vec2 q(rng.uniform(-8.0, 8.0), rng.uniform(-8.0, 8.0));
@@ -204,7 +347,7 @@ TEST(MpcProblem, KeepReachableDiscsDropsOnlyDiscsThatCannotMatter) {
     ++dropped;
     for (int j = 0; j <= p.horizon(); ++j) {
       EXPECT_GT((d.positions[static_cast<std::size_t>(j)] - p.x0.head<2>()).norm(),
-                j * 0.1 * p.robot.speed_max_m_s + clear);
+                reach(j) + clear - 1e-9);
     }
   }
   EXPECT_EQ(dropped + n, p.num_persons());
@@ -215,6 +358,7 @@ TEST(MpcProblem, KeepReachableDiscsDropsOnlyDiscsThatCannotMatter) {
       u.emplace_back(rng.uniform(p.robot.speed_min_m_s, p.robot.speed_max_m_s),
                      rng.uniform(p.robot.turn_rate_min_rad_s, p.robot.turn_rate_max_rad_s));
     }
+    make_rate_feasible(p, u);  // inputs the robot can apply
     std::vector<RobotState> xa(11), xb(11);
     std::vector<RobotLocation> za(11), zb(11);
     const MpcEvaluation a = evaluate(p, u, xa, za);
@@ -224,6 +368,9 @@ TEST(MpcProblem, KeepReachableDiscsDropsOnlyDiscsThatCannotMatter) {
     EXPECT_EQ(a.max_violation, b.max_violation);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(AccelerationLimits, KeepReachable, ::testing::Bool(),
+                         [](const auto& info) { return info.param ? "limited" : "unlimited"; });
 
 // A non-finite forecast is never dropped by the query: validation must see it.
 TEST(MpcProblem, KeepReachableDiscsKeepsANonFiniteDiscForValidation) {

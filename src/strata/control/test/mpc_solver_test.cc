@@ -119,6 +119,77 @@ TEST_P(EverySolver, NaNIsRejectedWithTheFallback) {
   EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
 }
 
+// A robot that is already moving (previous_input: the applied input) with
+// finite acceleration limits: every answer keeps |u_j − u_{j−1}| ≤ a·Δt from
+// u_{−1} = previous_input on, fallback or not.
+TEST_P(EverySolver, AnswersSatisfyTheInputRateBounds) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  std::unique_ptr<MpcWorkspace> ws;
+  int ok = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    MpcProblem p = test::random_problem(seed);
+    ASSERT_TRUE(p.robot.has_rate_limit());  // the default robot (a PMB2 base)
+    Rng rng(seed + 50);
+    p.previous_input = RobotInput(rng.uniform(-0.2, 1.0), rng.uniform(-1.0, 1.0));
+    const MpcResult r = solver->solve(p, {}, ws);
+    ASSERT_EQ(r.inputs.size(), 10u);
+    EXPECT_TRUE(inputs_within_bounds(p, r.inputs, 1e-9)) << "seed " << seed;
+    const RobotInput step = p.robot.input_step_limit(p.config.dt_s);
+    RobotInput prev = p.previous_input;
+    for (const RobotInput& u : r.inputs) {
+      EXPECT_LE(std::abs(u[0] - prev[0]), step[0] + 1e-9) << "seed " << seed;
+      EXPECT_LE(std::abs(u[1] - prev[1]), step[1] + 1e-9) << "seed " << seed;
+      prev = u;
+    }
+    ok += r.ok();
+    if (r.ok()) {
+      EXPECT_LE(evaluate(p, r.inputs, {}, {}).max_violation, 1e-6);
+    }
+  }
+  EXPECT_GE(ok, 8);
+}
+
+// Driving at full speed towards a person who stands 1.2 m ahead: the answer
+// brakes no harder than the limit allows, and stops short of the person.
+TEST_P(EverySolver, BrakesAtMostAtTheLimitBeforeAStandingPerson) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  std::unique_ptr<MpcWorkspace> ws;
+  MpcProblem p = test::straight_problem(1.0);
+  p.previous_input = RobotInput(1.0, 0.0);
+  p.persons.push_back(test::standing_person(Vec2(0.0, 1.35), p.horizon()));
+  const MpcResult r = solver->solve(p, {}, ws);
+  EXPECT_TRUE(inputs_within_bounds(p, r.inputs));
+  EXPECT_GE(r.inputs[0][0], 1.0 - p.robot.accel_limit_m_s2 * 0.1 - 1e-9);
+  if (r.ok()) {
+    EXPECT_GE(min_person_distance(p, r.states),
+              p.robot.radius_m + 0.25 + cfg.person_margin_m - 1e-6);
+  }
+}
+
+// Infinite limits: the paper's problem. The applied input then only enters
+// the ρ term (0 here), so every solver's answer is the same bit for bit
+// whatever previous_input is — no rate logic leaks into the paper's model.
+TEST_P(EverySolver, InfiniteLimitsGiveThePapersSolutionBitForBit) {
+  ControlConfig cfg;
+  auto solver = make_mpc_solver(GetParam(), cfg);
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+    MpcProblem p = test::random_problem(seed);
+    p.robot.accel_limit_m_s2 = std::numeric_limits<double>::infinity();
+    p.robot.turn_accel_limit_rad_s2 = std::numeric_limits<double>::infinity();
+    MpcProblem q = p;
+    q.previous_input = RobotInput(0.9, -0.8);
+    std::unique_ptr<MpcWorkspace> ws_p, ws_q;  // fresh: MPPI's stream starts equal
+    const MpcResult a = solver->solve(p, {}, ws_p);
+    const MpcResult b = solver->solve(q, {}, ws_q);
+    EXPECT_EQ(a.status, b.status) << "seed " << seed;
+    EXPECT_EQ(a.inputs, b.inputs) << "seed " << seed;
+    EXPECT_EQ(a.cost, b.cost) << "seed " << seed;
+    EXPECT_EQ(a.iterations, b.iterations) << "seed " << seed;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Registry, EverySolver, ::testing::ValuesIn(mpc_solver_names()),
                          [](const auto& info) { return info.param; });
 
