@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -13,6 +15,7 @@
 #include "strata/control/mpc_bench.h"
 #include "strata/control/mpc_solver.h"
 #include "strata/core/error.h"
+#include "strata/executive/mission.h"
 #include "strata/knowledge/experience_store.h"
 #include "strata/knowledge/knowledge_store.h"
 #include "strata/planning/abstraction.h"
@@ -34,7 +37,75 @@ struct BenchMpcArgs {
   std::vector<int> persons;  ///< crowd sizes of the recorded-crowd problems (none: not run)
   std::vector<std::string> tracks{"data/pedestrians/eth_hotel.csv",
                                   "data/pedestrians/ucy_zara01.csv"};
+  std::string suite = "scenarios";  ///< folder of the suite's scenario files (the KB missions)
+  int missions = 3;                 ///< seeds 1..missions of every suite scenario
 };
+
+// The knowledge base in closed loop: every scenario of the suite, seeds
+// 1..n, run as missions with the knowledge base and without it.
+struct SuiteKbStats {
+  std::string scenario;
+  int missions = 0;
+  std::int64_t solves_kb = 0, solves_plain = 0;
+  std::int64_t hits = 0;
+  double iterations_kb = 0.0, iterations_plain = 0.0;  // sums, then means
+  double control_us_kb = 0.0, control_us_plain = 0.0;  // sums of the MPC solve times
+  int success_kb = 0, success_plain = 0;
+};
+
+std::vector<SuiteKbStats> run_suite_kb(const std::string& folder, int missions) {
+  std::vector<std::filesystem::path> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  }
+  if (ec || files.empty()) {
+    throw InputError({}, "--suite", "no scenario files (*.yaml) in '" + folder + "'");
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<SuiteKbStats> out;
+  for (const auto& f : files) {
+    Scenario sc = load_scenario_file(f.string());
+    SuiteKbStats st;
+    st.scenario = sc.name;
+    for (int seed = 1; seed <= missions; ++seed) {
+      for (const bool kb : {true, false}) {
+        sc.knowledge_base.enabled = kb;
+        MissionOptions opt;
+        opt.seed = static_cast<std::uint64_t>(seed);
+        opt.record_samples = false;
+        const MissionResult r = run_mission(sc, opt);
+        for (const MpcSolveRecord& m : r.trace.mpc) {
+          (kb ? st.iterations_kb : st.iterations_plain) += m.iterations;
+          (kb ? st.control_us_kb : st.control_us_plain) += m.solve_time_us;
+          (kb ? st.solves_kb : st.solves_plain) += 1;
+          if (kb && m.kb == "hit") ++st.hits;
+        }
+        (kb ? st.success_kb : st.success_plain) += r.summary.success;
+      }
+      ++st.missions;
+    }
+    out.push_back(st);
+  }
+  return out;
+}
+
+nlohmann::json stats_json(const SolverBenchStats& s) {
+  return {{"median_us", s.median_us},
+          {"p99_us", s.p99_us},
+          {"median_wall_us", s.median_wall_us},
+          {"p99_wall_us", s.p99_wall_us},
+          {"feasible_rate", s.feasible_rate},
+          {"violations", s.violations},
+          {"self_check_violations", s.self_check_violations},
+          {"fallback_contacts", s.fallback_contacts},
+          {"rate_violations", s.rate_violations},
+          {"cost_gap_median", s.cost_gap_median},
+          {"cost_gap_p95", s.cost_gap_p95},
+          {"within_1pct_rate", s.within_1pct_rate},
+          {"both_solved", s.both_solved},
+          {"mean_iterations", s.mean_iterations}};
+}
 
 // Reference trajectories of the planning layer between the scenario's
 // places: Σ abstracted from the robot flow, the static optimum by value
@@ -86,6 +157,9 @@ std::vector<std::vector<RobotState>> planned_paths(const Scenario& sc) {
 
 int run_bench_mpc(const BenchMpcArgs& args) {
   if (args.problems < 1) throw InputError({}, "--problems", "must be at least 1");
+  if (args.missions < 0 || args.missions > 1000) {
+    throw InputError({}, "--missions", "must be in 0..1000");
+  }
   for (int n : args.persons) {
     if (n < 1 || n > 1000) throw InputError({}, "--persons", "each must be in 1..1000");
   }
@@ -132,6 +206,9 @@ int run_bench_mpc(const BenchMpcArgs& args) {
       run_mpc_bench(setup, args.problems, args.seed, solvers, experience.get());
   if (store) KnowledgeStore(*store).save(*experience);
 
+  const std::vector<SuiteKbStats> suite =
+      args.missions > 0 ? run_suite_kb(args.suite, args.missions) : std::vector<SuiteKbStats>{};
+
   std::vector<CrowdBenchStats> crowd;
   if (!args.persons.empty()) {
     CrowdBenchSetup cs;
@@ -152,20 +229,30 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   out["reference_paths"] = setup.paths.size();
   out["horizon"] = sc.control.horizon;
   out["dt_s"] = sc.control.dt_s;
-  for (const SolverBenchStats& s : rep.solvers) {
-    out["solvers"][s.name] = {{"median_us", s.median_us},
-                              {"p99_us", s.p99_us},
-                              {"median_wall_us", s.median_wall_us},
-                              {"p99_wall_us", s.p99_wall_us},
-                              {"feasible_rate", s.feasible_rate},
-                              {"violations", s.violations},
-                              {"cost_gap_median", s.cost_gap_median},
-                              {"cost_gap_p95", s.cost_gap_p95},
-                              {"within_1pct_rate", s.within_1pct_rate},
-                              {"both_solved", s.both_solved},
-                              {"mean_iterations", s.mean_iterations}};
-  }
+  // JSON has no infinity: an unlimited robot (the paper's) is "inf".
+  const auto limit = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : "inf"; };
+  out["accel_limit_m_s2"] = limit(sc.robot.accel_limit_m_s2);
+  out["turn_accel_limit_rad_s2"] = limit(sc.robot.turn_accel_limit_rad_s2);
+  for (const SolverBenchStats& s : rep.solvers) out["solvers"][s.name] = stats_json(s);
   out["native_over_ipopt_median_time"] = rep.native_over_ipopt_median;
+  out["sequence_problems"] = rep.sequence_problems;
+  for (const SolverBenchStats& s : rep.sequence) {
+    out["sequence"][s.name] = stats_json(s);
+    out["sequence"][s.name]["first_step_contacts"] = s.first_step_contacts;
+  }
+  out["native_over_ipopt_warm_median_time"] = rep.native_over_ipopt_warm_median;
+  out["native_over_ipopt_cold_sequence_median_time"] = rep.native_over_ipopt_cold_sequence_median;
+  out["violations_check"] =
+      "violations: answers reported feasible whose motion, sampled at 10 points per step over "
+      "the horizon, brings the robot's disc into a person's disc at the person's true position "
+      "(random problems: their constant-velocity walk; sequences: the walkers' recorded "
+      "motion) or into a wall; self_check_violations: claims refuted by the solver layer's exact "
+      "simulation; fallback_contacts: the same independent check on braking fallbacks";
+  out["sequence_timing"] =
+      "sequence: the ticks of a closed-loop mission (native solver, tracked noisy forecasts), "
+      "each solved by native and ipopt_warm from their own previous answer shifted one step "
+      "(IPOPT with its multipliers, warm_start_init_point) and by ipopt_cold from the reference "
+      "feed-forward; cost gaps relative to ipopt_warm";
   out["timing"] = "median_us/p99_us: thread CPU time of each solve; *_wall_us: wall clock";
   out["kb"] = {{"lookup_us",
                 {{"1000", rep.kb.lookup_1000.revisit_us},
@@ -198,14 +285,61 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                 {{"1000", rep.kb.lookup_1000.novel_found},
                  {"10000", rep.kb.lookup_10000.novel_found},
                  {"100000", rep.kb.lookup_100000.novel_found}}},
-               {"hit_rate", rep.kb.hit_rate},
+               {"replay",
+                {{"hit_rate", rep.kb.hit_rate},
+                 {"warm_rate", rep.kb.warm_rate},
+                 {"iterations_kb", rep.kb.iterations_kb},
+                 {"iterations_shift", rep.kb.iterations_shift},
+                 {"mission_problems", rep.kb.mission_problems},
+                 {"feasible_rate_kb", rep.kb.feasible_rate_kb},
+                 {"mean_cost_kb", rep.kb.cost_kb},
+                 {"mean_cost_shift", rep.kb.cost_shift}}},
                {"warm_rate", rep.kb.warm_rate},
-               {"iterations_kb", rep.kb.iterations_kb},
-               {"iterations_shift", rep.kb.iterations_shift},
                {"mission_problems", rep.kb.mission_problems},
                {"feasible_rate_kb", rep.kb.feasible_rate_kb},
                {"mean_cost_kb", rep.kb.cost_kb},
                {"mean_cost_shift", rep.kb.cost_shift}};
+  {
+    std::int64_t solves_kb = 0, solves_plain = 0, hits = 0;
+    double it_kb = 0.0, it_plain = 0.0, us_kb = 0.0, us_plain = 0.0;
+    int missions = 0;
+    nlohmann::json per = nlohmann::json::object();
+    for (const SuiteKbStats& k : suite) {
+      solves_kb += k.solves_kb;
+      solves_plain += k.solves_plain;
+      hits += k.hits;
+      it_kb += k.iterations_kb;
+      it_plain += k.iterations_plain;
+      us_kb += k.control_us_kb;
+      us_plain += k.control_us_plain;
+      missions += k.missions;
+      const double m = std::max(1, k.missions);
+      per[k.scenario] = {
+          {"missions", k.missions},
+          {"hit_rate", k.solves_kb ? static_cast<double>(k.hits) / k.solves_kb : 0.0},
+          {"iterations_kb", k.solves_kb ? k.iterations_kb / k.solves_kb : 0.0},
+          {"iterations_shift", k.solves_plain ? k.iterations_plain / k.solves_plain : 0.0},
+          {"control_ms_per_mission_kb", k.control_us_kb / 1000.0 / m},
+          {"control_ms_per_mission_no_kb", k.control_us_plain / 1000.0 / m},
+          {"success_kb", k.success_kb},
+          {"success_no_kb", k.success_plain}};
+    }
+    const double m = std::max(1, missions);
+    out["kb"]["hit_rate"] = solves_kb ? static_cast<double>(hits) / solves_kb : 0.0;
+    out["kb"]["iterations_kb"] = solves_kb ? it_kb / solves_kb : 0.0;
+    out["kb"]["iterations_shift"] = solves_plain ? it_plain / solves_plain : 0.0;
+    out["kb"]["control_ms_per_mission_kb"] = us_kb / 1000.0 / m;
+    out["kb"]["control_ms_per_mission_no_kb"] = us_plain / 1000.0 / m;
+    out["kb"]["suite_missions"] = missions;
+    out["kb"]["suite"] = per;
+    out["kb"]["suite_note"] =
+        "hit_rate, iterations_kb, iterations_shift, control_ms_per_mission_*: closed-loop "
+        "missions (run_mission) of every scenario in the suite folder, seeds 1..missions, each "
+        "run with the knowledge base (a fresh one per mission) and without it (iterations_shift: "
+        "the executive's own warm start); hit_rate: share of MPC solves answered by a stored "
+        "situation; control time: the sum of the MPC solve times (wall clock); replay: the "
+        "older figures of one recorded trajectory replayed twice";
+  }
   if (!crowd.empty()) {
     out["crowd"] = nlohmann::json::array();
     for (const CrowdBenchStats& c : crowd) {
@@ -250,6 +384,15 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                 s.within_1pct_rate);
   }
   std::printf("native / ipopt median time: %.4f\n", rep.native_over_ipopt_median);
+  std::printf("closed-loop sequence (%d ticks), cost gaps to ipopt_warm:\n", rep.sequence_problems);
+  for (const SolverBenchStats& s : rep.sequence) {
+    std::printf("%-10s %10.1f %10.1f %9.3f %6d %10.2e %10.2e %8.3f\n", s.name.c_str(), s.median_us,
+                s.p99_us, s.feasible_rate, s.violations, s.cost_gap_median, s.cost_gap_p95,
+                s.within_1pct_rate);
+  }
+  std::printf(
+      "native / warm ipopt median time: %.5f (%.0fx faster)\n", rep.native_over_ipopt_warm_median,
+      rep.native_over_ipopt_warm_median > 0 ? 1.0 / rep.native_over_ipopt_warm_median : 0.0);
   std::printf("kb lookup, revisited situation: %.2f us (1000), %.2f us (10000), %.2f us (100000)\n",
               rep.kb.lookup_1000.revisit_us, rep.kb.lookup_10000.revisit_us,
               rep.kb.lookup_100000.revisit_us);
@@ -266,6 +409,15 @@ int run_bench_mpc(const BenchMpcArgs& args) {
       "%.2f (shift)\n",
       rep.kb.mission_problems, rep.kb.hit_rate, rep.kb.warm_rate, rep.kb.iterations_kb,
       rep.kb.iterations_shift);
+  if (!suite.empty()) {
+    std::printf(
+        "kb in closed-loop suite missions (seeds 1..%d): hit rate %.3f, iterations %.2f "
+        "(kb) vs %.2f (without), control time per mission %.1f ms (kb) vs %.1f ms\n",
+        args.missions, out["kb"]["hit_rate"].get<double>(),
+        out["kb"]["iterations_kb"].get<double>(), out["kb"]["iterations_shift"].get<double>(),
+        out["kb"]["control_ms_per_mission_kb"].get<double>(),
+        out["kb"]["control_ms_per_mission_no_kb"].get<double>());
+  }
   if (!crowd.empty()) {
     std::printf("recorded crowds (native, spatial query + solve, thread CPU time):\n");
     std::printf("%8s %9s %8s %8s %10s %10s %12s %12s %9s %6s\n", "persons", "problems", "discs",
@@ -309,6 +461,14 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->delimiter(',');
   mpc->add_option("--hypothesis-min-weight", args->hypothesis_min_weight,
                   "crowd problems: the forecast hypotheses of at least this weight are discs")
+      ->capture_default_str();
+  mpc->add_option("--suite", args->suite,
+                  "folder of the suite's scenario files: the knowledge-base figures come from "
+                  "their closed-loop missions")
+      ->capture_default_str();
+  mpc->add_option("--missions", args->missions,
+                  "seeds 1..N of every suite scenario, each run with and without the knowledge "
+                  "base (0: no missions)")
       ->capture_default_str();
   mpc->add_option("--tracks", args->tracks, "recorded pedestrian tracks of the crowd problems")
       ->delimiter(',')

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numbers>
@@ -100,9 +102,42 @@ std::vector<MpcProblem> random_mpc_problems(const MpcBenchSetup& s, int n, Rng& 
     }
     if (!ok) continue;
     p.z0 = location_at_step(p, p.x0.head<2>(), 0);
+    // The robot is moving as it follows the path: its applied input is the
+    // feed-forward of the reference with some error, within the bounds.
+    MpcProblem at_rest = p;
+    at_rest.robot.accel_limit_m_s2 = at_rest.robot.turn_accel_limit_rad_s2 =
+        std::numeric_limits<double>::infinity();
+    std::vector<RobotInput> ff(static_cast<std::size_t>(h));
+    reference_guess(at_rest, ff);
+    p.previous_input = (ff[0] + RobotInput(rng.normal(0.0, 0.1), rng.normal(0.0, 0.2)))
+                           .cwiseMax(p.robot.input_min())
+                           .cwiseMin(p.robot.input_max());
     out.push_back(std::move(p));
   }
   return out;
+}
+
+bool independent_contact(const MpcProblem& p, std::span<const RobotState> states, int steps,
+                         const std::function<Vec2(int, double)>& truth,
+                         std::span<const double> radii) {
+  const double dt = p.config.dt_s;
+  const int n = std::min<int>(steps, static_cast<int>(states.size()) - 1);
+  for (int j = 0; j < n; ++j) {
+    const Vec2 a = states[static_cast<std::size_t>(j)].head<2>();
+    const Vec2 b = states[static_cast<std::size_t>(j) + 1].head<2>();
+    for (int sub = 1; sub <= kCheckSubsteps; ++sub) {
+      const double f = static_cast<double>(sub) / kCheckSubsteps;
+      // The automaton's step is a straight segment at the heading of x_j.
+      const Vec2 pos = a + f * (b - a);
+      const double t = (j + f) * dt;
+      for (std::size_t i = 0; i < radii.size(); ++i) {
+        const Vec2 q = truth(static_cast<int>(i), t);
+        if ((pos - q).norm() < p.robot.radius_m + radii[i]) return true;
+      }
+      if (p.map && p.map->distance(pos) < p.robot.radius_m) return true;
+    }
+  }
+  return false;
 }
 
 KbLookupFixture make_kb_lookup_fixture(const MpcBenchSetup& setup, int entries, int queries,
@@ -187,13 +222,6 @@ namespace {
 // native solver; two persons walk back and forth across its way. Returns the
 // problems of each tick with predictions from noisy measurements drawn from
 // `noise_seed`, for the recorded robot states.
-struct MissionRecord {
-  std::vector<RobotState> robot;
-  std::vector<RobotLocation> location;
-  std::vector<std::pair<int, std::size_t>> path_tick;  // path index, sample index
-  std::vector<std::vector<Vec2>> persons;              // true positions per tick
-};
-
 struct Walker {
   Vec2 a, b;
   double speed;
@@ -204,6 +232,22 @@ struct Walker {
     double u = std::fmod(s, period);
     if (u > len) u = period - u;
     return a + (len > 0 ? u / len : 0.0) * (b - a);
+  }
+};
+
+struct MissionRecord {
+  std::vector<RobotState> robot;
+  std::vector<RobotLocation> location;
+  std::vector<std::pair<int, std::size_t>> path_tick;  // path index, sample index
+  std::vector<std::vector<Vec2>> persons;              // true positions per tick
+  std::vector<RobotInput> previous_input;              // the input applied before the tick
+  std::vector<Walker> walkers;                         // at tick 0: the true motion
+  double dt_s = 0.1;
+  // Person i's true position `after_s` seconds after tick t.
+  Vec2 truth(std::size_t t, int i, double after_s) const {
+    Walker w = walkers[static_cast<std::size_t>(i)];
+    w.s += w.speed * (static_cast<double>(t) * dt_s + after_s);
+    return w.at();
   }
 };
 
@@ -220,12 +264,16 @@ MissionRecord record_mission(const MpcBenchSetup& s, Rng& rng, int max_ticks) {
     const Vec2 d(std::cos(dir), std::sin(dir));
     walkers.push_back({c - 1.5 * d, c + 1.5 * d, rng.uniform(0.3, 0.8), rng.uniform(0.0, 3.0)});
   }
+  rec.walkers = walkers;
+  rec.dt_s = s.control.dt_s;
   std::vector<RobotInput> previous;
+  RobotInput applied = RobotInput::Zero();
   for (std::size_t pi = 0; pi < s.paths.size(); ++pi) {
     const auto& path = s.paths[pi];
     RobotState x = path.front();
     RobotLocation z = RobotLocation::kZ1;
     previous.clear();
+    applied = RobotInput::Zero();  // each path starts at rest
     for (std::size_t k = 0; k + 1 < path.size(); ++k) {
       if (static_cast<int>(rec.robot.size()) >= max_ticks) return rec;
       std::vector<Vec2> truth;
@@ -248,8 +296,13 @@ MissionRecord record_mission(const MpcBenchSetup& s, Rng& rng, int max_ticks) {
       rec.location.push_back(z);
       rec.path_tick.emplace_back(static_cast<int>(pi), k);
       rec.persons.push_back(truth);
-      const MpcResult r = native->solve(p, previous, ws);
+      rec.previous_input.push_back(applied);
+      p.previous_input = applied;
+      std::vector<RobotInput> guess(static_cast<std::size_t>(s.control.horizon));
+      shift_inputs(p, previous, guess);
+      const MpcResult r = native->solve(p, guess, ws);
       previous = r.inputs;
+      applied = r.inputs[0];
       x = r.states[1];
       z = location_at_step(p, x.head<2>(), 1);
       for (Walker& w : walkers) w.s += w.speed * s.control.dt_s;
@@ -270,6 +323,7 @@ std::vector<MpcProblem> mission_problems(const MpcBenchSetup& s, const MissionRe
     MpcProblem p = base_problem(s);
     p.x0 = rec.robot[t];
     p.z0 = rec.location[t];
+    p.previous_input = rec.previous_input[t];
     fill_reference(s, s.paths[static_cast<std::size_t>(rec.path_tick[t].first)],
                    rec.path_tick[t].second, p);
     for (int i = 0; i < s.persons; ++i) {
@@ -286,6 +340,52 @@ std::vector<MpcProblem> mission_problems(const MpcBenchSetup& s, const MissionRe
   return out;
 }
 
+// Times, feasibility, the independent contact check and the cost gaps to `ref`.
+SolverBenchStats summarize(const std::string& name, const std::vector<MpcProblem>& probs,
+                           const std::vector<MpcResult>& results, const std::vector<MpcResult>& ref,
+                           const std::function<bool(std::size_t, const MpcResult&)>& contact) {
+  SolverBenchStats st;
+  st.name = name;
+  std::vector<double> times, wall, gaps;
+  int feasible = 0;
+  double iterations = 0.0;
+  for (std::size_t i = 0; i < probs.size(); ++i) {
+    const MpcResult& r = results[i];
+    times.push_back(r.solve_cpu_us);
+    wall.push_back(r.solve_time_us);
+    iterations += r.iterations;
+    if (r.claim_rejected) ++st.self_check_violations;
+    if (r.ok()) {
+      ++feasible;
+      if (evaluate(probs[i], r.inputs, {}, {}).max_violation > 1e-6 ||
+          !inputs_within_bounds(probs[i], r.inputs)) {
+        ++st.self_check_violations;
+      }
+      if (contact(i, r)) ++st.violations;
+      if (ref[i].ok()) gaps.push_back((r.cost - ref[i].cost) / std::max(ref[i].cost, 1e-6));
+    } else if (contact(i, r)) {
+      ++st.fallback_contacts;
+    }
+    if (!inputs_within_bounds(probs[i], r.inputs)) ++st.rate_violations;
+  }
+  const double n = std::max<double>(1.0, static_cast<double>(probs.size()));
+  st.median_us = quantile(times, 0.5);
+  st.p99_us = quantile(times, 0.99);
+  st.median_wall_us = quantile(wall, 0.5);
+  st.p99_wall_us = quantile(wall, 0.99);
+  st.feasible_rate = feasible / n;
+  st.mean_iterations = iterations / n;
+  st.both_solved = static_cast<int>(gaps.size());
+  st.cost_gap_median = quantile(gaps, 0.5);
+  st.cost_gap_p95 = quantile(gaps, 0.95);
+  st.within_1pct_rate = gaps.empty()
+                            ? 0.0
+                            : static_cast<double>(std::count_if(
+                                  gaps.begin(), gaps.end(), [](double g) { return g <= 0.01; })) /
+                                  static_cast<double>(gaps.size());
+  return st;
+}
+
 }  // namespace
 
 MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint64_t seed,
@@ -300,9 +400,12 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
   if (std::find(names.begin(), names.end(), "ipopt") == names.end()) names.push_back("ipopt");
   // IPOPT first: it is the reference of the cost gaps.
   std::stable_partition(names.begin(), names.end(), [](const auto& n) { return n == "ipopt"; });
+  // Independent problems: every solver starts cold (no warm start to carry).
+  ControlConfig cold = setup.control;
+  cold.ipopt.warm_start = false;
   std::vector<std::vector<MpcResult>> results(names.size());
   for (std::size_t si = 0; si < names.size(); ++si) {
-    auto solver = make_mpc_solver(names[si], setup.control);
+    auto solver = make_mpc_solver(names[si], cold);
     std::unique_ptr<MpcWorkspace> ws;
     MpcResult r;
     for (const MpcProblem& p : probs) {
@@ -311,44 +414,29 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
       results[si].push_back(r);
     }
   }
+  // The random problems' persons walk at constant velocity: their forecast
+  // is their true motion, so the check interpolates it between the steps.
+  std::vector<std::vector<double>> radii(probs.size());
+  for (std::size_t i = 0; i < probs.size(); ++i) {
+    for (const PredictedDisc& f : probs[i].persons) radii[i].push_back(f.radius_m);
+  }
+  auto random_contact = [&](std::size_t i, const MpcResult& r) {
+    const MpcProblem& p = probs[i];
+    const double dt = p.config.dt_s;
+    return independent_contact(
+        p, r.states, p.horizon(),
+        [&](int k, double t) {
+          const auto& q = p.persons[static_cast<std::size_t>(k)].positions;
+          const double pos = std::min(t / dt, static_cast<double>(q.size() - 1));
+          const std::size_t lo = std::min(static_cast<std::size_t>(pos), q.size() - 2);
+          return Vec2(q[lo] + (pos - static_cast<double>(lo)) * (q[lo + 1] - q[lo]));
+        },
+        radii[i]);
+  };
   const std::vector<MpcResult>& ref = results[0];
   double ipopt_median = 0.0, native_median = 0.0;
   for (std::size_t si = 0; si < names.size(); ++si) {
-    SolverBenchStats st;
-    st.name = names[si];
-    std::vector<double> times, wall, gaps;
-    int feasible = 0;
-    double iterations = 0.0;
-    for (std::size_t i = 0; i < probs.size(); ++i) {
-      const MpcResult& r = results[si][i];
-      times.push_back(r.solve_cpu_us);
-      wall.push_back(r.solve_time_us);
-      iterations += r.iterations;
-      if (r.claim_rejected) ++st.violations;
-      if (r.ok()) {
-        ++feasible;
-        if (evaluate(probs[i], r.inputs, {}, {}).max_violation > 1e-6 ||
-            !inputs_within_bounds(probs[i], r.inputs)) {
-          ++st.violations;
-        }
-        if (ref[i].ok()) gaps.push_back((r.cost - ref[i].cost) / std::max(ref[i].cost, 1e-6));
-      }
-    }
-    const double n = std::max<double>(1.0, static_cast<double>(probs.size()));
-    st.median_us = quantile(times, 0.5);
-    st.p99_us = quantile(times, 0.99);
-    st.median_wall_us = quantile(wall, 0.5);
-    st.p99_wall_us = quantile(wall, 0.99);
-    st.feasible_rate = feasible / n;
-    st.mean_iterations = iterations / n;
-    st.both_solved = static_cast<int>(gaps.size());
-    st.cost_gap_median = quantile(gaps, 0.5);
-    st.cost_gap_p95 = quantile(gaps, 0.95);
-    st.within_1pct_rate = gaps.empty()
-                              ? 0.0
-                              : static_cast<double>(std::count_if(
-                                    gaps.begin(), gaps.end(), [](double g) { return g <= 0.01; })) /
-                                    static_cast<double>(gaps.size());
+    SolverBenchStats st = summarize(names[si], probs, results[si], ref, random_contact);
     if (st.name == "ipopt") ipopt_median = st.median_us;
     if (st.name == "native") native_median = st.median_us;
     rep.solvers.push_back(st);
@@ -356,6 +444,63 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
   std::sort(rep.solvers.begin(), rep.solvers.end(),
             [](const auto& a, const auto& b) { return a.name < b.name; });
   rep.native_over_ipopt_median = ipopt_median > 0.0 ? native_median / ipopt_median : 0.0;
+
+  // Closed-loop sequences: a mission driven by the native solver, each tick's
+  // problem (tracked, noisy forecasts) solved by every solver from its own
+  // previous answer shifted one step — IPOPT warm (with its multipliers) and
+  // cold (the reference feed-forward), as a controller would call them.
+  {
+    Rng seq_rng = rng.derive(4);
+    const MissionRecord rec = record_mission(setup, seq_rng, problems);
+    const std::vector<MpcProblem> seq = mission_problems(setup, rec, seed * 2 + 13);
+    rep.sequence_problems = static_cast<int>(seq.size());
+    std::vector<double> person_radii(static_cast<std::size_t>(setup.persons),
+                                     setup.person_radius_m);
+    const std::vector<std::string> seq_names{"ipopt_warm", "ipopt_cold", "native"};
+    std::vector<std::vector<MpcResult>> seq_results(seq_names.size());
+    for (std::size_t si = 0; si < seq_names.size(); ++si) {
+      const bool warm = seq_names[si] != "ipopt_cold";
+      ControlConfig cfg = setup.control;
+      cfg.ipopt.warm_start = warm;
+      auto solver = make_mpc_solver(seq_names[si] == "native" ? "native" : "ipopt", cfg);
+      std::unique_ptr<MpcWorkspace> ws;
+      std::vector<RobotInput> previous, guess(static_cast<std::size_t>(setup.control.horizon));
+      MpcResult r;
+      for (std::size_t t = 0; t < seq.size(); ++t) {
+        if (t > 0 && rec.path_tick[t].first != rec.path_tick[t - 1].first) previous.clear();
+        if (warm) {
+          shift_inputs(seq[t], previous, guess);
+          solver->solve_into(seq[t], guess, ws, r);
+        } else {
+          solver->solve_into(seq[t], {}, ws, r);
+        }
+        previous = r.inputs;
+        seq_results[si].push_back(r);
+      }
+    }
+    auto seq_contact = [&](std::size_t t, const MpcResult& r) {
+      return independent_contact(
+          seq[t], r.states, seq[t].horizon(),
+          [&](int k, double after) { return rec.truth(t, k, after); }, person_radii);
+    };
+    double warm_median = 0.0, cold_median = 0.0, native_seq = 0.0;
+    for (std::size_t si = 0; si < seq_names.size(); ++si) {
+      SolverBenchStats st =
+          summarize(seq_names[si], seq, seq_results[si], seq_results[0], seq_contact);
+      // The executed step alone against the true motion.
+      for (std::size_t t = 0; t < seq.size(); ++t) {
+        st.first_step_contacts += independent_contact(
+            seq[t], seq_results[si][t].states, 1,
+            [&](int k, double after) { return rec.truth(t, k, after); }, person_radii);
+      }
+      if (st.name == "ipopt_warm") warm_median = st.median_us;
+      if (st.name == "ipopt_cold") cold_median = st.median_us;
+      if (st.name == "native") native_seq = st.median_us;
+      rep.sequence.push_back(st);
+    }
+    rep.native_over_ipopt_warm_median = warm_median > 0.0 ? native_seq / warm_median : 0.0;
+    rep.native_over_ipopt_cold_sequence_median = cold_median > 0.0 ? native_seq / cold_median : 0.0;
+  }
 
   // Knowledge base: lookup times.
   Rng kb_rng = rng.derive(2);

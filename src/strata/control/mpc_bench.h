@@ -8,6 +8,7 @@
 /// the kitchen and the planning layer's reference trajectories.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -48,8 +49,16 @@ struct SolverBenchStats {
   double median_wall_us = 0.0;  ///< of the wall-clock time
   double p99_wall_us = 0.0;
   double feasible_rate = 0.0;
-  int violations = 0;  ///< reported feasible yet violating on exact simulation, plus refuted claims
-  double cost_gap_median = 0.0;  ///< (J − J_ipopt)/max(J_ipopt, 1e-6), problems both solved
+  /// Answers the solver reported feasible whose motion, checked independently
+  /// at kCheckSubsteps points per Δt over the horizon, brings the robot's disc
+  /// into a person's (at the person's true position, not the forecast) or
+  /// into a wall (the distance field).
+  int violations = 0;
+  int self_check_violations = 0;  ///< feasible claims refuted by exact simulation (evaluate)
+  int fallback_contacts = 0;      ///< the same check on answers that were the braking fallback
+  int rate_violations = 0;        ///< answers outside the input or input-rate bounds
+  int first_step_contacts = 0;    ///< sequences: contacts within the executed step only
+  double cost_gap_median = 0.0;   ///< (J − J_ipopt)/max(J_ipopt, 1e-6), problems both solved
   double cost_gap_p95 = 0.0;
   double within_1pct_rate = 0.0;
   int both_solved = 0;
@@ -110,7 +119,26 @@ struct MpcBenchReport {
   std::vector<SolverBenchStats> solvers;
   KbBenchStats kb;
   double native_over_ipopt_median = 0.0;  ///< median time ratio
+  /// Closed-loop sequences (a mission's ticks): "native", "ipopt_warm"
+  /// (from its shifted previous answer and multipliers; the cost reference),
+  /// "ipopt_cold" (from the reference feed-forward).
+  int sequence_problems = 0;
+  std::vector<SolverBenchStats> sequence;
+  double native_over_ipopt_warm_median = 0.0;  ///< native / warm IPOPT, median thread CPU time
+  double native_over_ipopt_cold_sequence_median = 0.0;
 };
+
+/// Sub-steps per Δt of the independent contact check.
+inline constexpr int kCheckSubsteps = 10;
+
+/// The independent check: does the motion of `states` (the automaton's
+/// straight steps, sampled at kCheckSubsteps points each, over the first
+/// `steps` steps) bring the robot's disc into a person's disc at
+/// truth(i, t) (person i, t seconds after t_k; radii[i]) or into a wall (the
+/// problem's distance field)? Uses neither the forecasts nor the margins.
+bool independent_contact(const MpcProblem& p, std::span<const RobotState> states, int steps,
+                         const std::function<Vec2(int, double)>& truth,
+                         std::span<const double> radii);
 
 /// Runs `solvers` (registry names; "ipopt" is added as the reference if
 /// missing) on `problems` random problems and the knowledge-base replay. If

@@ -295,6 +295,20 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   s.mpc_solves = static_cast<std::int64_t>(times.size());
   s.mpc_median_us = percentile(times, 0.5);
   s.mpc_p99_us = percentile(times, 0.99);
+  {
+    std::vector<double> by_source[3];  // optimised, kb hit, fallback
+    for (const MpcSolveRecord& m : trace.mpc) {
+      by_source[m.used_fallback ? 2 : (m.kb == "hit" ? 1 : 0)].push_back(m.solve_time_us);
+    }
+    MissionSummary::MpcTimes* out[3] = {&s.mpc_optimised, &s.mpc_kb_hit, &s.mpc_fallback};
+    for (int k = 0; k < 3; ++k) {
+      out[k]->solves = static_cast<std::int64_t>(by_source[k].size());
+      for (double t : by_source[k]) out[k]->total_us += t;
+      s.mpc_total_us += out[k]->total_us;
+      out[k]->median_us = percentile(by_source[k], 0.5);
+      out[k]->p99_us = percentile(by_source[k], 0.99);
+    }
+  }
   s.infeasible_solves = trace.infeasible_solves;
   s.kb_hits = trace.kb_hits;
   s.kb_lookups = trace.kb_lookups;

@@ -83,6 +83,17 @@ struct MissionSummary {
   std::int64_t infeasible_solves = 0;
   std::int64_t kb_hits = 0;
   std::int64_t kb_lookups = 0;
+  /// The MPC solve times (wall, µs) by where the command came from: the
+  /// solver's optimised answer, a knowledge-base hit (no optimisation), or
+  /// the braking fallback (the solver's answer was unusable).
+  struct MpcTimes {
+    std::int64_t solves = 0;
+    double median_us = 0.0;
+    double p99_us = 0.0;
+    double total_us = 0.0;
+  };
+  MpcTimes mpc_optimised{}, mpc_kb_hit{}, mpc_fallback{};
+  double mpc_total_us = 0.0;  ///< all MPC solves of the mission together
   /// Every delivery done within the time limit, with no contact of either
   /// kind and none with a static obstacle.
   bool success = false;

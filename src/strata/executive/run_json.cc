@@ -48,6 +48,16 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["infeasible_solves"] = s.infeasible_solves;
   j["kb_hits"] = s.kb_hits;
   j["kb_lookups"] = s.kb_lookups;
+  const auto times = [](const MissionSummary::MpcTimes& t) {
+    return nlohmann::json{{"solves", t.solves},
+                          {"median_us", t.median_us},
+                          {"p99_us", t.p99_us},
+                          {"total_us", t.total_us}};
+  };
+  j["mpc_by_source"] = {{"optimised", times(s.mpc_optimised)},
+                        {"kb_hit", times(s.mpc_kb_hit)},
+                        {"fallback", times(s.mpc_fallback)}};
+  j["mpc_total_us"] = s.mpc_total_us;
   j["success"] = s.success;
   j["final_mode"] = s.final_mode;
   return j;
