@@ -28,13 +28,6 @@ RobotInput braking_input(const RobotParams& robot, const RobotInput& u, double d
           toward_zero(u[1], robot.turn_accel_limit_rad_s2 * dt_s)};
 }
 
-RobotInput rate_limited(const RobotParams& robot, const RobotInput& current,
-                        const RobotInput& wanted, double dt_s) {
-  const RobotInput du(robot.accel_limit_m_s2 * dt_s, robot.turn_accel_limit_rad_s2 * dt_s);
-  const RobotInput u = wanted.cwiseMax(current - du).cwiseMin(current + du);
-  return u.cwiseMax(robot.input_min()).cwiseMin(robot.input_max());
-}
-
 BrakingCheck check_braking(const RobotParams& robot, const RobotState& x0, const RobotInput& u0,
                            std::span<const PersonForecast> persons, double t_s,
                            const BrakingCheckConfig& config) {
@@ -89,7 +82,7 @@ SafeCommand passive_safety(const RobotParams& robot, const RobotState& x, const 
                            double t_s, const BrakingCheckConfig& config) {
   const RobotInput brake = braking_input(robot, current, config.dt_s);
   if (wanted.allFinite()) {
-    const RobotInput u = rate_limited(robot, current, wanted, config.dt_s);
+    const RobotInput u = limit_input_rate(robot, current, wanted, config.dt_s);
     if (check_braking(robot, x, u, persons, t_s, config).safe) return {u, false, false};
     if (u == brake) return {brake, false, true};
   }

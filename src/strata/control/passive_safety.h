@@ -34,11 +34,6 @@ struct BrakingCheckConfig {
 /// its acceleration limit (at once with an infinite limit).
 RobotInput braking_input(const RobotParams& robot, const RobotInput& u, double dt_s);
 
-/// `wanted` as the robot can apply it after `current`: within the
-/// acceleration limits of one step, then within the input bounds.
-RobotInput rate_limited(const RobotParams& robot, const RobotInput& current,
-                        const RobotInput& wanted, double dt_s);
-
 struct BrakingCheck {
   bool safe = true;
   /// Smallest clearance beyond both radii (and the margin) along the

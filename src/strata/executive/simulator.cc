@@ -128,13 +128,9 @@ StepResult WorldSimulator::step(const RobotInput& u) {
   const PersonBody robot{.position = robot_pose().position(),
                          .velocity = robot_velocity_,
                          .radius_m = robot_params_.radius_m};
-  // The base reaches the commanded input only as fast as its acceleration
-  // limits let it; the automaton then saturates to U.
-  const RobotInput du(robot_params_.accel_limit_m_s2 * dt_s_,
-                      robot_params_.turn_accel_limit_rad_s2 * dt_s_);
-  input_ = u.cwiseMax(input_ - du).cwiseMin(input_ + du);
-  input_ = input_.cwiseMax(robot_params_.input_min()).cwiseMin(robot_params_.input_max());
-  const StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(input_), shared_, dt_s_);
+  applied_input_ = limit_input_rate(robot_params_, applied_input_, u, dt_s_);
+  StepResult result = robot_ha_.step(robot_, Eigen::VectorXd(applied_input_), shared_, dt_s_);
+  result.input_saturated = result.input_saturated || (applied_input_.array() != u.array()).any();
   robot_velocity_ = (robot_pose().position() - robot.position) / dt_s_;
   bodies_.clear();
   for (const PersonAutomaton& p : persons_) {

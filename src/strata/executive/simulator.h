@@ -57,8 +57,13 @@ class WorldSimulator {
   /// The stream of the crowd's draws, beyond the persons' 1 + i.
   static constexpr std::uint64_t kCrowdStream = 1u << 20;
 
-  /// Advances the world by one Δt with robot input u (saturated to U).
+  /// Advances the world by one Δt with robot input u commanded: the base
+  /// applies limit_input_rate(robot, robot_input(), u, Δt) (hybrid/robot.h),
+  /// so it cannot stop or turn at once when its acceleration is limited.
   StepResult step(const RobotInput& u);
+  /// The input applied in the last step (zero before the first: the robot
+  /// starts at rest). What the MPC's previous_input is.
+  const RobotInput& robot_input() const { return applied_input_; }
 
   double dt_s() const { return dt_s_; }
   /// t_k = k·Δt (computed from k, so it does not drift).
@@ -75,9 +80,6 @@ class WorldSimulator {
   /// Every person's position, absent ones included (where they left or will
   /// appear: check persons()[i].present() before using one).
   std::vector<Vec2> person_positions() const;
-  /// The input applied over the last step, after the acceleration limits
-  /// (zero before the first).
-  RobotInput robot_input() const { return input_; }
   /// The recorded time at t = 0 of the crowd's replay; NaN without a crowd.
   double crowd_start_s() const { return crowd_start_s_; }
   /// The robot's velocity over its last step, m/s (zero before the first).
@@ -96,7 +98,7 @@ class WorldSimulator {
   std::vector<PersonBody> others_;  // scratch: all but the one stepped
   const DistanceField* walls_ = nullptr;
   Vec2 robot_velocity_ = Vec2::Zero();
-  RobotInput input_ = RobotInput::Zero();
+  RobotInput applied_input_ = RobotInput::Zero();
   SharedVariables shared_;
   Rng sensing_rng_;
   double crowd_start_s_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -76,7 +77,7 @@ Outcome drive_at(double v0, double theta, double speed, double tau, bool filter)
   for (int k = 0; k < 100; ++k) {
     const double t = k * dt;
     const PersonForecast f = exact_forecast(q, v, t, 3.0);
-    RobotInput applied = rate_limited(robot, u, wanted, dt);
+    RobotInput applied = limit_input_rate(robot, u, wanted, dt);
     if (filter) {
       const SafeCommand s = passive_safety(robot, x, u, wanted, {&f, 1}, t, cfg);
       applied = s.input;
@@ -146,11 +147,13 @@ TEST(PassiveSafety, BrakingFollowsTheAccelerationLimits) {
   const RobotInput b = braking_input(robot, RobotInput(0.55, -0.1), 0.1);
   EXPECT_NEAR(b[0], 0.45, 1e-12);
   EXPECT_NEAR(b[1], 0.0, 1e-12);
-  const RobotParams paper;  // infinite limits: stops at once
+  RobotParams paper;  // the paper's robot: stops at once
+  paper.accel_limit_m_s2 = std::numeric_limits<double>::infinity();
+  paper.turn_accel_limit_rad_s2 = std::numeric_limits<double>::infinity();
   EXPECT_EQ(braking_input(paper, RobotInput(1.0, 1.0), 0.1), RobotInput::Zero());
-  EXPECT_EQ(rate_limited(paper, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1),
+  EXPECT_EQ(limit_input_rate(paper, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1),
             RobotInput(0.7, -0.3));
-  EXPECT_NEAR(rate_limited(robot, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1)[0], 0.1, 1e-12);
+  EXPECT_NEAR(limit_input_rate(robot, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1)[0], 0.1, 1e-12);
 }
 
 TEST(PassiveSafety, AStandingRobotIsSafeAndANonFiniteCommandIsNeverApplied) {
