@@ -96,7 +96,10 @@ knowledge_base:
 # `yield` (from any of them, when a walking person's forecast over
 # executive.evade_horizon_s reaches the robot's spot) steps out of the
 # person's way by a long-horizon escape (executive/evasion.h) and drives on
-# once the threat is gone and the way is clear. The
+# once the threat is gone and the way is clear. `blind` (no person
+# measurements for 0.3 s: the tracker's constant-velocity coasting errs by
+# a·t²/2 < 0.1 m for a pedestrian's 2 m/s², the person margin) brakes to
+# rest and waits once the persons are seen again. The
 # planner's and the MPC's algorithms default to planning.learner and
 # control.solver (write `planner: q-learning` in a mode to pin one).
 adaptation:
@@ -109,6 +112,7 @@ adaptation:
     holder: hold_position
     evader: evade_persons
     kb: knowledge_base
+    braker: brake
   channels:
     - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
     - {id: persons, from: sensor.persons, to: tracker.persons}
@@ -131,6 +135,7 @@ adaptation:
       transitions:
         - {to: done, when: "tasks_left == 0", priority: 100}
         - {to: yield, when: "person_threat", priority: 20}
+        - {to: blind, when: "blind_s > 0.25", priority: 90}
       modes:
         drive:
           components: [planner, mpc]
@@ -150,5 +155,9 @@ adaptation:
           transitions:
             - {to: handle, when: "goal_reached && !person_threat", priority: 5}
             - {to: drive, when: "time_in_mode_s >= 1 && !person_threat && way_clear"}
+    blind:
+      components: [sensor, tracker, tasks, kb, braker]
+      transitions:
+        - {to: wait, when: "blind_s == 0"}
     done:
       components: [sensor, tasks]

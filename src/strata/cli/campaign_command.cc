@@ -33,6 +33,7 @@
 #include "strata/cli/mission_output.h"
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
+#include "strata/executive/faults.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/hybrid/person_model.h"
@@ -52,6 +53,7 @@ struct CampaignOptions {
   int jobs = 0;              ///< 0: all cores
   std::string shard;         ///< "I/N"
   bool no_experience = false;
+  std::string faults;  ///< "random": one fault per mission drawn from its seed
 };
 
 // The scenario of one episode: every waypoint moved by up to 0.3 m in each
@@ -180,11 +182,13 @@ std::string models_of(const Scenario& sc) {
   return out.empty() ? "none" : out;
 }
 
-MissionSummary run_one(CampaignScenario& cs, std::uint64_t seed, const std::string& out_dir) {
+MissionSummary run_one(CampaignScenario& cs, std::uint64_t seed, const std::string& out_dir,
+                       bool random_fault) {
   const Scenario sc = randomise(cs.base, Rng(cs.base.seed).derive(1000 + seed));
   PlanningLease planning(cs);
   MissionOptions mo{
       .seed = seed, .executive = cs.exec, .planning = planning.get(), .record_samples = false};
+  if (random_fault) mo.faults.push_back(draw_random_fault(seed));
   std::filesystem::path dir;
   std::ofstream csv;
   if (!out_dir.empty()) {
@@ -212,6 +216,9 @@ MissionSummary run_one(CampaignScenario& cs, std::uint64_t seed, const std::stri
 int run_campaign(const CampaignOptions& opt) {
   if (opt.first_seed > std::numeric_limits<std::uint64_t>::max() - (opt.seeds - 1)) {
     throw InputError({}, "--first-seed", "the seeds would wrap around past 2^64 - 1");
+  }
+  if (!opt.faults.empty() && opt.faults != "random") {
+    throw InputError({}, "--faults", "must be 'random', got '" + opt.faults + "'");
   }
   if (!opt.person_model.empty()) {
     const std::vector<std::string> names = person_model_names();
@@ -255,7 +262,8 @@ int run_campaign(const CampaignOptions& opt) {
     CampaignScenario& cs = *scenarios[static_cast<std::size_t>(index / per_scenario)];
     const std::uint64_t seed =
         opt.first_seed + static_cast<std::uint64_t>(lo + index % per_scenario);
-    slots[static_cast<std::size_t>(index)].summary = run_one(cs, seed, opt.out_dir);
+    slots[static_cast<std::size_t>(index)].summary =
+        run_one(cs, seed, opt.out_dir, opt.faults == "random");
     wall[static_cast<std::size_t>(index)] =
         slots[static_cast<std::size_t>(index)].summary.wall_time_s;
     bar.tick(slots[static_cast<std::size_t>(index)].summary.success);
@@ -314,6 +322,7 @@ int run_campaign(const CampaignOptions& opt) {
     if (it.value().is_array() || it.value().is_object()) continue;
     std::cout << fmt::format("{:<24} {}\n", it.key(), it.value().dump());
   }
+  if (j.contains("faults")) std::cout << fmt::format("{:<24} {}\n", "faults", j["faults"].dump());
   return 0;
 }
 
@@ -357,6 +366,10 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
                   "--json with `strata campaign-merge`)");
   cmd->add_flag("--no-experience", opt->no_experience,
                 "missions share no experience store (campaigns have none yet: the default)");
+  cmd->add_option("--faults", opt->faults,
+                  "random: inject one fault per mission, drawn from its seed (kind, time in\n"
+                  "[5, 60) s and size; see `run --fault`); the JSON gets a `faults` block\n"
+                  "(missions, successes, contacts by kind) and each per_seed row its fault");
   cmd->add_flag("--json", opt->json, "print JSON");
   cmd->add_option("--out", opt->out_dir,
                   "write every episode's run folder (run.json, trajectory.csv, figures) to "

@@ -29,27 +29,62 @@ void put_campaign_keys(nlohmann::json& out, const nlohmann::json& agg) {
 nlohmann::json mission_row(std::uint64_t seed, const MissionSummary& s) {
   const bool blameless = s.deliveries_done == s.deliveries_total && s.collisions_static == 0 &&
                          s.collisions_person_moving == 0;
-  return {{"seed", seed},
-          {"success", s.success},
-          {"blameless", blameless},
-          {"timeout", s.timeout},
-          {"deliveries_done", s.deliveries_done},
-          {"deliveries_total", s.deliveries_total},
-          {"collisions", s.collisions_person + s.collisions_static},
-          {"collisions_static", s.collisions_static},
-          {"collisions_robot_moving", s.collisions_person_moving},
-          {"contacts_robot_on_person", s.contacts_robot_on_person},
-          {"contacts_person_on_robot", s.contacts_person_on_robot},
-          {"min_clearance_m", number_or_null(s.min_person_clearance_m)},
-          {"sim_time_s", s.sim_time_s},
-          {"time_to_complete_s", number_or_null(s.time_to_complete_s)},
-          {"path_length_m", s.distance_m},
-          {"intimate_intrusion_s", s.intimate_intrusion_s},
-          {"personal_intrusion_s", s.personal_intrusion_s},
-          {"freezing_s", s.freezing_s},
-          {"freezing_fraction", s.freezing_fraction},
-          {"replans", s.replans},
-          {"infeasible_solves", s.infeasible_solves}};
+  nlohmann::json row = {{"seed", seed},
+                        {"success", s.success},
+                        {"blameless", blameless},
+                        {"timeout", s.timeout},
+                        {"deliveries_done", s.deliveries_done},
+                        {"deliveries_total", s.deliveries_total},
+                        {"collisions", s.collisions_person + s.collisions_static},
+                        {"collisions_static", s.collisions_static},
+                        {"collisions_robot_moving", s.collisions_person_moving},
+                        {"contacts_robot_on_person", s.contacts_robot_on_person},
+                        {"contacts_person_on_robot", s.contacts_person_on_robot},
+                        {"min_clearance_m", number_or_null(s.min_person_clearance_m)},
+                        {"sim_time_s", s.sim_time_s},
+                        {"time_to_complete_s", number_or_null(s.time_to_complete_s)},
+                        {"path_length_m", s.distance_m},
+                        {"intimate_intrusion_s", s.intimate_intrusion_s},
+                        {"personal_intrusion_s", s.personal_intrusion_s},
+                        {"freezing_s", s.freezing_s},
+                        {"freezing_fraction", s.freezing_fraction},
+                        {"replans", s.replans},
+                        {"infeasible_solves", s.infeasible_solves}};
+  if (!s.faults.empty()) row["faults"] = s.faults;
+  return row;
+}
+
+// The missions with injected faults (rows with "faults"), by the kind of
+// their first fault: missions, successes, timeouts and contacts.
+nlohmann::json faults_summary(const nlohmann::json& rows) {
+  nlohmann::json by_kind = nlohmann::json::object();
+  std::int64_t missions = 0, successes = 0, contacts = 0;
+  for (const nlohmann::json& r : rows) {
+    if (!r.contains("faults") || r.at("faults").empty()) continue;
+    const std::string text = r.at("faults").at(0).get<std::string>();
+    nlohmann::json& k = by_kind[text.substr(0, text.find('@'))];
+    if (k.is_null()) k = {{"missions", 0}, {"successes", 0}, {"timeouts", 0}, {"contacts", 0}};
+    const bool ok = r.at("success").get<bool>();
+    const std::int64_t c = r.at("contacts_robot_on_person").get<std::int64_t>() +
+                           r.at("contacts_person_on_robot").get<std::int64_t>();
+    k["missions"] = k["missions"].get<std::int64_t>() + 1;
+    k["successes"] = k["successes"].get<std::int64_t>() + (ok ? 1 : 0);
+    k["timeouts"] = k["timeouts"].get<std::int64_t>() + (r.at("timeout").get<bool>() ? 1 : 0);
+    k["contacts"] = k["contacts"].get<std::int64_t>() + c;
+    ++missions;
+    successes += ok ? 1 : 0;
+    contacts += c;
+  }
+  for (auto it = by_kind.begin(); it != by_kind.end(); ++it) {
+    nlohmann::json& k = it.value();
+    k["success_rate"] = campaign_rate(k["successes"].get<std::int64_t>(),
+                                      static_cast<std::size_t>(k["missions"].get<std::int64_t>()));
+  }
+  return {{"missions", missions},
+          {"successes", successes},
+          {"success_rate", campaign_rate(successes, static_cast<std::size_t>(missions))},
+          {"contacts", contacts},
+          {"by_kind", by_kind}};
 }
 
 nlohmann::json aggregate_rows(const nlohmann::json& rows) {
@@ -116,6 +151,9 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   j["freezing_fraction"] = mission_time > 0.0 ? freezing / mission_time : 0.0;
   j["replans"] = replans;
   j["infeasible_solves"] = infeasible;
+  const bool faulty = std::any_of(rows.begin(), rows.end(),
+                                  [](const nlohmann::json& r) { return r.contains("faults"); });
+  if (faulty) j["faults"] = faults_summary(rows);
   return j;
 }
 

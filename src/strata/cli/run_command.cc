@@ -30,6 +30,7 @@ struct RunOptions {
   std::vector<std::string> settings;
   bool json = false;
   bool no_figures = false;
+  std::vector<std::string> faults;  // KIND@T[:A[:B]]
 };
 
 int run(const RunOptions& opt) {
@@ -37,6 +38,12 @@ int run(const RunOptions& opt) {
   const Scenario scenario = load_with_settings(opt.scenario, opt.settings, mo.executive);
   const std::uint64_t seed = opt.seed.value_or(scenario.seed);
   mo.seed = seed;
+  for (const std::string& text : opt.faults) {
+    std::string error;
+    const std::optional<FaultSpec> f = parse_fault_text(text, error);
+    if (!f) throw InputError({}, "--fault", error);
+    mo.faults.push_back(*f);
+  }
   const std::filesystem::path out_dir =
       opt.out_dir.empty()
           ? std::filesystem::path("runs") / fmt::format("{}-{}", scenario.name, seed)
@@ -118,6 +125,14 @@ void add_run_command(CLI::App& app, int& exit_code) {
          "key=value for any scenario parameter (planning.*, control.*, knowledge_base.*,\n"
          "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius);\n"
          "one per --set, repeat it for more")
+      ->allow_extra_args(false);
+  cmd->add_option("--fault", opt->faults,
+                  "KIND@T[:A[:B]]: inject a fault at simulated time T s (repeat for more):\n"
+                  "sensor_dropout@T[:D=3] no person measurements for D s; person_jump@T[:M=2]\n"
+                  "the nearest person measured M m off for one tick; nan_measurement@T a NaN\n"
+                  "pose and person measurements for one tick; solver_timeout@T[:D=2] no MPC\n"
+                  "solution for D s; slow_tick@T[:D=2[:F=3]] for D s the control loop runs only\n"
+                  "every F ticks (the robot drives the held command in between)")
       ->allow_extra_args(false);
   cmd->add_flag("--json", opt->json, "print the summary as JSON");
   cmd->add_flag("--no-figures", opt->no_figures,

@@ -34,6 +34,8 @@ const char* to_string(MpcStatus s) {
       return "invalid_problem";
     case MpcStatus::kNumericalError:
       return "numerical_error";
+    case MpcStatus::kTimeout:
+      return "timeout";
   }
   return "unknown";
 }
@@ -114,6 +116,12 @@ void MpcSolver::solve_into(const MpcProblem& problem, std::span<const RobotInput
 
   const MpcHookResult hook = do_solve(problem, *workspace, u);
   out.iterations = hook.iterations;
+  if (hook.timed_out) {
+    out.status = MpcStatus::kTimeout;
+    use_fallback();
+    finish();
+    return;
+  }
   bool finite = true;
   for (const RobotInput& v : out.inputs) finite = finite && v.allFinite();
   if (!finite) {

@@ -24,6 +24,7 @@ enum class MpcStatus : int {
   kInfeasible,      ///< no feasible solution found; `cause` says which constraint
   kInvalidProblem,  ///< the problem failed validation (NaN, dimensions)
   kNumericalError,  ///< the solver produced a non-finite answer
+  kTimeout,         ///< no answer within the solver's time (the braking fallback)
 };
 const char* to_string(MpcStatus s);
 
@@ -72,6 +73,8 @@ struct MpcHookResult {
   bool claims_feasible = false;
   bool converged = false;
   int iterations = 0;
+  /// No answer in time: `inputs` are ignored, the result is kTimeout.
+  bool timed_out = false;
 };
 
 class MpcSolver {
@@ -94,6 +97,16 @@ class MpcSolver {
 
  protected:
   explicit MpcSolver(std::string name) : name_(std::move(name)) {}
+  /// The hooks of another solver, for a solver that wraps one (the fault
+  /// injection of executive/fault_solver.h): the base's checks run once.
+  static std::unique_ptr<MpcWorkspace> make_workspace_of(const MpcSolver& inner,
+                                                         const MpcDims& dims) {
+    return inner.do_make_workspace(dims);
+  }
+  static MpcHookResult solve_hook_of(const MpcSolver& inner, const MpcProblem& problem,
+                                     MpcWorkspace& workspace, std::span<RobotInput> inputs) {
+    return inner.do_solve(problem, workspace, inputs);
+  }
 
  private:
   virtual std::unique_ptr<MpcWorkspace> do_make_workspace(const MpcDims& dims) const = 0;

@@ -11,10 +11,12 @@
 ///   hold_position   holds a safe pose: MPC towards the pose where it was activated
 ///   evade_persons   steps out of walking persons' forecast ways (evasion.h)
 ///   knowledge_base  the control layer's knowledge base (its size)
+///   brake           brakes to rest (mode `blind`: the robot cannot see the persons)
 ///
 /// Ports (inputs ← outputs), with the predicate variables they expose:
 ///
-///   robot_sensor:   → pose (pose), persons (person_tracks, raw measurements)
+///   robot_sensor:   → pose (pose), persons (person_tracks, raw measurements),
+///                   blind_s (seconds since the last frame of person measurements)
 ///   person_tracker: pose, persons → tracks, min_person_distance (clearance, m), way_clear (flag),
 ///                   person_threat (flag: a walking person's forecast reaches the robot's spot)
 ///   task_list:      pose → goal (pose), goal_reached (flag), tasks_left (number)
@@ -23,6 +25,7 @@
 ///   hold_position:  pose, tracks? → command (mpc_result), holding (flag)
 ///   evade_persons:  pose, tracks → command (mpc_result), evading (flag)
 ///   knowledge_base: → kb_size (number)
+///   brake:          → command (mpc_result: zero speed and turn rate)
 ///
 /// The executive applies the `command` of the active component that has one
 /// (at most one may be active: the mode switch diagram rejects the variable
@@ -43,6 +46,7 @@
 
 namespace strata {
 
+class FaultSchedule;
 class KnowledgeBase;
 class PersonTrails;
 class PlanningLayer;
@@ -59,6 +63,8 @@ struct MissionContext {
   /// The persons' observed ways, written by person_tracker and read by
   /// evade_persons (nullptr: constant-velocity forecasts only).
   PersonTrails* trails = nullptr;
+  /// The faults injected into the mission (faults.h); nullptr: none.
+  FaultSchedule* faults = nullptr;
   std::uint64_t seed = 1;
   bool record_mpc = true;  ///< keep every MPC solve in the trace
   /// Also keep what each solve and forecast looked like (positions, for the replay page).

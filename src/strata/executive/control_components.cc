@@ -22,6 +22,7 @@
 #include "strata/control/person_prediction.h"
 #include "strata/executive/components.h"
 #include "strata/executive/evasion.h"
+#include "strata/executive/fault_solver.h"
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/knowledge/knowledge_base.h"
@@ -195,8 +196,6 @@ class TrackerComponent final : public Component {
     const PersonTracks* measured = c.input_as<PersonTracks>("persons");
     if (pose == nullptr || measured == nullptr) return;
     const double t = c.time_s();
-    const double dt = last_s_ < 0 ? ctx_.scenario->control.dt_s : t - last_s_;
-    last_s_ = t;
     PersonTracks tracks;
     tracks.reserve(measured->size());
     double min_clearance = std::numeric_limits<double>::infinity();
@@ -208,12 +207,22 @@ class TrackerComponent final : public Component {
                                                 std::max(ctx_.scenario->measurement_noise_m, 1e-4),
                                                 m.radius_m))
                  .first;
+        seen_.push_back({m.name, -1.0});
       }
-      it->second.update(m.position, dt > 0 ? dt : ctx_.scenario->control.dt_s);
-      PersonTrack tr{.name = m.name,
-                     .position = it->second.position(),
-                     .velocity = it->second.velocity(),
-                     .radius_m = m.radius_m};
+      auto& [name, updated_s] = *std::find_if(seen_.begin(), seen_.end(),
+                                              [&](const auto& e) { return e.first == m.name; });
+      const double dt = updated_s < 0 ? ctx_.scenario->control.dt_s : t - updated_s;
+      if (it->second.update(m.position, dt > 0 ? dt : ctx_.scenario->control.dt_s)) updated_s = t;
+    }
+    // Every person seen so far, in the order first seen: one not measured
+    // now (a dropped or rejected measurement) coasts at its fitted velocity.
+    for (const auto& [name, updated_s] : seen_) {
+      const PersonTracker& f = trackers_.at(name);
+      if (!f.initialised()) continue;
+      PersonTrack tr{.name = name,
+                     .position = f.position() + f.velocity() * (t - updated_s),
+                     .velocity = f.velocity(),
+                     .radius_m = f.radius_m()};
       min_clearance = std::min(min_clearance, (tr.position - pose->position()).norm() -
                                                   tr.radius_m - ctx_.scenario->robot.radius_m);
       tracks.push_back(std::move(tr));
@@ -228,6 +237,7 @@ class TrackerComponent final : public Component {
     if (ctx_.trails != nullptr) {
       for (std::size_t i = 0; i < measured->size(); ++i) {
         const PersonTrack& m = (*measured)[i];
+        if (!m.position.allFinite()) continue;  // rejected above
         ctx_.trails->observe(static_cast<int>(i), m.position, m.radius_m, t, s);
       }
     }
@@ -250,7 +260,8 @@ class TrackerComponent final : public Component {
   std::map<std::string, PersonTracker, std::less<>> trackers_;
   PersonTracks tracks_;
   std::vector<ForecastPath> forecasts_;
-  double last_s_ = -1.0;
+  // (name, time of its last accepted measurement), in the order first seen.
+  std::vector<std::pair<std::string, double>> seen_;
 };
 
 // The MPC problem at the current tick from the component's inputs.
@@ -347,7 +358,7 @@ class MpcComponent final : public Component {
     if (name == solver_name_) return;
     solver_name_ = name;
     guided_.reset();
-    solver_ = make_mpc_solver(name, ctx_.scenario->control);
+    solver_ = with_solver_faults(make_mpc_solver(name, ctx_.scenario->control), ctx_);  // faults
     if (ctx_.kb != nullptr) guided_ = std::make_unique<ExperienceGuidedMpc>(*solver_, *ctx_.kb);
     previous_.clear();
   }
@@ -446,7 +457,7 @@ class HoldComponent final : public Component {
         algorithm.empty() ? ctx_.scenario->control.solver : std::string(algorithm);
     if (name == solver_name_) return;
     solver_name_ = name;
-    solver_ = make_mpc_solver(name, ctx_.scenario->control);
+    solver_ = with_solver_faults(make_mpc_solver(name, ctx_.scenario->control), ctx_);  // faults
     workspace_.reset();
     previous_.clear();
   }

@@ -14,6 +14,7 @@
 #include "strata/adaptation/mode_switch_diagram.h"
 #include "strata/core/geometry.h"
 #include "strata/executive/components.h"
+#include "strata/executive/faults.h"
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/executive/simulator.h"
@@ -36,6 +37,7 @@ constexpr const char* kDefaultAdaptation = R"(adaptation:
     holder: hold_position
     evader: evade_persons
     kb: knowledge_base
+    braker: brake
   channels:
     - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
     - {id: persons, from: sensor.persons, to: tracker.persons}
@@ -58,6 +60,10 @@ constexpr const char* kDefaultAdaptation = R"(adaptation:
       transitions:
         - {to: done, when: "tasks_left == 0", priority: 100}
         - {to: yield, when: "person_threat", priority: 20}
+        # Blind (no person measurements, faults.h): the tracker coasts for
+        # 0.3 s, in which constant velocity errs by a·t²/2 < 0.1 m for a
+        # pedestrian's 2 m/s² (the person margin); then brake to rest.
+        - {to: blind, when: "blind_s > 0.25", priority: 90}
       modes:
         drive:
           components: [planner, mpc]
@@ -77,6 +83,10 @@ constexpr const char* kDefaultAdaptation = R"(adaptation:
           transitions:
             - {to: handle, when: "goal_reached && !person_threat", priority: 5}
             - {to: drive, when: "time_in_mode_s >= 1 && !person_threat && way_clear"}
+    blind:
+      components: [sensor, tracker, tasks, kb, braker]
+      transitions:
+        - {to: wait, when: "blind_s == 0"}
     done:
       components: [sensor, tasks]
 )";
@@ -143,6 +153,9 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     const double res = sc.grid.resolution();
     trails.enable_way_map(Vec2(o.x, o.y), Vec2(sc.grid.width() * res, sc.grid.height() * res));
   }
+  std::vector<FaultSpec> fault_specs = sc.faults;
+  fault_specs.insert(fault_specs.end(), opt.faults.begin(), opt.faults.end());
+  FaultSchedule faults(std::move(fault_specs), world.dt_s(), result.seed);
   MissionContext ctx{.scenario = &sc,
                      .config = &opt.executive,
                      .world = &world,
@@ -151,6 +164,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                      .planning = planning,
                      .trace = &trace,
                      .trails = &trails,
+                     .faults = faults.empty() ? nullptr : &faults,
                      .seed = result.seed,
                      .record_mpc = true,
                      .record_horizons = opt.record_samples};
@@ -198,12 +212,19 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   for (const PersonSpec& p : sc.persons) radii.push_back(p.radius_m);
 
   std::vector<Vec2> before = world.person_positions();
+  // slow_tick (faults.h): the control loop runs at next_control_s, and the
+  // robot drives the held command until then.
+  double next_control_s = 0.0;
+  RobotInput held = RobotInput::Zero();
   for (std::int64_t k = 0; k < max_steps && !tasks.done(); ++k) {
     const double t = world.time_s();
+    faults.advance(t, trace);
+    const bool control_tick = t >= next_control_s - 1e-9;
+    if (control_tick) next_control_s = t + faults.tick_factor(t) * dt;
     std::vector<std::int64_t> steps_before;
     for (const std::string& a : actuators)
       steps_before.push_back(system.component(a)->step_count());
-    system.step(t);
+    if (control_tick) system.step(t);
     if (tasks.leg() != logged_leg || tasks.goal() != logged_goal) {
       if (logged_goal != nullptr) {
         spdlog::info("{}: t {:.1f} s: leg {} ends at {} after {:.1f} s", label, t, logged_leg + 1,
@@ -219,7 +240,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       logged_goal = tasks.goal();
       leg_start_s = t;
     }
-    RobotInput u = RobotInput::Zero();
+    RobotInput u = control_tick ? RobotInput::Zero() : held;
     for (std::size_t i = 0; i < actuators.size(); ++i) {
       if (system.component(actuators[i])->step_count() == steps_before[i]) continue;
       if (const Message* m = system.output(actuators[i], "command")) {
@@ -227,7 +248,13 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
         u = RobotInput(cmd.speed_m_s, cmd.turn_rate_rad_s);
       }
     }
-    if (auto sw = controller.update(t)) {
+    // The last guard: a command that is not finite is never applied.
+    if (!u.allFinite()) {
+      trace.event(t, "nonfinite_command", "replaced by braking");
+      u = RobotInput::Zero();
+    }
+    held = u;
+    if (auto sw = control_tick ? controller.update(t) : std::nullopt) {
       spdlog::info("{}: t {:.1f} s: mode {} -> {} ({})", label, t, sw->from, sw->to, sw->predicate);
       if (opt.on_switch) opt.on_switch(*sw, system);
     }
@@ -236,7 +263,8 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                                 .robot = world.robot_pose(),
                                 .persons = before,
                                 .mode = controller.current_mode(),
-                                .location = world.robot_location()});
+                                .location = world.robot_location(),
+                                .command = u});
     }
 
     const Pose2 pose0 = world.robot_pose();
@@ -281,6 +309,10 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                               .location = world.robot_location()});
   }
 
+  result.faults = faults.faults();
+  for (const AppliedFault& f : result.faults) {
+    if (f.start_s >= 0) s.faults.push_back(f.spec.text());
+  }
   trace.mode_switches = controller.log();
   trace.deliveries = tasks.records();
   s.deliveries_done = tasks.delivered();

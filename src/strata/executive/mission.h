@@ -19,6 +19,10 @@
 /// `adaptation:` block (default_adaptation_yaml() when it has none). The
 /// mission ends when every delivery is done or unreachable, or at the time
 /// limit (executive.max_mission_s; scenario.duration_s for a scenario without tasks).
+///
+/// Faults (faults.h: the scenario's and MissionOptions::faults) are injected at
+/// the boundaries: the sensor, the MPC solver, the tick. Whatever a component
+/// sends, a command that is not finite is replaced by braking before it is applied.
 
 #include <cstdint>
 #include <functional>
@@ -30,6 +34,7 @@
 
 #include "strata/adaptation/system.h"
 #include "strata/executive/executive_config.h"
+#include "strata/executive/faults.h"
 #include "strata/executive/run_trace.h"
 #include "strata/scenario/scenario.h"
 
@@ -45,6 +50,8 @@ struct MissionOptions {
   PlanningLayer* planning = nullptr;
   std::ostream* trajectory_csv = nullptr;  ///< trajectory.csv rows (trajectory_csv.h)
   bool record_samples = true;              ///< keep the poses of every tick (figures)
+  /// Faults to inject besides the scenario's `faults:` (faults.h).
+  std::vector<FaultSpec> faults{};
   /// Called after every mode switch with the re-configured system.
   std::function<void(const ModeSwitchRecord&, const System&)> on_switch{};
 };
@@ -87,6 +94,8 @@ struct MissionSummary {
   /// kind and none with a static obstacle.
   bool success = false;
   std::string final_mode{};
+  /// The faults that began during the mission, in compact form (fault_spec.h).
+  std::vector<std::string> faults{};
 };
 
 /// The robot and the persons at one tick.
@@ -96,6 +105,7 @@ struct TickSample {
   std::vector<Vec2> persons{};
   std::string mode{};
   RobotLocation location = RobotLocation::kZ1;
+  RobotInput command = RobotInput::Zero();  ///< applied from this tick to the next
 };
 
 struct MissionResult {
@@ -106,8 +116,9 @@ struct MissionResult {
   double robot_radius_m = 0.0;
   MissionSummary summary{};
   RunTrace trace{};
-  std::vector<TickSample> samples{};  ///< every tick (when record_samples)
-  std::vector<std::string> modes{};   ///< the diagram's leaf modes
+  std::vector<TickSample> samples{};   ///< every tick (when record_samples)
+  std::vector<std::string> modes{};    ///< the diagram's leaf modes
+  std::vector<AppliedFault> faults{};  ///< every fault of the mission and when it was active
 };
 
 /// Runs the mission. Throws InputError for a bad adaptation block or tasks.

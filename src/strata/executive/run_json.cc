@@ -50,6 +50,7 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["kb_lookups"] = s.kb_lookups;
   j["success"] = s.success;
   j["final_mode"] = s.final_mode;
+  j["faults"] = s.faults;
   return j;
 }
 
@@ -128,6 +129,28 @@ nlohmann::json run_json(const MissionResult& r) {
          {"placed_s", d.placed_s >= 0 ? nlohmann::json(d.placed_s) : nlohmann::json()}});
   }
   j["deliveries"] = deliveries;
+
+  // Every fault of the mission (faults.h): start_s/end_s null when the
+  // mission ended before it began or while it lasted.
+  nlohmann::json faults = nlohmann::json::array();
+  for (const AppliedFault& f : r.faults) {
+    nlohmann::json e = {{"fault", f.spec.text()},
+                        {"kind", to_string(f.spec.kind)},
+                        {"at_s", f.spec.at_s},
+                        {"applied", f.start_s >= 0},
+                        {"start_s", f.start_s >= 0 ? nlohmann::json(f.start_s) : nlohmann::json()},
+                        {"end_s", f.end_s >= 0 ? nlohmann::json(f.end_s) : nlohmann::json()}};
+    if (f.spec.duration_s > 0) e["duration_s"] = f.spec.duration_s;
+    if (f.spec.kind == FaultKind::kPersonJump) {
+      e["offset_m"] = f.spec.offset_m;
+      e["person"] = f.person >= 0 && static_cast<std::size_t>(f.person) < r.person_names.size()
+                        ? nlohmann::json(r.person_names[static_cast<std::size_t>(f.person)])
+                        : nlohmann::json();
+    }
+    if (f.spec.kind == FaultKind::kSlowTick) e["factor"] = f.spec.factor;
+    faults.push_back(std::move(e));
+  }
+  j["faults"] = faults;
   return j;
 }
 

@@ -1,11 +1,14 @@
-// The components at the world's edge: robot_sensor, task_list and
+// The components at the world's edge: robot_sensor, brake, task_list and
 // knowledge_base, and the executive's registry of all component types.
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "strata/executive/components.h"
+#include "strata/executive/faults.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/knowledge/knowledge_base.h"
 
@@ -22,7 +25,9 @@ PortSpec out(std::string name, PortType type, std::string description) {
 PortSpecs sensor_ports() {
   return {.outputs = {out("pose", PortType::kPose, "the robot's pose"),
                       out("persons", PortType::kPersonTracks,
-                          "person positions with the scenario's measurement noise")}};
+                          "person positions with the scenario's measurement noise"),
+                      out("blind_s", PortType::kNumber,
+                          "seconds since the last frame of person measurements (0: seen now)")}};
 }
 
 class SensorComponent final : public Component {
@@ -31,7 +36,18 @@ class SensorComponent final : public Component {
 
  private:
   void do_step(ComponentContext& c) override {
-    const std::vector<Vec2> sensed = ctx_.world->sense_person_positions();
+    std::vector<Vec2> sensed = ctx_.world->sense_person_positions();
+    Pose2 pose = ctx_.world->robot_pose();
+    const bool frame = ctx_.faults == nullptr || ctx_.faults->corrupt(c.time_s(), pose, sensed);
+    if (frame) last_frame_s_ = c.time_s();
+    // A pose that is not finite is no measurement: keep the last one (the
+    // robot moved at most one tick's worth since), never pass a NaN on.
+    if (std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.phi)) {
+      last_pose_ = pose;
+    } else {
+      ctx_.trace->event(c.time_s(), "measurement_rejected", "pose is not finite");
+      pose = last_pose_.value_or(ctx_.scenario->robot_start);
+    }
     PersonTracks persons;
     persons.reserve(sensed.size());
     for (std::size_t i = 0; i < sensed.size(); ++i) {
@@ -41,10 +57,30 @@ class SensorComponent final : public Component {
                          .velocity = Vec2::Zero(),
                          .radius_m = spec.radius_m});
     }
-    c.send("pose", ctx_.world->robot_pose());
+    c.send("pose", pose);
     c.send("persons", std::move(persons));
+    c.send("blind_s", c.time_s() - last_frame_s_);
   }
   MissionContext& ctx_;
+  double last_frame_s_ = 0.0;
+  std::optional<Pose2> last_pose_;
+};
+
+PortSpecs brake_ports() {
+  return {.outputs = {out("command", PortType::kMpcResult, "zero speed and turn rate")}};
+}
+
+// Brakes to rest: what a robot that cannot see the persons does (mode
+// `blind`). The robot's inputs are speed and turn rate, so a zero command
+// stands it still at the next tick.
+class BrakeComponent final : public Component {
+ public:
+  BrakeComponent() : Component(brake_ports()) {}
+
+ private:
+  void do_step(ComponentContext& c) override {
+    c.send("command", MpcResultMessage{.feasible = true});
+  }
 };
 
 PortSpecs task_ports() {
@@ -127,6 +163,12 @@ void register_world_components(ComponentRegistry& registry, MissionContext& cont
                 .factory = [&context](const ComponentDecl&) {
                   return std::make_unique<SensorComponent>(context);
                 }});
+  registry.add(
+      {.type = "brake",
+       .description = "brakes to rest (the robot cannot see the persons)",
+       .ports = brake_ports(),
+       .algorithms = {},
+       .factory = [](const ComponentDecl&) { return std::make_unique<BrakeComponent>(); }});
   registry.add({.type = "task_list",
                 .description = "the deliveries, nearest feasible first by the planning values",
                 .ports = task_ports(),

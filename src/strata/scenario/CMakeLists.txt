@@ -10,10 +10,10 @@ add_custom_command(
   VERBATIM)
 
 strata_add_library(scenario
-  SOURCES yaml_field.cc scenario.cc builtin_kitchen.cc ${kitchen_cc}
+  SOURCES yaml_field.cc fault_spec.cc scenario.cc builtin_kitchen.cc ${kitchen_cc}
   PUBLIC_DEPS strata_world strata_hybrid strata_core yaml-cpp
   PRIVATE_DEPS fmt::fmt)
 
 strata_add_test(strata_scenario_test
-  SOURCES test/yaml_field_test.cc test/scenario_test.cc
+  SOURCES test/yaml_field_test.cc test/scenario_test.cc test/fault_spec_test.cc
   DEPS strata_scenario)

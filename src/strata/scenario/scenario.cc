@@ -117,7 +117,8 @@ class Loader {
     const YamlField root(parse_yaml_document(text, file_), file_);
     root.require_map();
     root.check_keys({"name", "duration_s", "seed", "map", "places", "robot", "persons", "sensing",
-                     "tasks", "planning", "control", "knowledge_base", "executive", "adaptation"});
+                     "tasks", "planning", "control", "knowledge_base", "executive", "adaptation",
+                     "faults"});
     sc_.source = file_;
     read_name(root.required("name"));
     if (root["duration_s"].present()) sc_.duration_s = positive(root["duration_s"], 86400.0);
@@ -155,6 +156,7 @@ class Loader {
       executive.require_map();
       sc_.executive = executive.node();
     }
+    read_faults(root["faults"]);
     note_unused(root);
     build_world(map);
     check_geometry();
@@ -179,6 +181,13 @@ class Loader {
            "unused: a scenario without tasks runs for duration_s; max_mission_s limits a "
            "mission");
     }
+  }
+
+  // Faults to inject (fault_spec.h), in the file's order.
+  void read_faults(const YamlField& f) {
+    if (!f.present()) return;
+    f.require_sequence(kMaxFaults);
+    for (std::size_t i = 0; i < f.size(); ++i) sc_.faults.push_back(read_fault(f.at(i)));
   }
 
   void read_name(const YamlField& f) {

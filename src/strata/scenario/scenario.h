@@ -48,6 +48,9 @@
 ///   executive: {max_mission_s: 900}   # ExecutiveConfig fields (executive/executive_config.h),
 ///                                 #   kept as raw YAML; read by executive/settings.h
 ///   adaptation: {...}             # kept as raw YAML for the adaptation layer
+///   faults:                       # faults injected into the loop (fault_spec.h)
+///     - {kind: sensor_dropout, at_s: 20, duration_s: 3}
+///     - person_jump@60:2
 ///
 /// `duration_s` limits a scenario without tasks; a mission (a scenario with
 /// tasks) runs until its tasks are done or executive.max_mission_s has
@@ -77,6 +80,7 @@
 #include "strata/hybrid/robot.h"
 #include "strata/knowledge/knowledge_config.h"
 #include "strata/planning/planning_config.h"
+#include "strata/scenario/fault_spec.h"
 #include "strata/world/distance_field.h"
 #include "strata/world/occupancy_grid.h"
 #include "strata/world/places.h"
@@ -122,8 +126,9 @@ struct Scenario {
   PlanningConfig planning;
   ControlConfig control;
   KnowledgeConfig knowledge_base;
-  YAML::Node adaptation;  ///< raw `adaptation:` block (parsed by the adaptation layer)
-  YAML::Node executive;   ///< raw `executive:` block (read by executive/settings.h)
+  YAML::Node adaptation;          ///< raw `adaptation:` block (parsed by the adaptation layer)
+  YAML::Node executive;           ///< raw `executive:` block (read by executive/settings.h)
+  std::vector<FaultSpec> faults;  ///< injected into every run of the scenario (fault_spec.h)
   /// Keys written in the file that have no effect on what `run` does with
   /// it (`duration_s` in a scenario with tasks), one line each,
   /// `file:line:column: key: why`. `validate` reports them.
@@ -141,6 +146,7 @@ inline constexpr std::size_t kMaxPlaces = 1000;
 inline constexpr std::size_t kMaxPersons = 100;
 inline constexpr std::size_t kMaxRouteWaypoints = 1000;
 inline constexpr std::size_t kMaxTasks = 10000;
+inline constexpr std::size_t kMaxFaults = 1000;
 inline constexpr double kMaxSimulationSteps = 1e7;  ///< duration_s / control.dt_s
 
 /// Loads and validates a scenario file; `path` is used verbatim in messages
