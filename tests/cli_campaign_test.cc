@@ -131,3 +131,45 @@ TEST(CampaignCli, BadPersonModelAndShardAreInputErrors) {
 }
 
 }  // namespace
+
+// --faults random (issue 16): one fault per mission from its seed, the same
+// for any number of jobs, listed in the rows and summed by kind.
+TEST(CampaignCli, RandomFaultsAreDrawnFromTheSeedsAndSummarised) {
+  TempDir tmp;
+  const std::string base =
+      "campaign scenarios/kitchen.yaml --seeds 4 --first-seed 10001 --json --no-experience "
+      "--faults random --set executive.max_mission_s=45";
+  const Outcome one = run_strata(base + " --jobs 1", tmp.path());
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const Outcome two = run_strata(base + " --jobs 2", tmp.path());
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json a = nlohmann::json::parse(one.out);
+  EXPECT_EQ(without_wall_times(a), without_wall_times(nlohmann::json::parse(two.out)));
+  int missions = 0, successes = 0;
+  for (const nlohmann::json& r : a["per_seed"]) {
+    ASSERT_TRUE(r.contains("faults")) << r.dump();
+    ASSERT_EQ(r["faults"].size(), 1u);
+    const std::string kind = r["faults"][0].get<std::string>();
+    ++missions;
+    successes += r["success"].get<bool>() ? 1 : 0;
+    EXPECT_TRUE(a["faults"]["by_kind"].contains(kind.substr(0, kind.find('@')))) << kind;
+  }
+  EXPECT_EQ(a["faults"]["missions"].get<int>(), missions);
+  EXPECT_EQ(a["faults"]["successes"].get<int>(), successes);
+  EXPECT_EQ(a["totals"]["faults"], a["faults"]);
+
+  // Without the flag there is neither.
+  const Outcome plain = run_strata(
+      "campaign scenarios/kitchen.yaml --seeds 1 --first-seed 10001 --json --no-experience "
+      "--set executive.max_mission_s=20",
+      tmp.path());
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const nlohmann::json p = nlohmann::json::parse(plain.out);
+  EXPECT_FALSE(p.contains("faults"));
+  EXPECT_FALSE(p["per_seed"][0].contains("faults"));
+
+  const Outcome bad = run_strata("campaign --seeds 1 --faults sometimes", tmp.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--faults: must be 'random', got 'sometimes'"), std::string::npos)
+      << bad.err;
+}

@@ -181,6 +181,33 @@ TEST(Cli, RunOfABadScenarioIsBadInput) {
       "tests/data/bad/unknown_key.yaml:15:3: robot.radiu: unknown key (did you mean 'radius'?)");
 }
 
+// `run --fault` (issue 16): a bad fault is bad input; good ones are traced
+// and listed in run.json and the summary.
+TEST(Cli, RunFaultIsTracedAndABadOneIsBadInput) {
+  TempDir tmp;
+  const Outcome bad =
+      run_strata("run --fault slow_tick@5:2:0.5 --out '" + tmp.path().string() + "'", tmp.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(first_line(bad.err),
+            "--fault: slow_tick: factor must be a number in (1, 100], got '0.5'");
+  const Outcome o = run_strata(
+      "run --fault sensor_dropout@3:1 --fault nan_measurement@5 --json "
+      "--no-figures --set executive.max_mission_s=8 --out '" +
+          tmp.path().string() + "'",
+      tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json summary = nlohmann::json::parse(o.out);
+  EXPECT_EQ(summary["faults"], nlohmann::json::array({"sensor_dropout@3:1", "nan_measurement@5"}));
+  const nlohmann::json run = nlohmann::json::parse(read_file(tmp.path() / "run.json"));
+  ASSERT_EQ(run["faults"].size(), 2u);
+  EXPECT_EQ(run["faults"][0]["kind"], "sensor_dropout");
+  EXPECT_DOUBLE_EQ(run["faults"][0]["start_s"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(run["faults"][0]["end_s"].get<double>(), 4.0);
+  int starts = 0;
+  for (const nlohmann::json& e : run["events"]) starts += e["kind"] == "fault_start" ? 1 : 0;
+  EXPECT_EQ(starts, 2);
+}
+
 TEST(Cli, PlanSetOverridesAPlanningParameterAndRejectsAnUnknownKey) {
   TempDir tmp;
   const std::string base =

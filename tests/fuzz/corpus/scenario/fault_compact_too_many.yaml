@@ -1,4 +1,4 @@
-# expect: TBD
+# expect: tests/data/bad/fault_compact_too_many.yaml:28:5: faults[0]: person_jump takes at most T:offset_m (got 3 numbers after '@' in 'person_jump@60:2:1')
 name: room
 duration_s: 30
 seed: 4

@@ -1,4 +1,4 @@
-# expect: TBD
+# expect: tests/data/bad/fault_unknown_kind.yaml:28:12: faults[0].kind: unknown fault kind 'sensor_drop' (did you mean 'sensor_dropout'?) (one of: sensor_dropout, person_jump, nan_measurement, solver_timeout, slow_tick)
 name: room
 duration_s: 30
 seed: 4
