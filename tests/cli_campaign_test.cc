@@ -138,7 +138,7 @@ TEST(CampaignCli, RandomFaultsAreDrawnFromTheSeedsAndSummarised) {
   TempDir tmp;
   const std::string base =
       "campaign scenarios/kitchen.yaml --seeds 4 --first-seed 10001 --json --no-experience "
-      "--faults random --set executive.max_mission_s=45";
+      "--faults random --set executive.max_mission_s=61";
   const Outcome one = run_strata(base + " --jobs 1", tmp.path());
   ASSERT_EQ(one.exit_code, 0) << one.err;
   const Outcome two = run_strata(base + " --jobs 2", tmp.path());

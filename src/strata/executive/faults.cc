@@ -23,21 +23,24 @@ FaultSpec draw_random_fault(std::uint64_t seed) {
   FaultSpec f{.kind = kind, .at_s = rng.uniform(5.0, 60.0)};
   // Tenths of a second, so that the compact form in the campaign's rows is short.
   f.at_s = std::round(f.at_s * 10.0) / 10.0;
-  const double a = std::round(rng.uniform01() * 100.0) / 100.0;
+  // Sizes in hundredths, for the same reason.
+  const auto size = [&rng](double lo, double hi) {
+    return std::round(rng.uniform(lo, hi) * 100.0) / 100.0;
+  };
   switch (kind) {
     case FaultKind::kSensorDropout:
-      f.duration_s = 1.0 + 4.0 * a;
+      f.duration_s = size(1.0, 5.0);
       break;
     case FaultKind::kPersonJump:
-      f.offset_m = 0.5 + 2.5 * a;
+      f.offset_m = size(0.5, 3.0);
       break;
     case FaultKind::kNanMeasurement:
       break;
     case FaultKind::kSolverTimeout:
-      f.duration_s = 0.5 + 2.5 * a;
+      f.duration_s = size(0.5, 3.0);
       break;
     case FaultKind::kSlowTick:
-      f.duration_s = 1.0 + 4.0 * a;
+      f.duration_s = size(1.0, 5.0);
       f.factor = static_cast<double>(2 + rng.uniform_index(4));
       break;
   }

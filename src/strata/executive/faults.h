@@ -14,10 +14,13 @@
 ///   solver_timeout   every MPC solve returns MpcStatus::kTimeout with the
 ///                    braking fallback (fault_solver.h)
 ///   slow_tick        the control loop (sense .. MPC, the mode switch) runs only
-///                    every factor · Δt; the world goes on at Δt and the robot
-///                    drives the held command in between. This is what a late
-///                    tick is on a robot: the wheels keep the last set-point
-///                    while the computer is late, and time does not wait.
+///                    every factor · Δt, while the world goes on at Δt: time
+///                    does not wait for a late computer. A command is valid for
+///                    the Δt it was computed (and checked) for; on the ticks
+///                    without a fresh one the base brakes, as a robot base's
+///                    command timeout does. Holding the command instead drove
+///                    the kitchen's robot into a wall at factor 5 (0.5 s of a
+///                    set-point checked for 0.1 s, with a 0.02 m static margin).
 ///
 /// A fault is active on the ticks t_k with at_s ≤ t_k < at_s + duration_s
 /// (the one-tick kinds: the first tick at or after at_s). The executive calls

@@ -212,10 +212,9 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   for (const PersonSpec& p : sc.persons) radii.push_back(p.radius_m);
 
   std::vector<Vec2> before = world.person_positions();
-  // slow_tick (faults.h): the control loop runs at next_control_s, and the
-  // robot drives the held command until then.
+  // slow_tick (faults.h): the control loop runs at next_control_s; between
+  // control ticks no fresh command comes, and the base brakes.
   double next_control_s = 0.0;
-  RobotInput held = RobotInput::Zero();
   for (std::int64_t k = 0; k < max_steps && !tasks.done(); ++k) {
     const double t = world.time_s();
     faults.advance(t, trace);
@@ -240,7 +239,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       logged_goal = tasks.goal();
       leg_start_s = t;
     }
-    RobotInput u = control_tick ? RobotInput::Zero() : held;
+    RobotInput u = RobotInput::Zero();
     for (std::size_t i = 0; i < actuators.size(); ++i) {
       if (system.component(actuators[i])->step_count() == steps_before[i]) continue;
       if (const Message* m = system.output(actuators[i], "command")) {
@@ -253,7 +252,6 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       trace.event(t, "nonfinite_command", "replaced by braking");
       u = RobotInput::Zero();
     }
-    held = u;
     if (auto sw = control_tick ? controller.update(t) : std::nullopt) {
       spdlog::info("{}: t {:.1f} s: mode {} -> {} ({})", label, t, sw->from, sw->to, sw->predicate);
       if (opt.on_switch) opt.on_switch(*sw, system);

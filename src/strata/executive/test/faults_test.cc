@@ -214,23 +214,35 @@ TEST(FaultsInTheLoop, SolverTimeoutBrakesForItsDurationOnly) {
   EXPECT_GE(braked, 10);
 }
 
-TEST(FaultsInTheLoop, SlowTickHoldsTheCommandForFactorTicks) {
+TEST(FaultsInTheLoop, SlowTickComputesACommandEveryFactorTicksAndBrakesBetween) {
   const std::string text = "slow_tick@8:2:3";
   const MissionResult r = run_with(text);
   expect_survived(r, text);
-  auto changes = [&](double from, double to) {
-    int n = 0;
-    for (std::size_t i = 1; i < r.samples.size(); ++i) {
-      const double t = r.samples[i].time_s;
-      if (t >= from - 1e-9 && t < to - 1e-9 && r.samples[i].command != r.samples[i - 1].command)
-        ++n;
+  // Within the 2 s commands come at 8.0, 8.3, .., 9.9 only (the MPC's
+  // solves say when); the ticks between brake.
+  std::set<long> solved;
+  for (const MpcSolveRecord& m : r.trace.mpc) solved.insert(std::lround(m.time_s * 10));
+  int solves_inside = 0;
+  for (long k = 80; k < 100; ++k) {
+    const bool control = (k - 80) % 3 == 0;
+    if (!control) {
+      EXPECT_EQ(solved.count(k), 0u) << k;
     }
-    return n;
-  };
-  // Within the 2 s the command is computed at 8.0, 8.3, .., 9.9: at most 7
-  // changes; before it, the MPC's command changes nearly every tick.
-  EXPECT_LE(changes(8.1, 10.0), 7);
-  EXPECT_GE(changes(6.0, 8.0), 12);
+    solves_inside += solved.count(k) != 0 ? 1 : 0;
+  }
+  EXPECT_LE(solves_inside, 7);
+  int braked = 0;
+  for (const TickSample& s : r.samples) {
+    const long k = std::lround(s.time_s * 10);
+    if (k >= 80 && k < 100 && (k - 80) % 3 != 0) {
+      EXPECT_EQ(s.command, RobotInput::Zero()) << s.time_s;
+      ++braked;
+    }
+  }
+  EXPECT_EQ(braked, 13);
+  // Before and after (the last late tick, 9.8 s, sets the next to 10.1 s),
+  // the MPC solves again.
+  EXPECT_EQ(solved.count(79) + solved.count(100) + solved.count(101), 2u);
 }
 
 TEST(FaultsInTheLoop, SameFaultsSameRun) {
