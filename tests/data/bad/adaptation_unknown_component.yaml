@@ -1,4 +1,4 @@
-# expect: tests/data/bad/adaptation_unknown_component.yaml:119:13: adaptation.components.evader.type: unknown component type 'evade_personz' (known: evade_persons, hold_position, knowledge_base, mpc, person_tracker, rl_planner, robot_sensor, task_list)
+# expect: tests/data/bad/adaptation_unknown_component.yaml:119:13: adaptation.components.evader.type: unknown component type 'evade_personz' (known: brake, evade_persons, hold_position, knowledge_base, mpc, person_tracker, rl_planner, robot_sensor, task_list)
 # The showcase kitchen of the paper (Rungger/Stursberg, ICINCO 2008, Sect. 4):
 # a service robot lays the table, driving between the kitchenette, the table,
 # the refrigerator and a counter while two persons cross the room.
