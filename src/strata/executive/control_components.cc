@@ -196,6 +196,8 @@ class TrackerComponent final : public Component {
     const PersonTracks* measured = c.input_as<PersonTracks>("persons");
     if (pose == nullptr || measured == nullptr) return;
     const double t = c.time_s();
+    const double dt = last_s_ < 0 ? ctx_.scenario->control.dt_s : t - last_s_;
+    last_s_ = t;
     PersonTracks tracks;
     tracks.reserve(measured->size());
     double min_clearance = std::numeric_limits<double>::infinity();
@@ -207,22 +209,23 @@ class TrackerComponent final : public Component {
                                                 std::max(ctx_.scenario->measurement_noise_m, 1e-4),
                                                 m.radius_m))
                  .first;
-        seen_.push_back({m.name, -1.0});
       }
-      auto& [name, updated_s] = *std::find_if(seen_.begin(), seen_.end(),
-                                              [&](const auto& e) { return e.first == m.name; });
-      const double dt = updated_s < 0 ? ctx_.scenario->control.dt_s : t - updated_s;
-      if (it->second.update(m.position, dt > 0 ? dt : ctx_.scenario->control.dt_s)) updated_s = t;
-    }
-    // Every person seen so far, in the order first seen: one not measured
-    // now (a dropped or rejected measurement) coasts at its fitted velocity.
-    for (const auto& [name, updated_s] : seen_) {
-      const PersonTracker& f = trackers_.at(name);
-      if (!f.initialised()) continue;
-      PersonTrack tr{.name = name,
-                     .position = f.position() + f.velocity() * (t - updated_s),
-                     .velocity = f.velocity(),
-                     .radius_m = f.radius_m()};
+      // A measurement that is not finite (not measured, or a NaN: faults.h)
+      // is rejected; the track coasts at its fitted velocity from the last
+      // one accepted, and the next one is fused over the whole gap.
+      Coast& k = coast_[m.name];
+      const double gap = k.coasting ? t - k.accepted_s : dt;
+      if (it->second.update(m.position, gap > 0 ? gap : ctx_.scenario->control.dt_s)) {
+        k = {.accepted_s = t, .coasting = false};
+      } else {
+        k.coasting = it->second.initialised();
+      }
+      if (!it->second.initialised()) continue;
+      PersonTrack tr{.name = m.name,
+                     .position = it->second.position(),
+                     .velocity = it->second.velocity(),
+                     .radius_m = m.radius_m};
+      if (k.coasting) tr.position += tr.velocity * (t - k.accepted_s);
       min_clearance = std::min(min_clearance, (tr.position - pose->position()).norm() -
                                                   tr.radius_m - ctx_.scenario->robot.radius_m);
       tracks.push_back(std::move(tr));
@@ -260,8 +263,12 @@ class TrackerComponent final : public Component {
   std::map<std::string, PersonTracker, std::less<>> trackers_;
   PersonTracks tracks_;
   std::vector<ForecastPath> forecasts_;
-  // (name, time of its last accepted measurement), in the order first seen.
-  std::vector<std::pair<std::string, double>> seen_;
+  struct Coast {
+    double accepted_s = -1.0;  ///< time of the last accepted measurement
+    bool coasting = false;     ///< the measurements since were rejected
+  };
+  std::map<std::string, Coast, std::less<>> coast_;
+  double last_s_ = -1.0;
 };
 
 // The MPC problem at the current tick from the component's inputs.

@@ -103,28 +103,32 @@ double FaultSchedule::tick_factor(double t_s) const {
   return factor;
 }
 
-bool FaultSchedule::corrupt(double t_s, Pose2& pose, std::vector<Vec2>& persons) {
+bool FaultSchedule::corrupt(double t_s, Pose2& pose, std::vector<Vec2>& persons,
+                            const std::vector<bool>& present) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   if (dropout(t_s)) {
-    persons.clear();
+    for (Vec2& p : persons) p = Vec2(nan, nan);
     return false;
   }
-  if (const int j = active(FaultKind::kPersonJump, t_s); j >= 0 && !persons.empty()) {
-    std::size_t nearest = 0;
+  if (const int j = active(FaultKind::kPersonJump, t_s); j >= 0) {
+    std::size_t nearest = persons.size();
     double best = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < persons.size(); ++i) {
+      if (i < present.size() && !present[i]) continue;
       const double d = (persons[i] - pose.position()).norm();
       if (d < best) {
         best = d;
         nearest = i;
       }
     }
-    AppliedFault& a = faults_[static_cast<std::size_t>(j)];
-    const double angle = jump_angle_[static_cast<std::size_t>(j)];
-    persons[nearest] += a.spec.offset_m * Vec2(std::sin(angle), std::cos(angle));
-    a.person = static_cast<int>(nearest);
+    if (nearest < persons.size()) {
+      AppliedFault& a = faults_[static_cast<std::size_t>(j)];
+      const double angle = jump_angle_[static_cast<std::size_t>(j)];
+      persons[nearest] += a.spec.offset_m * Vec2(std::sin(angle), std::cos(angle));
+      a.person = static_cast<int>(nearest);
+    }
   }
   if (nan_measurement(t_s)) {
-    const double nan = std::numeric_limits<double>::quiet_NaN();
     pose.x = nan;
     for (Vec2& p : persons) p.x() = nan;
   }

@@ -3,8 +3,9 @@
 /// Faults in the loop (issue 16): a mission's FaultSpecs (scenario/fault_spec.h)
 /// as a schedule the executive's boundaries ask by simulated time.
 ///
-///   sensor_dropout   robot_sensor sends no person measurements: the tracker
-///                    coasts its tracks, and the sensor's `blind_s` rises, which
+///   sensor_dropout   robot_sensor measures no person (each one's position is
+///                    NaN, "not measured"): the tracker coasts its tracks, and
+///                    the sensor's `blind_s` rises, which
 ///                    the default mode switch diagram answers by braking to rest
 ///                    (mode `blind`) until measurements come again
 ///   person_jump      robot_sensor reports the person nearest the robot off by
@@ -79,9 +80,12 @@ class FaultSchedule {
   double tick_factor(double t_s) const;
 
   /// The sensor's measurement at t_s under the active faults: false when the
-  /// person measurements are dropped; else `pose` and `persons` corrupted by
-  /// an active person_jump (the person nearest the pose) or nan_measurement.
-  bool corrupt(double t_s, Pose2& pose, std::vector<Vec2>& persons);
+  /// frame of person measurements is dropped (every person NaN: not
+  /// measured); else `pose` and `persons` corrupted by an active person_jump
+  /// (the person nearest the pose among those `present`, all when it is
+  /// shorter) or nan_measurement.
+  bool corrupt(double t_s, Pose2& pose, std::vector<Vec2>& persons,
+               const std::vector<bool>& present = {});
 
   const std::vector<AppliedFault>& faults() const { return faults_; }
 

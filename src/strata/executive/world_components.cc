@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "strata/executive/components.h"
@@ -37,9 +38,16 @@ class SensorComponent final : public Component {
  private:
   void do_step(ComponentContext& c) override {
     std::vector<Vec2> sensed = ctx_.world->sense_person_positions();
+    const std::span<const PersonAutomaton> world = ctx_.world->persons();
     Pose2 pose = ctx_.world->robot_pose();
-    const bool frame = ctx_.faults == nullptr || ctx_.faults->corrupt(c.time_s(), pose, sensed);
-    if (frame) last_frame_s_ = c.time_s();
+    if (ctx_.faults != nullptr) {
+      std::vector<bool> present(world.size());
+      for (std::size_t i = 0; i < world.size(); ++i) present[i] = world[i].present();
+      // A dropped frame leaves every person unmeasured (NaN): the tracker coasts.
+      if (ctx_.faults->corrupt(c.time_s(), pose, sensed, present)) last_frame_s_ = c.time_s();
+    } else {
+      last_frame_s_ = c.time_s();
+    }
     // A pose that is not finite is no measurement: keep the last one (the
     // robot moved at most one tick's worth since), never pass a NaN on.
     if (std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.phi)) {
@@ -50,8 +58,12 @@ class SensorComponent final : public Component {
     }
     PersonTracks persons;
     persons.reserve(sensed.size());
+    // Only the persons in the scene: a recorded one before or after its track
+    // is nowhere to be seen. A person's place in this list changes as others
+    // come and go; person_tracker matches measurements to filters by name.
     for (std::size_t i = 0; i < sensed.size(); ++i) {
-      const PersonSpec& spec = ctx_.scenario->persons[i];
+      if (!world[i].present()) continue;
+      const PersonParams& spec = world[i].params();
       persons.push_back({.name = spec.name,
                          .position = sensed[i],
                          .velocity = Vec2::Zero(),
