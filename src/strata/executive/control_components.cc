@@ -19,6 +19,7 @@
 #include "strata/control/experience_policy.h"
 #include "strata/control/mpc_problem.h"
 #include "strata/control/mpc_solver.h"
+#include "strata/control/passive_safety.h"
 #include "strata/control/person_prediction.h"
 #include "strata/executive/components.h"
 #include "strata/executive/evasion.h"
@@ -51,7 +52,7 @@ void person_forecasts(const MissionContext& ctx, const PersonTracks& tracks, dou
   out.clear();
   const EvasionSettings s = evasion_settings(ctx);
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const int person = static_cast<int>(i);
+    const int person = tracks[i].id >= 0 ? tracks[i].id : static_cast<int>(i);
     if (ctx.trails != nullptr && ctx.config->evade_trail_hypotheses > 0 &&
         ctx.trails->estimate(person) != nullptr) {
       ctx.trails->forecasts(person, t, s, out);
@@ -76,7 +77,7 @@ void crossing_forecasts(const MissionContext& ctx, const PersonTracks& tracks, d
                         const EvasionSettings& s, std::vector<ForecastPath>& out) {
   out.clear();
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const int person = static_cast<int>(i);
+    const int person = tracks[i].id >= 0 ? tracks[i].id : static_cast<int>(i);
     const std::size_t first = out.size();
     const MovingDisc* est = ctx.trails != nullptr ? ctx.trails->estimate(person) : nullptr;
     const MovingDisc track = est != nullptr ? *est : disc_of(tracks[i]);
@@ -166,7 +167,9 @@ PortSpecs tracker_ports() {
                           "every person farther than executive.way_clear_distance_m"),
                       out("person_threat", PortType::kFlag,
                           "a walking person's forecast comes too close to the robot's spot "
-                          "(executive.evade_*)")}};
+                          "(executive.evade_*)"),
+                      out("forecasts", PortType::kPersonForecasts,
+                          "the hypotheses above as one forecast per person, equally weighted")}};
 }
 
 // The smallest clearance (beyond both radii) between a robot standing at `c`
@@ -210,6 +213,7 @@ class TrackerComponent final : public Component {
                                                 m.radius_m))
                  .first;
       }
+      const auto id = ids_.try_emplace(m.name, static_cast<int>(ids_.size())).first->second;
       // A measurement that is not finite (not measured, or a NaN: faults.h)
       // is rejected; the track coasts at its fitted velocity from the last
       // one accepted, and the next one is fused over the whole gap.
@@ -222,6 +226,7 @@ class TrackerComponent final : public Component {
       }
       if (!it->second.initialised()) continue;
       PersonTrack tr{.name = m.name,
+                     .id = id,
                      .position = it->second.position(),
                      .velocity = it->second.velocity(),
                      .radius_m = m.radius_m};
@@ -241,7 +246,7 @@ class TrackerComponent final : public Component {
       for (std::size_t i = 0; i < measured->size(); ++i) {
         const PersonTrack& m = (*measured)[i];
         if (!m.position.allFinite()) continue;  // rejected above
-        ctx_.trails->observe(static_cast<int>(i), m.position, m.radius_m, t, s);
+        ctx_.trails->observe(ids_.at(m.name), m.position, m.radius_m, t, s);
       }
     }
     person_forecasts(ctx_, tracks_, t, forecasts_);
@@ -257,10 +262,39 @@ class TrackerComponent final : public Component {
     }
     c.send("person_threat",
            standing_threat(pose->position(), ctx_.scenario->robot.radius_m, forecasts_, s).threat);
+    c.send("forecasts", as_person_forecasts(forecasts_, tracks_, t, s.dt_s));
+  }
+
+  // One PersonForecast per person from its hypotheses (ForecastPath), each
+  // weighted alike: the evasion forecasts carry no probabilities.
+  static PersonForecasts as_person_forecasts(const std::vector<ForecastPath>& paths,
+                                             const PersonTracks& tracks, double t, double dt) {
+    PersonForecasts out(tracks.size());
+    std::map<int, std::size_t> index;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      index[tracks[i].id] = i;
+      out[i].person = tracks[i].id;
+      out[i].name = tracks[i].name;
+      out[i].radius_m = tracks[i].radius_m;
+      out[i].t0_s = t;
+      out[i].step_s = dt;
+    }
+    for (const ForecastPath& f : paths) {
+      const auto it = index.find(f.person);
+      if (it == index.end()) continue;
+      out[it->second].hypotheses.push_back(
+          {.kind = HypothesisKind::kConstantVelocity, .weight = 1.0, .positions = f.positions});
+    }
+    for (PersonForecast& f : out) {
+      for (ForecastHypothesis& h : f.hypotheses)
+        h.weight = 1.0 / static_cast<double>(f.hypotheses.size());
+    }
+    return out;
   }
 
   MissionContext& ctx_;
   std::map<std::string, PersonTracker, std::less<>> trackers_;
+  std::map<std::string, int, std::less<>> ids_;  // PersonTrack::id by name
   PersonTracks tracks_;
   std::vector<ForecastPath> forecasts_;
   struct Coast {
@@ -336,6 +370,7 @@ void record(MissionContext& ctx, double t, const char* component, const std::str
 
 MpcResultMessage command_of(const MpcResult& r, bool feasible) {
   return {.feasible = feasible,
+          .braking = false,
           .speed_m_s = r.inputs.empty() ? 0.0 : r.inputs.front()[0],
           .turn_rate_rad_s = r.inputs.empty() ? 0.0 : r.inputs.front()[1],
           .cost = r.cost,
@@ -343,11 +378,53 @@ MpcResultMessage command_of(const MpcResult& r, bool feasible) {
           .iterations = r.iterations};
 }
 
+// Every command leaves the robot a braking manoeuvre clear of the persons'
+// forecasts (control/passive_safety.h), or it brakes. `now` is the input
+// applied now (the robot's odometry, or the last one this component sent).
+void send_safe(MissionContext& ctx, ComponentContext& c, const Pose2& pose, RobotInput& now,
+               MpcResultMessage cmd) {
+  const Scenario& sc = *ctx.scenario;
+  if (const RobotVelocity* v = c.input_as<RobotVelocity>("velocity")) {
+    now = RobotInput(v->speed_m_s, v->turn_rate_rad_s);
+  }
+  const PersonForecasts* forecasts = c.input_as<PersonForecasts>("forecasts");
+  const BrakingCheckConfig bc{.dt_s = sc.control.dt_s,
+                              .min_weight = sc.control.hypothesis_min_weight,
+                              .slow_radius_m = sc.robot.slow_radius_m,
+                              .substeps = 10,
+                              .margin_m = 0.0};
+  const SafeCommand safe =
+      passive_safety(sc.robot, RobotState(pose.x, pose.y, pose.phi), now,
+                     RobotInput(cmd.speed_m_s, cmd.turn_rate_rad_s),
+                     forecasts != nullptr ? std::span<const PersonForecast>(*forecasts)
+                                          : std::span<const PersonForecast>(),
+                     c.time_s(), bc);
+  RunTrace& trace = *ctx.trace;
+  if (safe.braking) ++trace.braking_ticks;
+  if (safe.ics) {
+    ++trace.braking_ics_entered;
+    trace.event(c.time_s(), "braking_ics", "no braking manoeuvre stays clear of the forecasts");
+  }
+  cmd.speed_m_s = safe.input[0];
+  cmd.turn_rate_rad_s = safe.input[1];
+  cmd.braking = safe.braking;
+  now = safe.input;
+  c.send("command", cmd);
+}
+
+PortSpec safety_input(const char* name) {
+  return std::string_view(name) == "forecasts"
+             ? in("forecasts", PortType::kPersonForecasts, false,
+                  "the persons' forecasts of the braking check")
+             : in("velocity", PortType::kVelocity, false, "the input applied now (odometry)");
+}
+
 PortSpecs mpc_ports() {
   return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
                      in("reference", PortType::kReferenceTrajectory, true,
                         "y(t_k) .. y(t_k+H) from the planning layer"),
-                     in("tracks", PortType::kPersonTracks, false, "tracked persons")},
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons"),
+                     safety_input("forecasts"), safety_input("velocity")},
           .outputs = {out("command", PortType::kMpcResult,
                           "the first input of the solve and whether it was feasible")}};
 }
@@ -381,7 +458,7 @@ class MpcComponent final : public Component {
       // would go on driving it, into a wall if it must.
       // Nothing was solved, so nothing infeasible is reported.
       previous_.clear();
-      c.send("command", MpcResultMessage{.feasible = true});
+      send_safe(ctx_, c, *pose, sent_, MpcResultMessage{.feasible = true});
       return;
     }
     fill_problem(ctx_, *pose, c.input_as<PersonTracks>("tracks"), problem_);
@@ -421,11 +498,11 @@ class MpcComponent final : public Component {
       record(ctx_, c.time_s(), "mpc_safety", solver_name_, problem_, safe_, "");
       const MpcResult& applied = safe_.ok() ? safe_ : result_;
       previous_ = applied.inputs;
-      c.send("command", command_of(applied, false));
+      send_safe(ctx_, c, *pose, sent_, command_of(applied, false));
       return;
     }
     previous_ = result_.inputs;
-    c.send("command", command_of(result_, true));
+    send_safe(ctx_, c, *pose, sent_, command_of(result_, true));
   }
 
   MissionContext& ctx_;
@@ -437,11 +514,13 @@ class MpcComponent final : public Component {
   MpcResult result_;
   MpcResult safe_;
   std::vector<RobotInput> previous_;
+  RobotInput sent_ = RobotInput::Zero();
 };
 
 PortSpecs holder_ports() {
   return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
-                     in("tracks", PortType::kPersonTracks, false, "tracked persons")},
+                     in("tracks", PortType::kPersonTracks, false, "tracked persons"),
+                     safety_input("forecasts"), safety_input("velocity")},
           .outputs = {out("command", PortType::kMpcResult, "the input that holds the pose"),
                       out("holding", PortType::kFlag, "a pose is being held")}};
 }
@@ -539,7 +618,7 @@ class HoldComponent final : public Component {
     record(ctx_, c.time_s(), "holder", solver_name_, problem_, result_, "");
     const bool ok = result_.ok();
     previous_ = result_.inputs;
-    c.send("command", command_of(result_, ok));
+    send_safe(ctx_, c, *pose, sent_, command_of(result_, ok));
     c.send("holding", true);
   }
 
@@ -550,6 +629,7 @@ class HoldComponent final : public Component {
   MpcProblem problem_;
   MpcResult result_;
   std::vector<RobotInput> previous_;
+  RobotInput sent_ = RobotInput::Zero();
   Pose2 hold_{};
   Pose2 anchor_{};
   double chosen_s_ = -1e9;
@@ -558,7 +638,8 @@ class HoldComponent final : public Component {
 
 PortSpecs evader_ports() {
   return {.inputs = {in("pose", PortType::kPose, true, "robot pose"),
-                     in("tracks", PortType::kPersonTracks, true, "tracked persons")},
+                     in("tracks", PortType::kPersonTracks, true, "tracked persons"),
+                     safety_input("forecasts"), safety_input("velocity")},
           .outputs = {out("command", PortType::kMpcResult,
                           "the first input of the chosen escape manoeuvre"),
                       out("evading", PortType::kFlag, "the robot moves out of a person's way")}};
@@ -617,18 +698,21 @@ class EvadeComponent final : public Component {
       ctx_.trace->event(c.time_s(), "evade_brake", "contact looks unavoidable");
     }
     const bool moving = std::abs(u[0]) > 1e-9 || std::abs(u[1]) > 1e-9;
-    c.send("command", MpcResultMessage{.feasible = !planner_.last_braked(),
-                                       .speed_m_s = u[0],
-                                       .turn_rate_rad_s = u[1],
-                                       .cost = -planner_.last_score(),
-                                       .solve_time_us = us,
-                                       .iterations = 1});
+    send_safe(ctx_, c, *pose, sent_,
+              MpcResultMessage{.feasible = !planner_.last_braked(),
+                               .braking = false,
+                               .speed_m_s = u[0],
+                               .turn_rate_rad_s = u[1],
+                               .cost = -planner_.last_score(),
+                               .solve_time_us = us,
+                               .iterations = 1});
     c.send("evading", moving);
   }
 
   MissionContext& ctx_;
   EvasionPlanner planner_;
   std::vector<ForecastPath> forecasts_;
+  RobotInput sent_ = RobotInput::Zero();
 };
 
 }  // namespace

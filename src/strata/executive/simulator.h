@@ -75,6 +75,9 @@ class WorldSimulator {
   /// Every person's position, absent ones included (where they left or will
   /// appear: check persons()[i].present() before using one).
   std::vector<Vec2> person_positions() const;
+  /// The input applied over the last step, after the acceleration limits
+  /// (zero before the first).
+  RobotInput robot_input() const { return input_; }
   /// The recorded time at t = 0 of the crowd's replay; NaN without a crowd.
   double crowd_start_s() const { return crowd_start_s_; }
   /// The robot's velocity over its last step, m/s (zero before the first).
@@ -93,6 +96,7 @@ class WorldSimulator {
   std::vector<PersonBody> others_;  // scratch: all but the one stepped
   const DistanceField* walls_ = nullptr;
   Vec2 robot_velocity_ = Vec2::Zero();
+  RobotInput input_ = RobotInput::Zero();
   SharedVariables shared_;
   Rng sensing_rng_;
   double crowd_start_s_;

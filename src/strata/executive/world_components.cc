@@ -27,6 +27,8 @@ PortSpecs sensor_ports() {
   return {.outputs = {out("pose", PortType::kPose, "the robot's pose"),
                       out("persons", PortType::kPersonTracks,
                           "person positions with the scenario's measurement noise"),
+                      out("velocity", PortType::kVelocity,
+                          "the input the robot drives with now (odometry)"),
                       out("blind_s", PortType::kNumber,
                           "seconds since the last frame of person measurements (0: seen now)")}};
 }
@@ -71,6 +73,8 @@ class SensorComponent final : public Component {
     }
     c.send("pose", pose);
     c.send("persons", std::move(persons));
+    const RobotInput u = ctx_.world->robot_input();
+    c.send("velocity", RobotVelocity{.speed_m_s = u[0], .turn_rate_rad_s = u[1]});
     c.send("blind_s", c.time_s() - last_frame_s_);
   }
   MissionContext& ctx_;
