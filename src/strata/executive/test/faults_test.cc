@@ -147,6 +147,15 @@ TEST(FaultsInTheLoop, SensorDropoutBrakesToRestAndResumes) {
     ++still;
   }
   EXPECT_EQ(still, 47);
+  // The robot's inputs have no acceleration limit in the kitchen: at rest
+  // from the first braking tick on (its pose sampled before each tick).
+  for (std::size_t i = 1; i < r.samples.size(); ++i) {
+    const double t = r.samples[i].time_s;
+    if (t < 8.4 - 1e-9 || t >= 13.0 - 1e-9) continue;
+    EXPECT_NEAR((r.samples[i].robot.position() - r.samples[i - 1].robot.position()).norm(), 0.0,
+                1e-12)
+        << t;
+  }
   // ... and on when they do.
   ASSERT_NE(back, nullptr);
   EXPECT_NEAR(back->time_s, 13.0, 1e-9);
