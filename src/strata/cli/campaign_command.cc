@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "strata/cli/commands.h"
+#include "strata/core/error.h"
 #include "strata/experiment/campaign.h"
 
 namespace strata::cli {
@@ -33,6 +34,7 @@ struct CampaignOptions {
   int jobs = 0;              ///< 0: all cores
   std::string shard;         ///< "I/N"
   bool no_experience = false;
+  std::string faults;  ///< "random": one fault per mission drawn from its seed
 };
 
 // done/total, rate and ETA on stderr, only when it is a terminal.
@@ -82,7 +84,11 @@ int run_campaign_command(const CampaignOptions& opt) {
                     .out_dir = opt.out_dir,
                     .person_model = opt.person_model,
                     .jobs = opt.jobs,
-                    .shard = opt.shard};
+                    .shard = opt.shard,
+                    .random_faults = opt.faults == "random"};
+  if (!opt.faults.empty() && opt.faults != "random") {
+    throw InputError({}, "--faults", "must be 'random', got '" + opt.faults + "'");
+  }
   spec.on_warning = [](const std::string& w) { std::cerr << w << "\n"; };
   ProgressBar bar(isatty(STDERR_FILENO) != 0);
   spec.on_mission = [&bar](int total, bool success) { bar.tick(total, success); };
@@ -107,6 +113,7 @@ int run_campaign_command(const CampaignOptions& opt) {
     if (it.value().is_array() || it.value().is_object()) continue;
     std::cout << fmt::format("{:<24} {}\n", it.key(), it.value().dump());
   }
+  if (j.contains("faults")) std::cout << fmt::format("{:<24} {}\n", "faults", j["faults"].dump());
   return 0;
 }
 
@@ -151,6 +158,10 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
                   "--json with `strata campaign-merge`)");
   cmd->add_flag("--no-experience", opt->no_experience,
                 "missions share no experience store (campaigns have none yet: the default)");
+  cmd->add_option("--faults", opt->faults,
+                  "random: inject one fault per mission, drawn from its seed (kind, time in\n"
+                  "[5, 60] s and size; see `run --fault`); the JSON gets a `faults` block\n"
+                  "(missions, successes, contacts by kind) and each per_seed row its fault");
   cmd->add_flag("--json", opt->json, "print JSON");
   cmd->add_option("--out", opt->out_dir,
                   "write every episode's run folder (run.json, trajectory.csv, figures) to "

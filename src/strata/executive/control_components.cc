@@ -23,6 +23,7 @@
 #include "strata/control/person_prediction.h"
 #include "strata/executive/components.h"
 #include "strata/executive/evasion.h"
+#include "strata/executive/fault_solver.h"
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/knowledge/knowledge_base.h"
@@ -212,13 +213,24 @@ class TrackerComponent final : public Component {
                                                 m.radius_m))
                  .first;
       }
-      it->second.update(m.position, dt > 0 ? dt : ctx_.scenario->control.dt_s);
       const auto id = ids_.try_emplace(m.name, static_cast<int>(ids_.size())).first->second;
+      // A measurement that is not finite (not measured, or a NaN: faults.h)
+      // is rejected; the track coasts at its fitted velocity from the last
+      // one accepted, and the next one is fused over the whole gap.
+      Coast& k = coast_[m.name];
+      const double gap = k.coasting ? t - k.accepted_s : dt;
+      if (it->second.update(m.position, gap > 0 ? gap : ctx_.scenario->control.dt_s)) {
+        k = {.accepted_s = t, .coasting = false};
+      } else {
+        k.coasting = it->second.initialised();
+      }
+      if (!it->second.initialised()) continue;
       PersonTrack tr{.name = m.name,
                      .id = id,
                      .position = it->second.position(),
                      .velocity = it->second.velocity(),
                      .radius_m = m.radius_m};
+      if (k.coasting) tr.position += tr.velocity * (t - k.accepted_s);
       min_clearance = std::min(min_clearance, (tr.position - pose->position()).norm() -
                                                   tr.radius_m - ctx_.scenario->robot.radius_m);
       tracks.push_back(std::move(tr));
@@ -233,7 +245,8 @@ class TrackerComponent final : public Component {
     if (ctx_.trails != nullptr) {
       for (std::size_t i = 0; i < measured->size(); ++i) {
         const PersonTrack& m = (*measured)[i];
-        ctx_.trails->observe(tracks_[i].id, m.position, m.radius_m, t, s);
+        if (!m.position.allFinite()) continue;  // rejected above
+        ctx_.trails->observe(ids_.at(m.name), m.position, m.radius_m, t, s);
       }
     }
     person_forecasts(ctx_, tracks_, t, forecasts_);
@@ -284,6 +297,11 @@ class TrackerComponent final : public Component {
   std::map<std::string, int, std::less<>> ids_;  // PersonTrack::id by name
   PersonTracks tracks_;
   std::vector<ForecastPath> forecasts_;
+  struct Coast {
+    double accepted_s = -1.0;  ///< time of the last accepted measurement
+    bool coasting = false;     ///< the measurements since were rejected
+  };
+  std::map<std::string, Coast, std::less<>> coast_;
   double last_s_ = -1.0;
 };
 
@@ -424,7 +442,7 @@ class MpcComponent final : public Component {
     if (name == solver_name_) return;
     solver_name_ = name;
     guided_.reset();
-    solver_ = make_mpc_solver(name, ctx_.scenario->control);
+    solver_ = with_solver_faults(make_mpc_solver(name, ctx_.scenario->control), ctx_);  // faults
     if (ctx_.kb != nullptr) guided_ = std::make_unique<ExperienceGuidedMpc>(*solver_, *ctx_.kb);
     previous_.clear();
   }
@@ -525,7 +543,7 @@ class HoldComponent final : public Component {
         algorithm.empty() ? ctx_.scenario->control.solver : std::string(algorithm);
     if (name == solver_name_) return;
     solver_name_ = name;
-    solver_ = make_mpc_solver(name, ctx_.scenario->control);
+    solver_ = with_solver_faults(make_mpc_solver(name, ctx_.scenario->control), ctx_);  // faults
     workspace_.reset();
     previous_.clear();
   }

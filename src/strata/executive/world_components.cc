@@ -1,12 +1,15 @@
-// The components at the world's edge: robot_sensor, task_list and
+// The components at the world's edge: robot_sensor, brake, task_list and
 // knowledge_base, and the executive's registry of all component types.
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 
 #include "strata/executive/components.h"
+#include "strata/executive/faults.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/knowledge/knowledge_base.h"
 
@@ -25,7 +28,9 @@ PortSpecs sensor_ports() {
                       out("persons", PortType::kPersonTracks,
                           "person positions with the scenario's measurement noise"),
                       out("velocity", PortType::kVelocity,
-                          "the input the robot drives with now (odometry)")}};
+                          "the input the robot drives with now (odometry)"),
+                      out("blind_s", PortType::kNumber,
+                          "seconds since the last frame of person measurements (0: seen now)")}};
 }
 
 class SensorComponent final : public Component {
@@ -34,8 +39,25 @@ class SensorComponent final : public Component {
 
  private:
   void do_step(ComponentContext& c) override {
-    const std::vector<Vec2> sensed = ctx_.world->sense_person_positions();
+    std::vector<Vec2> sensed = ctx_.world->sense_person_positions();
     const std::span<const PersonAutomaton> world = ctx_.world->persons();
+    Pose2 pose = ctx_.world->robot_pose();
+    if (ctx_.faults != nullptr) {
+      std::vector<bool> present(world.size());
+      for (std::size_t i = 0; i < world.size(); ++i) present[i] = world[i].present();
+      // A dropped frame leaves every person unmeasured (NaN): the tracker coasts.
+      if (ctx_.faults->corrupt(c.time_s(), pose, sensed, present)) last_frame_s_ = c.time_s();
+    } else {
+      last_frame_s_ = c.time_s();
+    }
+    // A pose that is not finite is no measurement: keep the last one (the
+    // robot moved at most one tick's worth since), never pass a NaN on.
+    if (std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.phi)) {
+      last_pose_ = pose;
+    } else {
+      ctx_.trace->event(c.time_s(), "measurement_rejected", "pose is not finite");
+      pose = last_pose_.value_or(ctx_.scenario->robot_start);
+    }
     PersonTracks persons;
     persons.reserve(sensed.size());
     // Only the persons in the scene: a recorded one before or after its track
@@ -49,12 +71,32 @@ class SensorComponent final : public Component {
                          .velocity = Vec2::Zero(),
                          .radius_m = spec.radius_m});
     }
-    c.send("pose", ctx_.world->robot_pose());
+    c.send("pose", pose);
     c.send("persons", std::move(persons));
     const RobotInput u = ctx_.world->robot_input();
     c.send("velocity", RobotVelocity{.speed_m_s = u[0], .turn_rate_rad_s = u[1]});
+    c.send("blind_s", c.time_s() - last_frame_s_);
   }
   MissionContext& ctx_;
+  double last_frame_s_ = 0.0;
+  std::optional<Pose2> last_pose_;
+};
+
+PortSpecs brake_ports() {
+  return {.outputs = {out("command", PortType::kMpcResult, "zero speed and turn rate")}};
+}
+
+// Brakes to rest: what a robot that cannot see the persons does (mode
+// `blind`). The robot's inputs are speed and turn rate, so a zero command
+// stands it still at the next tick.
+class BrakeComponent final : public Component {
+ public:
+  BrakeComponent() : Component(brake_ports()) {}
+
+ private:
+  void do_step(ComponentContext& c) override {
+    c.send("command", MpcResultMessage{.feasible = true});
+  }
 };
 
 PortSpecs task_ports() {
@@ -137,6 +179,12 @@ void register_world_components(ComponentRegistry& registry, MissionContext& cont
                 .factory = [&context](const ComponentDecl&) {
                   return std::make_unique<SensorComponent>(context);
                 }});
+  registry.add(
+      {.type = "brake",
+       .description = "brakes to rest (the robot cannot see the persons)",
+       .ports = brake_ports(),
+       .algorithms = {},
+       .factory = [](const ComponentDecl&) { return std::make_unique<BrakeComponent>(); }});
   registry.add({.type = "task_list",
                 .description = "the deliveries, nearest feasible first by the planning values",
                 .ports = task_ports(),

@@ -21,6 +21,7 @@
 
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
+#include "strata/executive/faults.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/experiment/campaign_json.h"
@@ -120,11 +121,13 @@ std::string models_of(const Scenario& sc) {
   return out.empty() ? "none" : out;
 }
 
-MissionSummary run_one(CampaignScenario& cs, std::uint64_t seed, const std::string& out_dir) {
+MissionSummary run_one(CampaignScenario& cs, std::uint64_t seed, const std::string& out_dir,
+                       bool random_fault) {
   const Scenario sc = randomise_persons(cs.base, seed);
   PlanningLease planning(cs);
   MissionOptions mo{
       .seed = seed, .executive = cs.exec, .planning = planning.get(), .record_samples = false};
+  if (random_fault) mo.faults.push_back(draw_random_fault(seed));
   std::filesystem::path dir;
   std::ofstream csv;
   if (!out_dir.empty()) {
@@ -209,7 +212,8 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
     CampaignScenario& cs = *scenarios[static_cast<std::size_t>(index / per_scenario)];
     const std::uint64_t seed =
         opt.first_seed + static_cast<std::uint64_t>(lo + index % per_scenario);
-    slots[static_cast<std::size_t>(index)].summary = run_one(cs, seed, opt.out_dir);
+    slots[static_cast<std::size_t>(index)].summary =
+        run_one(cs, seed, opt.out_dir, opt.random_faults);
     wall[static_cast<std::size_t>(index)] =
         slots[static_cast<std::size_t>(index)].summary.wall_time_s;
     if (opt.on_mission)

@@ -24,6 +24,9 @@ struct CampaignSpec {
   std::string person_model;  ///< non-empty: every person walks with this model
   int jobs = 0;              ///< threads; 0: all cores
   std::string shard;         ///< "I/N", empty: all seeds
+  /// One fault per mission, drawn from its seed (executive/faults.h
+  /// draw_random_fault): `--faults random`.
+  bool random_faults = false;
   /// Called after every mission with the campaign's number of missions and
   /// the mission's success, from the worker threads (concurrently): progress only.
   std::function<void(int total, bool success)> on_mission{};
