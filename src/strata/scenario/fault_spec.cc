@@ -118,7 +118,8 @@ std::string FaultSpec::text() const {
     const std::string_view key = a.key;
     if (key.empty()) break;
     const double v = key == "duration_s" ? duration_s : key == "offset_m" ? offset_m : factor;
-    out += ":" + format_number(v);
+    out += ':';
+    out += format_number(v);
   }
   return out;
 }
