@@ -29,7 +29,8 @@ endif()
 strata_add_test(strata_cli_kb_bench_test SOURCES cli_kb_bench_test.cc
   DEPS strata_knowledge nlohmann_json::nlohmann_json)
 if(TARGET strata_cli_kb_bench_test)
-  target_compile_definitions(strata_cli_kb_bench_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
+  target_compile_definitions(strata_cli_kb_bench_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>"
+                             STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(strata_cli_kb_bench_test strata)
 endif()
 

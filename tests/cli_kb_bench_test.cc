@@ -44,7 +44,10 @@ std::string quoted(const fs::path& p) {
 
 TEST(BenchMpcCli, JsonHasEveryKeyOfTheIssueAndNoViolations) {
   const Scratch tmp;
-  const Outcome r = tmp.strata("bench mpc --problems 3 --seed 1 --json");
+  // The knowledge-base figures come from closed-loop missions: one scenario
+  // of the suite, one seed (short enough for a test).
+  const Outcome r = tmp.strata("bench mpc --problems 3 --seed 1 --json --missions 1 --suite '" +
+                               std::string(STRATA_SOURCE_DIR) + "/scenarios/corridor.yaml'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   nlohmann::json j;
   ASSERT_NO_THROW(j = nlohmann::json::parse(r.out)) << r.out;
@@ -75,9 +78,18 @@ TEST(BenchMpcCli, JsonHasEveryKeyOfTheIssueAndNoViolations) {
   }
   EXPECT_GE(kb["hit_rate"].get<double>(), 0.0);
   EXPECT_LE(kb["hit_rate"].get<double>(), 1.0);
-  // The mission replay does not depend on --problems, and iteration counts
-  // do not depend on timing: the knowledge base's advantage is reproducible.
+  // The missions do not depend on --problems, and iteration counts do not
+  // depend on timing: the knowledge base's advantage is reproducible.
   EXPECT_LT(kb["iterations_kb"].get<double>(), kb["iterations_shift"].get<double>());
+  EXPECT_EQ(kb["suite_missions"].get<int>(), 1);
+  EXPECT_GT(kb["control_ms_per_mission_kb"].get<double>(), 0.0);
+  EXPECT_GT(kb["control_ms_per_mission_no_kb"].get<double>(), 0.0);
+  // Warm and cold IPOPT on the closed-loop sequence, and the ratio of the issue.
+  for (const char* solver : {"native", "ipopt_warm", "ipopt_cold"}) {
+    ASSERT_TRUE(j.at("sequence").contains(solver)) << solver;
+    EXPECT_EQ(j["sequence"][solver]["rate_violations"].get<int>(), 0) << solver;
+  }
+  EXPECT_GT(j.at("native_over_ipopt_warm_median_time").get<double>(), 0.0);
 }
 
 TEST(BenchMpcCli, BadArgumentsExit2WithOneLine) {

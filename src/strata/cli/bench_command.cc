@@ -56,8 +56,12 @@ struct SuiteKbStats {
 std::vector<SuiteKbStats> run_suite_kb(const std::string& folder, int missions) {
   std::vector<std::filesystem::path> files;
   std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
-    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  if (std::filesystem::is_regular_file(folder, ec)) {
+    files.emplace_back(folder);  // one scenario file
+  } else {
+    for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+      if (e.path().extension() == ".yaml") files.push_back(e.path());
+    }
   }
   if (ec || files.empty()) {
     throw InputError({}, "--suite", "no scenario files (*.yaml) in '" + folder + "'");
@@ -463,8 +467,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "crowd problems: the forecast hypotheses of at least this weight are discs")
       ->capture_default_str();
   mpc->add_option("--suite", args->suite,
-                  "folder of the suite's scenario files: the knowledge-base figures come from "
-                  "their closed-loop missions")
+                  "folder of the suite's scenario files (or one file): the knowledge-base "
+                  "figures come from their closed-loop missions")
       ->capture_default_str();
   mpc->add_option("--missions", args->missions,
                   "seeds 1..N of every suite scenario, each run with and without the knowledge "

@@ -1,6 +1,8 @@
 #include "strata/executive/run_json.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace strata {
 
@@ -48,15 +50,18 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["infeasible_solves"] = s.infeasible_solves;
   j["kb_hits"] = s.kb_hits;
   j["kb_lookups"] = s.kb_lookups;
-  const auto times = [](const MissionSummary::MpcTimes& t) {
-    return nlohmann::json{{"solves", t.solves},
-                          {"median_us", t.median_us},
-                          {"p99_us", t.p99_us},
-                          {"total_us", t.total_us}};
-  };
-  j["mpc_by_source"] = {{"optimised", times(s.mpc_optimised)},
-                        {"kb_hit", times(s.mpc_kb_hit)},
-                        {"fallback", times(s.mpc_fallback)}};
+  // Flat keys: every clock figure ends in _us (what differs between two runs).
+  const std::pair<const char*, const MissionSummary::MpcTimes*> sources[] = {
+      {"mpc_optimised", &s.mpc_optimised},
+      {"mpc_kb_hit", &s.mpc_kb_hit},
+      {"mpc_fallback", &s.mpc_fallback}};
+  for (const auto& [name, t] : sources) {
+    const std::string n(name);
+    j[n + "_solves"] = t->solves;
+    j[n + "_median_us"] = t->median_us;
+    j[n + "_p99_us"] = t->p99_us;
+    j[n + "_total_us"] = t->total_us;
+  }
   j["mpc_total_us"] = s.mpc_total_us;
   j["success"] = s.success;
   j["final_mode"] = s.final_mode;
