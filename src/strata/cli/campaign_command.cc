@@ -142,7 +142,8 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       ->allow_extra_args(false);
   cmd->add_option("--person-model", opt->person_model,
                   "walk every person with this model (route, social_force, stop_and_go);\n"
-                  "social_force persons see the robot with the file's sees_robot, else 0.8");
+                  "social_force persons see the robot with the file's sees_robot, else 0.8;\n"
+                  "a crowd's recorded persons keep replaying their tracks");
   cmd->add_option("--jobs,-j", opt->jobs, "threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--shard", opt->shard,

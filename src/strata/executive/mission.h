@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -81,6 +82,10 @@ struct MissionSummary {
   double mpc_p99_us = 0.0;
   std::int64_t mpc_solves = 0;
   std::int64_t infeasible_solves = 0;
+  /// Ticks whose command passive safety replaced by braking, and ticks with
+  /// no braking manoeuvre clear of the forecasts (control/passive_safety.h).
+  std::int64_t braking_ticks = 0;
+  std::int64_t braking_ics_entered = 0;
   std::int64_t kb_hits = 0;
   std::int64_t kb_lookups = 0;
   /// The MPC solve times (wall, µs) by where the command came from: the
@@ -104,7 +109,7 @@ struct MissionSummary {
 struct TickSample {
   double time_s = 0.0;
   Pose2 robot{};
-  std::vector<Vec2> persons{};
+  std::vector<Vec2> persons{};  ///< MissionResult::person_names order; NaN: absent
   std::string mode{};
   RobotLocation location = RobotLocation::kZ1;
 };
@@ -112,8 +117,12 @@ struct TickSample {
 struct MissionResult {
   std::string scenario{};
   std::uint64_t seed = 0;
+  /// The world's persons (the scenario's, then the recorded ones of the
+  /// crowd that this run meets), the order of TickSample::persons.
   std::vector<std::string> person_names{};
   std::vector<double> person_radii{};
+  /// The recorded time at t = 0 of the crowd's replay; NaN without a crowd.
+  double crowd_start_s = std::numeric_limits<double>::quiet_NaN();
   double robot_radius_m = 0.0;
   MissionSummary summary{};
   RunTrace trace{};

@@ -48,6 +48,8 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["mpc_p99_us"] = s.mpc_p99_us;
   j["mpc_solves"] = s.mpc_solves;
   j["infeasible_solves"] = s.infeasible_solves;
+  j["braking_ticks"] = s.braking_ticks;
+  j["braking_ics_entered"] = s.braking_ics_entered;
   j["kb_hits"] = s.kb_hits;
   j["kb_lookups"] = s.kb_lookups;
   // Flat keys: every clock figure ends in _us (what differs between two runs).
@@ -74,6 +76,8 @@ nlohmann::json run_json(const MissionResult& r) {
   j["seed"] = r.seed;
   j["summary"] = summary_json(r.summary);
   j["modes"] = r.modes;
+  j["persons"] = r.person_names;
+  if (std::isfinite(r.crowd_start_s)) j["crowd_start_s"] = r.crowd_start_s;
 
   nlohmann::json switches = nlohmann::json::array();
   for (const ModeSwitchRecord& m : r.trace.mode_switches) {

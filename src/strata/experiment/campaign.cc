@@ -114,6 +114,7 @@ std::pair<int, int> parse_shard(const std::string& text) {
 std::string models_of(const Scenario& sc) {
   std::set<std::string> names;
   for (const PersonSpec& p : sc.persons) names.insert(p.model);
+  if (sc.crowd) names.insert(kRecordedPersonModel);
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : "+") + n;
   return out.empty() ? "none" : out;
@@ -165,7 +166,8 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
     throw InputError({}, "--first-seed", "the seeds would wrap around past 2^64 - 1");
   }
   if (!opt.person_model.empty()) {
-    const std::vector<std::string> names = person_model_names();
+    // A recorded crowd keeps its model; the others walk routes.
+    const std::vector<std::string> names = route_person_model_names();
     if (std::find(names.begin(), names.end(), opt.person_model) == names.end()) {
       throw InputError({}, "--person-model",
                        fmt::format("unknown person model '{}' (one of: {})", opt.person_model,
@@ -193,7 +195,7 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
       // sees_robot keeps the file's value, else its default 0.8.
       for (PersonSpec& p : cs->base.persons) p.model = opt.person_model;
     }
-    cs->person_model = opt.person_model.empty() ? models_of(cs->base) : opt.person_model;
+    cs->person_model = models_of(cs->base);
     // Built here, so that a bad planning block fails before any mission.
     cs->planning.push(std::make_unique<PlanningLayer>(cs->base));
     scenarios.push_back(std::move(cs));
