@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -146,7 +147,8 @@ TEST(PassiveSafety, BrakingFollowsTheAccelerationLimits) {
   const RobotInput b = braking_input(robot, RobotInput(0.55, -0.1), 0.1);
   EXPECT_NEAR(b[0], 0.45, 1e-12);
   EXPECT_NEAR(b[1], 0.0, 1e-12);
-  const RobotParams paper;  // infinite limits: stops at once
+  RobotParams paper;  // infinite limits: stops at once
+  paper.accel_limit_m_s2 = paper.turn_accel_limit_rad_s2 = std::numeric_limits<double>::infinity();
   EXPECT_EQ(braking_input(paper, RobotInput(1.0, 1.0), 0.1), RobotInput::Zero());
   EXPECT_EQ(rate_limited(paper, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1),
             RobotInput(0.7, -0.3));

@@ -22,9 +22,15 @@ std::string source_path(const std::string& rel) {
 
 void strip_wall_times(nlohmann::json& j) {
   if (j.is_object()) {
-    for (const char* k :
-         {"wall_time_s", "solve_time_us", "realtime_factor", "mpc_median_us", "mpc_p99_us"}) {
-      j.erase(k);
+    // Clock figures: wall_time_s, realtime_factor and every key ending in _us.
+    for (auto it = j.begin(); it != j.end();) {
+      const std::string& k = it.key();
+      if (k == "wall_time_s" || k == "realtime_factor" ||
+          (k.size() > 3 && k.compare(k.size() - 3, 3, "_us") == 0)) {
+        it = j.erase(it);
+      } else {
+        ++it;
+      }
     }
     for (auto& [key, value] : j.items()) strip_wall_times(value);
   } else if (j.is_array()) {
