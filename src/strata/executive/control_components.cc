@@ -472,7 +472,12 @@ class MpcComponent final : public Component {
     problem_.has_goal = true;
     problem_.goal = {.center = problem_.reference.back().head<2>(),
                      .radius_m = ctx_.config->terminal_radius_m};
-    problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
+    // u_{-1} of the rate bounds is the input the base applies now.
+    if (const RobotVelocity* v = c.input_as<RobotVelocity>("velocity")) {
+      problem_.previous_input = RobotInput(v->speed_m_s, v->turn_rate_rad_s);
+    } else {
+      problem_.previous_input = sent_;
+    }
     const char* kb = "";
     if (guided_) {
       if (ctx_.kb->config().enabled && ctx_.kb->size() > 0) ++ctx_.trace->kb_lookups;
@@ -613,7 +618,12 @@ class HoldComponent final : public Component {
     problem_.reference.assign(static_cast<std::size_t>(problem_.horizon()),
                               RobotState(hold_.x, hold_.y, hold_.phi));
     problem_.has_goal = false;
-    problem_.previous_input = previous_.empty() ? RobotInput::Zero() : previous_.front();
+    // u_{-1} of the rate bounds is the input the base applies now.
+    if (const RobotVelocity* v = c.input_as<RobotVelocity>("velocity")) {
+      problem_.previous_input = RobotInput(v->speed_m_s, v->turn_rate_rad_s);
+    } else {
+      problem_.previous_input = sent_;
+    }
     solver_->solve_into(problem_, previous_, workspace_, result_);
     record(ctx_, c.time_s(), "holder", solver_name_, problem_, result_, "");
     const bool ok = result_.ok();

@@ -61,9 +61,6 @@ class WorldSimulator {
   /// applies limit_input_rate(robot, robot_input(), u, Δt) (hybrid/robot.h),
   /// so it cannot stop or turn at once when its acceleration is limited.
   StepResult step(const RobotInput& u);
-  /// The input applied in the last step (zero before the first: the robot
-  /// starts at rest). What the MPC's previous_input is.
-  const RobotInput& robot_input() const { return applied_input_; }
 
   double dt_s() const { return dt_s_; }
   /// t_k = k·Δt (computed from k, so it does not drift).
