@@ -67,6 +67,9 @@ class WorldSimulator {
   double time_s() const { return static_cast<double>(steps_) * dt_s_; }
   std::int64_t step_count() const { return steps_; }
 
+  /// The input applied in the last step (zero before the first: the robot
+  /// starts at rest), what the MPC's previous_input is.
+  const RobotInput& robot_input() const { return applied_input_; }
   RobotState robot_state() const { return {robot_.x[0], robot_.x[1], robot_.x[2]}; }
   Pose2 robot_pose() const { return {robot_.x[0], robot_.x[1], robot_.x[2]}; }
   RobotLocation robot_location() const { return static_cast<RobotLocation>(robot_.location); }
