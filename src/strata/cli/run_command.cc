@@ -123,7 +123,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option(
          "--set", opt->settings,
          "key=value for any scenario parameter (planning.*, control.*, knowledge_base.*,\n"
-         "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius);\n"
+         "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius, robot.accel_limit, robot.turn_accel_limit);\n"
          "one per --set, repeat it for more")
       ->allow_extra_args(false);
   cmd->add_option("--fault", opt->faults,

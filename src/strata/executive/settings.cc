@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <vector>
 
 #include "strata/core/error.h"
@@ -157,11 +158,20 @@ void apply_setting(const std::string& assignment, Scenario& sc, ExecutiveConfig&
     check_range(key, v, {.min = 0.0, .max = 100.0});
     sc.robot.slow_radius_m = v;
     found = true;
+  } else if (key == "robot.accel_limit" || key == "robot.turn_accel_limit") {
+    // `inf` (or `.inf`, as YAML spells it) is the paper's robot.
+    const double v = value == "inf" || value == ".inf" ? std::numeric_limits<double>::infinity()
+                                                       : parse_number(key, value);
+    if (!(v > 0.0)) fail(key, "'" + value + "' is not positive");
+    (key == "robot.accel_limit" ? sc.robot.accel_limit_m_s2 : sc.robot.turn_accel_limit_rad_s2) =
+        v;
+    found = true;
   }
   if (!found) {
     fail(key,
          "unknown parameter (known: planning.*, control.*, knowledge_base.*, executive.*, "
-         "duration_s, seed, measurement_noise, robot.radius, robot.slow_radius)");
+         "duration_s, seed, measurement_noise, robot.radius, robot.slow_radius, "
+         "robot.accel_limit, robot.turn_accel_limit)");
   }
 }
 

@@ -25,6 +25,10 @@ enum class RobotLocation : int { kZ1 = 0, kZ2 = 1 };
 
 const char* to_string(RobotLocation z);
 
+/// PAL Robotics' PMB2 base (below): linear and angular acceleration limits.
+inline constexpr double kPmb2AccelLimitMS2 = 1.0;
+inline constexpr double kPmb2TurnAccelLimitRadS2 = 2.0 * std::numbers::pi / 3.0;
+
 /// The robot's physical parameters and input bounds.
 struct RobotParams {
   double radius_m = 0.3;
@@ -43,10 +47,13 @@ struct RobotParams {
   /// the defaults above already are: its diff_drive_controller configuration
   /// (pal-robotics/pmb2_robot, pmb2_controller_configuration/config/
   /// mobile_base_controller.yaml) limits linear acceleration to 1.0 m/s² and
-  /// angular acceleration to 120 °/s² = 2π/3 rad/s². From full speed the
-  /// robot then needs 1 s and 0.5 m to stop.
-  double accel_limit_m_s2 = 1.0;
-  double turn_accel_limit_rad_s2 = 2.0 * std::numbers::pi / 3.0;
+  /// angular acceleration to 120 °/s² = 2π/3 rad/s² (kPmb2AccelLimitMS2 and
+  /// kPmb2TurnAccelLimitRadS2 above); from full speed the robot then needs 1 s and 0.5 m to stop.
+  /// The default is still the paper's robot: the executive's evasion
+  /// heuristics assume a robot that stops at once, and with the PMB2 limits
+  /// they drive it into walls (README, "A robot that cannot stop at once").
+  double accel_limit_m_s2 = std::numeric_limits<double>::infinity();
+  double turn_accel_limit_rad_s2 = std::numeric_limits<double>::infinity();
 
   RobotInput input_min() const { return {speed_min_m_s, turn_rate_min_rad_s}; }
   RobotInput input_max() const { return {speed_max_m_s, turn_rate_max_rad_s}; }

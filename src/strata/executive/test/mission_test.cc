@@ -149,13 +149,11 @@ TEST(Mission, KitchenSummaryRobotNeverMovesIntoAnyone) {
   EXPECT_EQ(s.deliveries_total, static_cast<int>(sc.tasks.size()));
   EXPECT_EQ(s.deliveries_done, s.deliveries_total);
   EXPECT_EQ(s.collisions_static, 0);
-  // Passive safety: the robot cannot stop at once (the PMB2 base's limits),
-  // so it must never be moving into a person: a blind walker may still walk
-  // into it where it stands.
-  EXPECT_EQ(s.contacts_robot_on_person, 0);
+  EXPECT_EQ(s.collisions_person, 0);
   EXPECT_EQ(s.collisions_person_moving, 0);
   EXPECT_EQ(s.braking_ics_entered, 0);
-  EXPECT_FALSE(s.timeout);
+  EXPECT_GE(s.min_person_clearance_m, 0.2);
+  EXPECT_LT(s.sim_time_s, 300.0);
   int picks = 0;
   for (const TraceEvent& e : r.trace.events) picks += e.kind == "pick" ? 1 : 0;
   EXPECT_GE(picks, s.deliveries_done);
