@@ -129,7 +129,7 @@ TEST_P(EverySolver, AnswersSatisfyTheInputRateBounds) {
   int ok = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     MpcProblem p = test::random_problem(seed);
-    ASSERT_TRUE(p.robot.has_rate_limit());  // the default robot (a PMB2 base)
+    ASSERT_TRUE(p.robot.has_rate_limit());  // the test robot (a PMB2 base)
     Rng rng(seed + 50);
     p.previous_input = RobotInput(rng.uniform(-0.2, 1.0), rng.uniform(-1.0, 1.0));
     const MpcResult r = solver->solve(p, {}, ws);

@@ -10,8 +10,15 @@ namespace strata::test {
 
 /// Straight reference along the robot's heading at `speed` m/s from x0 = (0, 0, 0)
 /// (φ = 0: driving towards +y); no map.
+// The test robot is a PMB2 base (hybrid/robot.h): acceleration-limited.
+inline void use_pmb2_limits(MpcProblem& p) {
+  p.robot.accel_limit_m_s2 = kPmb2AccelLimitMS2;
+  p.robot.turn_accel_limit_rad_s2 = kPmb2TurnAccelLimitRadS2;
+}
+
 inline MpcProblem straight_problem(double speed = 0.8) {
   MpcProblem p;
+  use_pmb2_limits(p);
   for (int j = 1; j <= p.horizon(); ++j) {
     p.reference.push_back(RobotState(0.0, speed * p.config.dt_s * j, 0.0));
   }
@@ -28,6 +35,7 @@ inline PredictedDisc standing_person(const Vec2& at, int horizon) {
 inline MpcProblem random_problem(std::uint64_t seed) {
   Rng rng(seed);
   MpcProblem p;
+  use_pmb2_limits(p);
   p.x0 = RobotState(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5));
   const double v = rng.uniform(0.3, 0.9), w = rng.uniform(-0.6, 0.6);
   RobotState y(rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(-0.3, 0.3));

@@ -263,8 +263,12 @@ TEST(FaultsInTheLoop, SameFaultsSameRun) {
     j.erase("mpc_solves");
     j["summary"].erase("wall_time_s");
     j["summary"].erase("realtime_factor");
-    j["summary"].erase("mpc_median_us");
-    j["summary"].erase("mpc_p99_us");
+    // Clock figures (every *_us key) differ from run to run.
+    std::vector<std::string> clock;
+    for (const auto& [k, v] : j["summary"].items()) {
+      if (k.size() > 3 && k.compare(k.size() - 3, 3, "_us") == 0) clock.push_back(k);
+    }
+    for (const std::string& k : clock) j["summary"].erase(k);
     for (auto& p : j["plans"]) p.erase("wall_time_s");
     return j.dump();
   };

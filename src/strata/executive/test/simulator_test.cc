@@ -61,6 +61,8 @@ TEST(WorldSimulator, RobotEntersZ2WhileThePersonPassesAndStandsStill) {
 TEST(WorldSimulator, TheRobotAcceleratesAndBrakesAtItsLimits) {
   Scenario s = load_scenario_text(kCorridor, "corridor.yaml");
   s.persons.clear();
+  s.robot.accel_limit_m_s2 = kPmb2AccelLimitMS2;
+  s.robot.turn_accel_limit_rad_s2 = kPmb2TurnAccelLimitRadS2;
   WorldSimulator sim(s, 1);
   EXPECT_EQ(sim.robot_input(), RobotInput::Zero());
   const double dv = s.robot.accel_limit_m_s2 * sim.dt_s();

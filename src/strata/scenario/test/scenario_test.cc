@@ -148,8 +148,9 @@ TEST(Scenario, ReportsProblemsOnOneLineWithPosition) {
 // .inf for the paper's robot that changes its input at once.
 TEST(Scenario, RobotAccelerationLimits) {
   const Scenario plain = load_scenario_text(kRoom, "s.yaml");
-  EXPECT_DOUBLE_EQ(plain.robot.accel_limit_m_s2, 1.0);
-  EXPECT_DOUBLE_EQ(plain.robot.turn_accel_limit_rad_s2, 2.0 * std::numbers::pi / 3.0);
+  // The default is the paper's robot (hybrid/robot.h says why).
+  EXPECT_TRUE(std::isinf(plain.robot.accel_limit_m_s2));
+  EXPECT_TRUE(std::isinf(plain.robot.turn_accel_limit_rad_s2));
   std::string text = kRoom;
   text.replace(text.find("robot:\n"), 7, "robot:\n  accel_limit: 0.5\n  turn_accel_limit: .inf\n");
   const Scenario s = load_scenario_text(text, "s.yaml");
