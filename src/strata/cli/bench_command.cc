@@ -38,7 +38,7 @@ struct BenchMpcArgs {
   std::vector<std::string> tracks{"data/pedestrians/eth_hotel.csv",
                                   "data/pedestrians/ucy_zara01.csv"};
   std::string suite = "scenarios";  ///< folder of the suite's scenario files (the KB missions)
-  int missions = 3;                 ///< seeds 1..missions of every suite scenario
+  int missions = 3;                 ///< the first `missions` seeds of every suite scenario
 };
 
 // The knowledge base in closed loop: every scenario of the suite, seeds

@@ -157,7 +157,7 @@ TEST(Abstraction, GroundedGreedyPlanReachesTheGoal) {
   EXPECT_DOUBLE_EQ(plan.total_reward, -static_cast<double>(plan.actions.size()));
 }
 
-// From this pose (campaign seed 3054: the robot pushed against the
+// From this pose (one a campaign met: the robot pushed against the
 // kitchenette, grounded from its cell's centre with its heading 38° off the
 // bin's centre), following the static policy cycles between two turns at
 // (4.30, 3.69); the search behind ground_greedy_plan still finds a plan.

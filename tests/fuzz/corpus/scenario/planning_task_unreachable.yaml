@@ -36,10 +36,10 @@ robot:
   radius: 0.3
   speed: [-0.2, 1.0]
   turn_rate: [-1.0, 1.0]
-  # z2 (half speed and turn rate) within this distance of a person: 0.8 m
-  # rather than 1.2 m, so that the robot, which keeps off the persons' ways
-  # and crosses them only when the forecasts are clear, is out of a way
-  # again quickly (campaign --seeds 100: success 0.37 with 1.2 m, 0.66 with 0.8 m).
+  # z2 (half speed and turn rate) within this distance of a person. The
+  # paper gives no value; 0.8 m is a tuned one from an earlier round (the
+  # commit log has its figures), inside Hall's personal distance of
+  # 0.45-1.2 m, kept because the suite's baselines were measured with it.
   slow_radius: 0.8
   start: {x: 1.6, y: 1.3, phi: 0.0}
 
