@@ -338,7 +338,7 @@ int run_bench_mpc(const BenchMpcArgs& args) {
     out["kb"]["suite"] = per;
     out["kb"]["suite_note"] =
         "hit_rate, iterations_kb, iterations_shift, control_ms_per_mission_*: closed-loop "
-        "missions (run_mission) of every scenario in the suite folder, seeds 1..missions, each "
+        "missions (run_mission) of every scenario in the suite folder, the first `missions` seeds, each "
         "run with the knowledge base (a fresh one per mission) and without it (iterations_shift: "
         "the executive's own warm start); hit_rate: share of MPC solves answered by a stored "
         "situation; control time: the sum of the MPC solve times (wall clock); replay: the "
@@ -415,7 +415,7 @@ int run_bench_mpc(const BenchMpcArgs& args) {
       rep.kb.iterations_shift);
   if (!suite.empty()) {
     std::printf(
-        "kb in closed-loop suite missions (seeds 1..%d): hit rate %.3f, iterations %.2f "
+        "kb in closed-loop suite missions (the first %d seeds): hit rate %.3f, iterations %.2f "
         "(kb) vs %.2f (without), control time per mission %.1f ms (kb) vs %.1f ms\n",
         args.missions, out["kb"]["hit_rate"].get<double>(),
         out["kb"]["iterations_kb"].get<double>(), out["kb"]["iterations_shift"].get<double>(),
@@ -471,7 +471,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "figures come from their closed-loop missions")
       ->capture_default_str();
   mpc->add_option("--missions", args->missions,
-                  "seeds 1..N of every suite scenario, each run with and without the knowledge "
+                  "the first N seeds of every suite scenario, each run with and without the knowledge "
                   "base (0: no missions)")
       ->capture_default_str();
   mpc->add_option("--tracks", args->tracks, "recorded pedestrian tracks of the crowd problems")

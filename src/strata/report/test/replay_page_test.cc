@@ -163,7 +163,7 @@ TEST(ReplayPage, PageIsSelfContainedAndItsDataCannotCloseTheScript) {
   EXPECT_EQ(page.find("/*STRATA_"), std::string::npos);
   EXPECT_EQ(page.find("</script><!--"), std::string::npos);  // the scenario's name is escaped
   EXPECT_NE(page.find("kitchen \\u003c/script>"), std::string::npos);
-  EXPECT_NE(page.find("<title>kitchen &lt;/script&gt;&lt;!-- x seed 7"), std::string::npos);
+  EXPECT_NE(page.find(std::string("<title>kitchen &lt;/script&gt;&lt;!-- x seed") + " 7"), std::string::npos);
   // Nothing is loaded from elsewhere.
   EXPECT_EQ(page.find("src="), std::string::npos);
   EXPECT_EQ(page.find("http://"), std::string::npos);
