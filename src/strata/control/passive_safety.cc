@@ -13,8 +13,6 @@ constexpr double kRestMS = 1e-3;
 // The longest braking manoeuvre checked, in steps: a robot at 1 m/s with a
 // limit of 0.1 m/s² stops in 100 steps of 0.1 s.
 constexpr int kMaxBrakingSteps = 400;
-// Time step of the threat test's samples, s.
-constexpr double kThreatStepS = 0.1;
 
 double toward_zero(double v, double dv) {
   if (!(dv < std::numeric_limits<double>::infinity())) return 0.0;
@@ -88,44 +86,6 @@ SafeCommand passive_safety(const RobotParams& robot, const RobotState& x, const 
   }
   const bool safe = check_braking(robot, x, brake, persons, t_s, config).safe;
   return {brake, true, !safe};
-}
-
-namespace {
-
-template <typename Keep>
-double forecast_clearance(const Vec2& at, double rr, std::span<const PersonForecast> persons,
-                          double t_s, double horizon_s, double min_weight, Keep keep) {
-  double best = std::numeric_limits<double>::infinity();
-  const int steps = std::max(0, static_cast<int>(std::ceil(horizon_s / kThreatStepS - 1e-9)));
-  for (const PersonForecast& f : persons) {
-    for (std::size_t h = 0; h < f.hypotheses.size(); ++h) {
-      if (f.hypotheses[h].weight < min_weight) continue;
-      const double now = (f.position_at(h, t_s) - at).norm() - rr - f.radius_m;
-      for (int k = 0; k <= steps; ++k) {
-        const double c = (f.position_at(h, t_s + k * kThreatStepS) - at).norm() - rr - f.radius_m;
-        if (c < best && keep(c, now)) best = c;
-      }
-    }
-  }
-  return best;
-}
-
-}  // namespace
-
-double approach_clearance(const Vec2& at, double robot_radius_m,
-                          std::span<const PersonForecast> persons, double t_s, double horizon_s,
-                          double min_weight) {
-  // "Closer than now" by more than a centimetre: the hypotheses of a
-  // standing person drift by the noise of its fitted velocity.
-  return forecast_clearance(at, robot_radius_m, persons, t_s, horizon_s, min_weight,
-                            [](double c, double now) { return c < now - 0.01; });
-}
-
-double standing_clearance(const Vec2& at, double robot_radius_m,
-                          std::span<const PersonForecast> persons, double t_s, double horizon_s,
-                          double min_weight) {
-  return forecast_clearance(at, robot_radius_m, persons, t_s, horizon_s, min_weight,
-                            [](double, double) { return true; });
 }
 
 }  // namespace strata

@@ -8,10 +8,6 @@
 /// stands. A state from which no such manoeuvre exists is an inevitable
 /// collision state (ICS) for the forecasts; the check keeps the robot out of
 /// them as long as the persons move as one of the hypotheses says.
-///
-/// The same forecasts (core/person_forecast.h) give the threat test of the
-/// mode switch diagram: how close a person's hypotheses come to a robot that
-/// stands where it is.
 
 #include <span>
 
@@ -66,20 +62,5 @@ struct SafeCommand {
 SafeCommand passive_safety(const RobotParams& robot, const RobotState& x, const RobotInput& current,
                            const RobotInput& wanted, std::span<const PersonForecast> persons,
                            double t_s, const BrakingCheckConfig& config);
-
-/// The threat test: the smallest clearance, beyond both radii, between a robot
-/// standing at `at` and the hypotheses of weight ≥ min_weight over the next
-/// horizon_s, counting only the hypotheses that come closer than they are
-/// now (a person standing or walking away is no threat to a robot at rest).
-/// +∞ when none does.
-double approach_clearance(const Vec2& at, double robot_radius_m,
-                          std::span<const PersonForecast> persons, double t_s, double horizon_s,
-                          double min_weight);
-
-/// The smallest clearance beyond both radii between a robot standing at `at`
-/// and every hypothesis of weight ≥ min_weight over the next horizon_s.
-double standing_clearance(const Vec2& at, double robot_radius_m,
-                          std::span<const PersonForecast> persons, double t_s, double horizon_s,
-                          double min_weight);
 
 }  // namespace strata

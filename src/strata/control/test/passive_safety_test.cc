@@ -171,14 +171,5 @@ TEST(PassiveSafety, AStandingRobotIsSafeAndANonFiniteCommandIsNeverApplied) {
   EXPECT_TRUE(s.ics);
 }
 
-TEST(PassiveSafety, ThreatCountsOnlyApproachingHypotheses) {
-  const PersonForecast walking = exact_forecast({3.0, 0.0}, {-1.0, 0.0}, 0.0, 3.0);
-  const PersonForecast leaving = exact_forecast({1.0, 0.0}, {1.0, 0.0}, 0.0, 3.0);
-  EXPECT_LT(approach_clearance(Vec2::Zero(), 0.3, {&walking, 1}, 0.0, 3.0, 0.15), 0.0);
-  EXPECT_EQ(approach_clearance(Vec2::Zero(), 0.3, {&leaving, 1}, 0.0, 3.0, 0.15),
-            std::numeric_limits<double>::infinity());
-  EXPECT_NEAR(standing_clearance(Vec2::Zero(), 0.3, {&leaving, 1}, 0.0, 3.0, 0.15), 0.45, 1e-9);
-}
-
 }  // namespace
 }  // namespace strata
