@@ -163,8 +163,7 @@ void apply_setting(const std::string& assignment, Scenario& sc, ExecutiveConfig&
     const double v = value == "inf" || value == ".inf" ? std::numeric_limits<double>::infinity()
                                                        : parse_number(key, value);
     if (!(v > 0.0)) fail(key, "'" + value + "' is not positive");
-    (key == "robot.accel_limit" ? sc.robot.accel_limit_m_s2 : sc.robot.turn_accel_limit_rad_s2) =
-        v;
+    (key == "robot.accel_limit" ? sc.robot.accel_limit_m_s2 : sc.robot.turn_accel_limit_rad_s2) = v;
     found = true;
   }
   if (!found) {

@@ -153,7 +153,8 @@ TEST(PassiveSafety, BrakingFollowsTheAccelerationLimits) {
   EXPECT_EQ(braking_input(paper, RobotInput(1.0, 1.0), 0.1), RobotInput::Zero());
   EXPECT_EQ(limit_input_rate(paper, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1),
             RobotInput(0.7, -0.3));
-  EXPECT_NEAR(limit_input_rate(robot, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1)[0], 0.1, 1e-12);
+  EXPECT_NEAR(limit_input_rate(robot, RobotInput::Zero(), RobotInput(0.7, -0.3), 0.1)[0], 0.1,
+              1e-12);
 }
 
 TEST(PassiveSafety, AStandingRobotIsSafeAndANonFiniteCommandIsNeverApplied) {
