@@ -1,7 +1,7 @@
 strata_add_library(executive
   SOURCES simulator.cc social_metrics.cc trajectory_csv.cc task_list.cc world_components.cc evasion.cc
           person_trails.cc way_map.cc
-          control_components.cc planner_component.cc mission.cc run_json.cc settings.cc
+          control_components.cc planner_component.cc lattice_route.cc mission.cc run_json.cc settings.cc
           faults.cc fault_solver.cc
   PUBLIC_DEPS strata_scenario strata_hybrid strata_core strata_adaptation
               nlohmann_json::nlohmann_json
@@ -13,7 +13,7 @@ strata_add_test(strata_executive_test
 
 strata_add_test(strata_mission_test
   SOURCES test/mission_test.cc test/scenario_suite_test.cc test/crowd_mission_test.cc
-          test/faults_test.cc
+          test/faults_test.cc test/time_axis_test.cc
   DEPS strata_executive nlohmann_json::nlohmann_json)
 
 strata_add_test(strata_evasion_test

@@ -20,6 +20,7 @@
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/executive/components.h"
+#include "strata/executive/lattice_route.h"
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/planning/abstraction.h"
@@ -106,12 +107,10 @@ PlanningLayer::PlanningLayer(const Scenario& scenario) : impl_(std::make_unique<
   const auto t0 = std::chrono::steady_clock::now();
   impl_->scenario = &scenario;
   impl_->config = scenario.planning;
+  // Σ is the scenario's planning.abstraction (the lattice by default): a
+  // lattice plan is walked and driven through its representatives
+  // (lattice_route.h), a grid plan is grounded from the robot's pose.
   impl_->params = AbstractionParams::from(scenario.planning);
-  // The mission plans on the grid Σ: its grounding fallbacks, final approach
-  // and replanning around blocked cells are built for cells x headings, and
-  // on the lattice the kitchen mission does not finish its deliveries yet
-  // (issue 12). `strata plan` uses planning.abstraction.
-  impl_->params.kind = "grid";
   try {
     impl_->params.check();
   } catch (const std::invalid_argument& e) {
@@ -401,15 +400,16 @@ class PlannerComponent final : public Component {
   // the limit fraction of the robot's speed and turn rate (z2 halves both
   // the rate and the robot's bounds).
   double time_rate(int h) const { return time_rate_at(index(), h); }
-  double time_rate_at(std::size_t i0, int h) const {
+  double time_rate_at(std::size_t i0, int h) const { return time_rate_on(reference_, i0, h); }
+  double time_rate_on(const std::vector<Pose2>& ref, std::size_t i0, int h) const {
     const ExecutiveConfig& cfg = *ctx_.config;
     const RobotParams& robot = ctx_.scenario->robot;
     const double dt = ctx_.scenario->control.dt_s;
     double ds = 0.0, dphi = 0.0;
-    const std::size_t n = std::min(reference_.size(), i0 + static_cast<std::size_t>(h) + 2);
+    const std::size_t n = std::min(ref.size(), i0 + static_cast<std::size_t>(h) + 2);
     for (std::size_t i = i0 + 1; i < n; ++i) {
-      ds = std::max(ds, (reference_[i].position() - reference_[i - 1].position()).norm());
-      dphi = std::max(dphi, std::abs(wrap_angle(reference_[i].phi - reference_[i - 1].phi)));
+      ds = std::max(ds, (ref[i].position() - ref[i - 1].position()).norm());
+      dphi = std::max(dphi, std::abs(wrap_angle(ref[i].phi - ref[i - 1].phi)));
     }
     double rate = std::max(1.0, cfg.reference_speedup);
     const double v = cfg.reference_limit_fraction * robot.speed_max_m_s * dt;
@@ -428,17 +428,22 @@ class PlannerComponent final : public Component {
 
   std::size_t index() const { return static_cast<std::size_t>(std::floor(progress_ + 1e-9)); }
 
-  StepPenalties penalties_now(const PersonTracks* tracks) const {
+  // The persons' penalties on the executive's time axis: step k covers
+  // (axis[k−1], axis[k]], the times at which the robot following y is at the
+  // plan's states k−1 and k (SPEC §5: the time axis the robot follows). The
+  // tracks' constant-velocity forecast is linear in time, so the penalty
+  // sampling between two steps' positions (person_penalty.h) stays exact.
+  StepPenalties penalties_now(const PersonTracks* tracks, const std::vector<double>& axis) const {
     const Abstraction& a = *layer().abstraction;
-    if (tracks == nullptr || tracks->empty()) return {};
+    if (tracks == nullptr || tracks->empty() || axis.size() < 2) return {};
     const PlanningConfig& pc = ctx_.scenario->planning;
     const double step = a.params().primitive_time_s;
-    const int steps = std::max(1, static_cast<int>(std::ceil(pc.person_forecast_s / step)));
+    const std::size_t steps = axis.size() - 1;
     std::vector<RouteForecast> forecasts;
     for (const PersonTrack& p : *tracks) {
       RouteForecast f{.positions = {}, .step_s = step, .radius_m = p.radius_m};
-      for (int k = 0; k <= steps; ++k) {
-        const double tk = std::min(k * step, ctx_.config->person_forecast_s);
+      for (std::size_t k = 0; k <= steps; ++k) {
+        const double tk = std::min(axis[k], ctx_.config->person_forecast_s);
         f.positions.push_back(p.position + p.velocity * tk);
       }
       forecasts.push_back(std::move(f));
@@ -446,12 +451,108 @@ class PlannerComponent final : public Component {
     if (ctx_.config->avoid_person_ways && ctx_.trails != nullptr) {
       const double radius = tracks->front().radius_m;
       for (const Vec2& w : ctx_.trails->ways(kWaySpacingM)) {
-        forecasts.push_back({.positions = std::vector<Vec2>(static_cast<std::size_t>(steps) + 1, w),
-                             .step_s = step,
-                             .radius_m = radius});
+        forecasts.push_back(
+            {.positions = std::vector<Vec2>(steps + 1, w), .step_s = step, .radius_m = radius});
       }
     }
     return person_penalties(a, forecasts, pc.person_penalty, pc.person_margin_m);
+  }
+
+  // A grounded plan's reference y from `pose`, every substep, and the index
+  // in y of every state of the plan (start first). Lattice: through the
+  // representatives (lattice_route.h). Grid: a straight segment from `pose`
+  // to `from` (the centre of its state, when the pose is off the drivable
+  // cells), then the primitives integrated from `from`.
+  std::vector<Pose2> reference_of(const Pose2& pose, const Pose2& from, const GroundedPlan& g,
+                                  std::vector<std::size_t>& knots) const {
+    const Abstraction& a = *layer().abstraction;
+    std::vector<Pose2> ref;
+    std::size_t first = 0;
+    if (a.is_lattice()) {
+      ref = lattice_reference(a, pose, g);
+    } else {
+      const double gap = (from.position() - pose.position()).norm();
+      const int n =
+          static_cast<int>(std::ceil(gap / (a.params().speed_factor_m_s * a.substep_s())));
+      for (int i = 0; i < n; ++i) {
+        const Vec2 q = pose.position() + (from.position() - pose.position()) * (double(i) / n);
+        ref.push_back({q.x(), q.y(), pose.phi});
+      }
+      first = ref.size();
+      for (const RobotState& y : reference_trajectory(a, from, g.actions)) {
+        ref.push_back({y[0], y[1], y[2]});
+      }
+    }
+    knots.clear();
+    for (std::size_t k = 0; k <= g.actions.size(); ++k) {
+      knots.push_back(first + k * static_cast<std::size_t>(a.substeps()));
+    }
+    return ref;
+  }
+
+  // When the executive, following `ref` from now (do_step's progress law
+  // with no person near: the z2 factor and the pause cannot be foreseen),
+  // reaches each knot, s from now.
+  std::vector<double> knot_times(const std::vector<Pose2>& ref,
+                                 const std::vector<std::size_t>& knots) const {
+    const int h = ctx_.scenario->control.horizon;
+    const double dt = ctx_.scenario->control.dt_s;
+    std::vector<double> out;
+    double progress = 0.0, t = 0.0;
+    for (std::size_t knot : knots) {
+      while (static_cast<std::size_t>(std::floor(progress + 1e-9)) < knot) {
+        progress += time_rate_on(ref, static_cast<std::size_t>(std::floor(progress + 1e-9)), h);
+        t += dt;
+      }
+      out.push_back(t);
+    }
+    return out;
+  }
+
+  // The planning layer's time axis for a plan from `pose`: axis[k] is when
+  // the executive will be at the plan's state k, for the plan the static
+  // solution grounds from there (the learned plan differs only where the
+  // persons' penalties make it), extended by that plan's mean step (or, if
+  // there is none, T over the reference speed-up) over the persons' forecast
+  // horizon, planning.person_forecast_s, at most planning.max_steps steps.
+  std::vector<double> time_axis(const Pose2& pose, StateId start) const {
+    const PlanningLayer::Impl& L = layer();
+    const Abstraction& a = *L.abstraction;
+    const PlanningConfig& pc = ctx_.scenario->planning;
+    std::vector<double> axis{0.0};
+    if (start != kNoState && model_ != nullptr) {
+      const PlanningProblem nominal{.system = &model_->system,
+                                    .start = start,
+                                    .blocked = {},
+                                    .penalties = nullptr,
+                                    .blocked_reward = L.params.obstacle_reward,
+                                    .max_steps = pc.max_steps,
+                                    .initial_q = {},
+                                    .greedy_evaluator = {}};
+      Pose2 from = pose;
+      GroundedPlan g;
+      if (a.is_lattice()) {
+        g = lattice_plan(a, nominal, model_->static_solution.q, start);
+      } else {
+        if (a.state_of(pose) == kNoState) {
+          const Vec2 c = a.state_center(start);
+          from = {c.x(), c.y(), pose.phi};
+        }
+        g = ground_greedy_plan(a, nominal, model_->static_solution.q, from);
+      }
+      if (g.reached_goal && !g.actions.empty()) {
+        std::vector<std::size_t> knots;
+        const std::vector<Pose2> ref = reference_of(pose, from, g, knots);
+        axis = knot_times(ref, knots);
+      }
+    }
+    const double mean = axis.size() > 1 ? axis.back() / static_cast<double>(axis.size() - 1)
+                                        : a.params().primitive_time_s /
+                                              std::max(1.0, ctx_.config->reference_speedup);
+    while (axis.back() < pc.person_forecast_s && static_cast<int>(axis.size()) <= pc.max_steps) {
+      axis.push_back(axis.back() + mean);
+    }
+    return axis;
   }
 
   PlanningLayer::Impl& layer() const { return ctx_.planning->impl(); }
@@ -477,7 +578,8 @@ class PlannerComponent final : public Component {
       trace.event(t, "replan", trigger);
     }
     const StateId start = a.nearest_state(pose);
-    const StepPenalties penalties = penalties_now(tracks);
+    const std::vector<double> axis = time_axis(pose, start);
+    const StepPenalties penalties = penalties_now(tracks, axis);
     PlanningProblem problem{.system = &model_->system,
                             .start = start,
                             .blocked = {},
@@ -550,34 +652,47 @@ class PlannerComponent final : public Component {
     } else if (result.status == PlanStatus::kNoPlan && !fresh) {
       reason_ = result.message;
     } else {
-      // A pose off the drivable cells (pushed aside near a wall) starts from
-      // the centre of its nearest state, reached by a straight segment.
       Pose2 from = pose;
-      if (a.state_of(pose) == kNoState && start != kNoState) {
-        const Vec2 c = a.state_center(start);
-        from = {c.x(), c.y(), pose.phi};
-      }
-      GroundedPlan g = ground_greedy_plan(a, problem, result.q, from);
-      if (!g.reached_goal && blocked.empty()) {
-        // Ground the static solution when learning with the persons'
-        // penalties did not reach the goal in the continuous dynamics
-        // — on a new leg and on a replan with no cell blocked by a person:
-        // the persons' penalties can make every short replan from a waiting
-        // spot loop, so the robot would wait with "no plan" for good.
-        PlanningProblem static_problem = problem;
-        static_problem.penalties = nullptr;
-        g = ground_greedy_plan(a, static_problem, model_->static_solution.q, from);
-        if (!g.reached_goal && start != kNoState && from.x == pose.x && from.y == pose.y) {
-          // Grounded from a pose close to a wall, the primitives hit it or
-          // wander, and the robot waits with "no plan": start from its
-          // state's centre, which the abstraction knows to be clear.
+      GroundedPlan g;
+      if (a.is_lattice()) {
+        // δ is exact from the representatives: the plan is walked on Σ.
+        g = lattice_plan(a, problem, result.q, start);
+        if (!g.reached_goal && blocked.empty()) {
+          // As on the grid below: the static solution when the persons'
+          // penalties left no plan that reaches the goal.
+          PlanningProblem static_problem = problem;
+          static_problem.penalties = nullptr;
+          g = lattice_plan(a, static_problem, model_->static_solution.q, start);
+        }
+      } else {
+        // A pose off the drivable cells (pushed aside near a wall) starts from
+        // the centre of its nearest state, reached by a straight segment.
+        if (a.state_of(pose) == kNoState && start != kNoState) {
           const Vec2 c = a.state_center(start);
-          const Pose2 centre{c.x(), c.y(), pose.phi};
-          GroundedPlan from_centre =
-              ground_greedy_plan(a, static_problem, model_->static_solution.q, centre);
-          if (from_centre.reached_goal) {
-            g = std::move(from_centre);
-            from = centre;
+          from = {c.x(), c.y(), pose.phi};
+        }
+        g = ground_greedy_plan(a, problem, result.q, from);
+        if (!g.reached_goal && blocked.empty()) {
+          // Ground the static solution when learning with the persons'
+          // penalties did not reach the goal in the continuous dynamics
+          // — on a new leg and on a replan with no cell blocked by a person:
+          // the persons' penalties can make every short replan from a waiting
+          // spot loop, so the robot would wait with "no plan" for good.
+          PlanningProblem static_problem = problem;
+          static_problem.penalties = nullptr;
+          g = ground_greedy_plan(a, static_problem, model_->static_solution.q, from);
+          if (!g.reached_goal && start != kNoState && from.x == pose.x && from.y == pose.y) {
+            // Grounded from a pose close to a wall, the primitives hit it or
+            // wander, and the robot waits with "no plan": start from its
+            // state's centre, which the abstraction knows to be clear.
+            const Vec2 c = a.state_center(start);
+            const Pose2 centre{c.x(), c.y(), pose.phi};
+            GroundedPlan from_centre =
+                ground_greedy_plan(a, static_problem, model_->static_solution.q, centre);
+            if (from_centre.reached_goal) {
+              g = std::move(from_centre);
+              from = centre;
+            }
           }
         }
       }
@@ -586,16 +701,11 @@ class PlannerComponent final : public Component {
         reason_.clear();
         actions_.assign(g.actions.begin(), g.actions.end());
         if (ctx_.record_horizons) rec.plan_poses = g.poses;
-        const double gap = (from.position() - pose.position()).norm();
-        const int n =
-            static_cast<int>(std::ceil(gap / (a.params().speed_factor_m_s * a.substep_s())));
-        for (int i = 0; i < n; ++i) {
-          const Vec2 q = pose.position() + (from.position() - pose.position()) * (double(i) / n);
-          reference_.push_back({q.x(), q.y(), pose.phi});
-        }
-        for (const RobotState& y : reference_trajectory(a, from, g.actions)) {
-          reference_.push_back({y[0], y[1], y[2]});
-        }
+        std::vector<std::size_t> knots;
+        reference_ = reference_of(pose, from, g, knots);
+        rec.plan_states.assign(g.states.begin(), g.states.end());
+        rec.step_times_s.assign(axis.begin(), axis.begin() + static_cast<std::ptrdiff_t>(std::min(
+                                                                 axis.size(), g.states.size())));
         append_final_approach(a.params().speed_factor_m_s * a.substep_s());
       } else {
         reason_ = "the greedy plan does not reach the goal: " + g.message;

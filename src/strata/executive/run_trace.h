@@ -65,6 +65,11 @@ struct PlanRecord {
   std::vector<double> episode_returns{};  ///< total reward per run (the paper's Fig. 4)
   std::vector<Pose2> reference{};         ///< y(t), every Δt (empty when no plan)
   std::vector<Pose2> plan_poses{};        ///< the Σ plan: pose after every action, start first
+  std::vector<int> plan_states{};         ///< the Σ plan's states, start first
+  /// The planning layer's time axis (s from time_s): the persons' penalty of
+  /// step k is the one at step_times_s[k], when the executive following the
+  /// reference is expected at plan_states[k] (as long as the plan).
+  std::vector<double> step_times_s{};
 };
 
 /// A mission event: kind is one of pick, place, delivery_done, mpc_infeasible,

@@ -1,0 +1,108 @@
+// Issue 12, decision 4: the planning layer's time axis is the one the
+// executive follows. The persons' penalty of step k is charged at
+// step_times_s[k] (PlanRecord); driving the plan through the executive on
+// an empty map, the robot must be at the plan's state k then, within one
+// step, whatever retiming (reference speed-up, speed and turn-rate caps)
+// the executive applies to y.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "strata/executive/mission.h"
+#include "strata/scenario/scenario.h"
+
+namespace strata {
+namespace {
+
+// A room without obstacles or persons; the leg from the dock to the desk
+// needs turns on the spot, curves and straight runs.
+constexpr const char* kEmptyRoom = R"(name: empty_room
+seed: 3
+map: {size: [9.0, 6.0], resolution: 0.05, border_walls: 0.1}
+places:
+  dock: {x: 1.2, y: 1.2, phi: 0.0}
+  desk: {x: 7.5, y: 4.6, phi: 1.5707963267948966}
+robot: {radius: 0.3, speed: [-0.2, 1.0], turn_rate: [-1.0, 1.0], slow_radius: 0.8,
+        start: {x: 1.2, y: 1.2, phi: 3.141592653589793}}
+persons: []
+tasks:
+  - {object: box, from: dock, to: desk}
+)";
+
+// The sample whose time is nearest to t.
+const TickSample& sample_at(const std::vector<TickSample>& samples, double t) {
+  const TickSample* best = &samples.front();
+  for (const TickSample& s : samples) {
+    if (std::abs(s.time_s - t) < std::abs(best->time_s - t)) best = &s;
+  }
+  return *best;
+}
+
+// How far apart two poses are in merge tolerances (position and heading):
+// on-the-spot turns differ in heading only.
+double pose_distance(const Pose2& a, const Pose2& b, const PlanningConfig& pc) {
+  return (a.position() - b.position()).norm() / pc.merge_distance_m +
+         std::abs(wrap_angle(a.phi - b.phi)) / pc.merge_heading_rad;
+}
+
+class TimeAxis : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TimeAxis, TheRobotIsAtThePlansStateWhenItsPenaltyStepComes) {
+  Scenario sc = load_scenario_text(kEmptyRoom, "empty_room.yaml");
+  sc.planning.abstraction = GetParam();
+  MissionOptions o;
+  o.executive.max_mission_s = 120.0;
+  const MissionResult r = run_mission(sc, o);
+  ASSERT_EQ(r.summary.deliveries_done, 1);
+
+  const PlanRecord* leg = nullptr;
+  double next_plan_s = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < r.trace.plans.size(); ++i) {
+    const PlanRecord& p = r.trace.plans[i];
+    if (leg == nullptr && p.goal == "desk" && p.trigger == "new_goal") {
+      leg = &p;
+      if (i + 1 < r.trace.plans.size()) next_plan_s = r.trace.plans[i + 1].time_s;
+    }
+  }
+  ASSERT_NE(leg, nullptr);
+  ASSERT_EQ(leg->status, "ok");
+  // A leg long enough that a wrong time axis drifts by many steps.
+  ASSERT_GE(leg->actions, 10);
+  ASSERT_EQ(leg->plan_poses.size(), static_cast<std::size_t>(leg->actions) + 1);
+  ASSERT_EQ(leg->step_times_s.size(), leg->plan_poses.size());
+  // The axis grows, and it is not the planner's own T per step: the
+  // executive drives the primitives faster than T (reference_speedup).
+  for (std::size_t k = 1; k < leg->step_times_s.size(); ++k) {
+    EXPECT_GT(leg->step_times_s[k], leg->step_times_s[k - 1]);
+  }
+
+  int checked = 0;
+  for (std::size_t k = 0; k < leg->step_times_s.size(); ++k) {
+    const double t = leg->time_s + leg->step_times_s[k];
+    if (t >= next_plan_s) break;  // a replan has its own axis
+    const Pose2& robot = sample_at(r.samples, t).robot;
+    std::size_t nearest = 0;
+    for (std::size_t j = 1; j < leg->plan_poses.size(); ++j) {
+      if (pose_distance(robot, leg->plan_poses[j], sc.planning) <
+          pose_distance(robot, leg->plan_poses[nearest], sc.planning)) {
+        nearest = j;
+      }
+    }
+    EXPECT_LE(std::abs(static_cast<long>(nearest) - static_cast<long>(k)), 1)
+        << "step " << k << " at t " << t << " s: the robot at (" << robot.x << ", " << robot.y
+        << ", " << robot.phi << ") is nearest to the plan's state " << nearest;
+    ++checked;
+  }
+  // The whole leg ran on its first plan (an empty map gives no reason to replan).
+  EXPECT_EQ(checked, static_cast<int>(leg->step_times_s.size()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Abstractions, TimeAxis, ::testing::Values("lattice", "grid"));
+
+}  // namespace
+}  // namespace strata
