@@ -29,7 +29,12 @@ struct ExecutiveConfig {
   /// than 40 halves a replan's wall time with the same campaign figures).
   int replan_episodes = 20;
   double person_forecast_s = 3.0;  ///< planning: persons extrapolated this long, then held
-  double max_mission_s = 900.0;    ///< the mission gives up after this simulated time
+  /// Planning charges the persons' penalty of step k at the time the
+  /// executive, following y with its speed-up and caps, will be at the plan's
+  /// state k (SPEC §5); false: at k·planning.primitive_time_s, the planner's
+  /// own clock (before issue 12), for comparison.
+  bool plan_on_executive_time = true;
+  double max_mission_s = 900.0;  ///< the mission gives up after this simulated time
   /// person_threat / evade_persons (evasion.h): walking persons forecast
   /// this long; a threat when one comes closer than evade_margin_m plus
   /// evade_growth_m_s per second of lead time to the robot's spot.
@@ -124,6 +129,8 @@ struct ExecutiveConfig {
     v.field("evade_primary_fallback", evade_primary_fallback,
             "with no manoeuvre safe against every forecast, yield takes one safe against the "
             "persons' own motion");
+    v.field("plan_on_executive_time", plan_on_executive_time,
+            "person penalties on the executive's time axis (false: k times T)");
     v.field("pause_for_persons", pause_for_persons,
             "drive holds y while a walking person's forecast crosses the way ahead");
     v.field("evade_trail_hypotheses", evade_trail_hypotheses,

@@ -490,18 +490,29 @@ class PlannerComponent final : public Component {
     return ref;
   }
 
-  // When the executive, following `ref` from now (do_step's progress law
-  // with no person near: the z2 factor and the pause cannot be foreseen),
-  // reaches each knot, s from now.
+  // When the executive, following `ref` from now, reaches each knot, s from
+  // now: do_step's progress law, with its z2 factor where a track's
+  // constant-velocity forecast (held after executive.person_forecast_s)
+  // comes within the slow radius of y. The pause cannot be foreseen.
   std::vector<double> knot_times(const std::vector<Pose2>& ref,
-                                 const std::vector<std::size_t>& knots) const {
+                                 const std::vector<std::size_t>& knots,
+                                 const PersonTracks* tracks) const {
     const int h = ctx_.scenario->control.horizon;
     const double dt = ctx_.scenario->control.dt_s;
+    const double slow = ctx_.scenario->robot.slow_radius_m;
     std::vector<double> out;
     double progress = 0.0, t = 0.0;
     for (std::size_t knot : knots) {
       while (static_cast<std::size_t>(std::floor(progress + 1e-9)) < knot) {
-        progress += time_rate_on(ref, static_cast<std::size_t>(std::floor(progress + 1e-9)), h);
+        const auto i = static_cast<std::size_t>(std::floor(progress + 1e-9));
+        double factor = 1.0;
+        if (tracks != nullptr) {
+          const double tk = std::min(t, ctx_.config->person_forecast_s);
+          for (const PersonTrack& p : *tracks) {
+            if ((p.position + p.velocity * tk - ref[i].position()).norm() < slow) factor = 0.5;
+          }
+        }
+        progress += factor * time_rate_on(ref, i, h);
         t += dt;
       }
       out.push_back(t);
@@ -515,11 +526,19 @@ class PlannerComponent final : public Component {
   // persons' penalties make it), extended by that plan's mean step (or, if
   // there is none, T over the reference speed-up) over the persons' forecast
   // horizon, planning.person_forecast_s, at most planning.max_steps steps.
-  std::vector<double> time_axis(const Pose2& pose, StateId start) const {
+  std::vector<double> time_axis(const Pose2& pose, StateId start,
+                                const PersonTracks* tracks) const {
     const PlanningLayer::Impl& L = layer();
     const Abstraction& a = *L.abstraction;
     const PlanningConfig& pc = ctx_.scenario->planning;
     std::vector<double> axis{0.0};
+    if (!ctx_.config->plan_on_executive_time) {
+      const double t = a.params().primitive_time_s;
+      while (axis.back() < pc.person_forecast_s && static_cast<int>(axis.size()) <= pc.max_steps) {
+        axis.push_back(axis.back() + t);
+      }
+      return axis;
+    }
     if (start != kNoState && model_ != nullptr) {
       const PlanningProblem nominal{.system = &model_->system,
                                     .start = start,
@@ -543,7 +562,7 @@ class PlannerComponent final : public Component {
       if (g.reached_goal && !g.actions.empty()) {
         std::vector<std::size_t> knots;
         const std::vector<Pose2> ref = reference_of(pose, from, g, knots);
-        axis = knot_times(ref, knots);
+        axis = knot_times(ref, knots, tracks);
       }
     }
     const double mean = axis.size() > 1 ? axis.back() / static_cast<double>(axis.size() - 1)
@@ -578,7 +597,7 @@ class PlannerComponent final : public Component {
       trace.event(t, "replan", trigger);
     }
     const StateId start = a.nearest_state(pose);
-    const std::vector<double> axis = time_axis(pose, start);
+    const std::vector<double> axis = time_axis(pose, start, tracks);
     const StepPenalties penalties = penalties_now(tracks, axis);
     PlanningProblem problem{.system = &model_->system,
                             .start = start,

@@ -110,6 +110,8 @@ nlohmann::json run_json(const MissionResult& r) {
                      {"blocked_states", p.blocked_states},
                      {"wall_time_s", p.wall_time_s},
                      {"episode_returns", p.episode_returns},
+                     {"plan_states", p.plan_states},
+                     {"step_times_s", p.step_times_s},
                      {"reference", ref}});
   }
   j["plans"] = plans;

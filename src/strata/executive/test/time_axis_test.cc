@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
@@ -50,15 +51,22 @@ double pose_distance(const Pose2& a, const Pose2& b, const PlanningConfig& pc) {
          std::abs(wrap_angle(a.phi - b.phi)) / pc.merge_heading_rad;
 }
 
-class TimeAxis : public ::testing::TestWithParam<std::string> {};
+// The largest |j − k| over the penalty steps k of the leg to the desk, j the
+// plan state nearest to the robot at step k's time; the steps checked.
+struct AxisCheck {
+  int worst = 0;
+  int checked = 0;
+  int states = 0;
+};
 
-TEST_P(TimeAxis, TheRobotIsAtThePlansStateWhenItsPenaltyStepComes) {
+AxisCheck check_axis(const std::string& abstraction, bool executive_time) {
   Scenario sc = load_scenario_text(kEmptyRoom, "empty_room.yaml");
-  sc.planning.abstraction = GetParam();
+  sc.planning.abstraction = abstraction;
   MissionOptions o;
   o.executive.max_mission_s = 120.0;
+  o.executive.plan_on_executive_time = executive_time;
   const MissionResult r = run_mission(sc, o);
-  ASSERT_EQ(r.summary.deliveries_done, 1);
+  EXPECT_EQ(r.summary.deliveries_done, 1);
 
   const PlanRecord* leg = nullptr;
   double next_plan_s = std::numeric_limits<double>::infinity();
@@ -69,42 +77,52 @@ TEST_P(TimeAxis, TheRobotIsAtThePlansStateWhenItsPenaltyStepComes) {
       if (i + 1 < r.trace.plans.size()) next_plan_s = r.trace.plans[i + 1].time_s;
     }
   }
-  ASSERT_NE(leg, nullptr);
-  ASSERT_EQ(leg->status, "ok");
+  AxisCheck out;
+  EXPECT_NE(leg, nullptr);
+  if (leg == nullptr) return out;
+  EXPECT_EQ(leg->status, "ok");
   // A leg long enough that a wrong time axis drifts by many steps.
-  ASSERT_GE(leg->actions, 10);
-  ASSERT_EQ(leg->plan_poses.size(), static_cast<std::size_t>(leg->actions) + 1);
-  ASSERT_EQ(leg->step_times_s.size(), leg->plan_poses.size());
-  // The axis grows, and it is not the planner's own T per step: the
-  // executive drives the primitives faster than T (reference_speedup).
+  EXPECT_GE(leg->actions, 10);
+  EXPECT_EQ(leg->plan_poses.size(), static_cast<std::size_t>(leg->actions) + 1);
+  EXPECT_EQ(leg->step_times_s.size(), leg->plan_poses.size());
   for (std::size_t k = 1; k < leg->step_times_s.size(); ++k) {
     EXPECT_GT(leg->step_times_s[k], leg->step_times_s[k - 1]);
   }
-
-  int checked = 0;
-  for (std::size_t k = 0; k < leg->step_times_s.size(); ++k) {
+  out.states = static_cast<int>(leg->step_times_s.size());
+  for (std::size_t k = 0; k < leg->step_times_s.size() && !leg->plan_poses.empty(); ++k) {
     const double t = leg->time_s + leg->step_times_s[k];
     if (t >= next_plan_s) break;  // a replan has its own axis
     const TickSample& at = sample_at(r.samples, t);
     // The leg ends where the robot is within the goal tolerance (it then
     // handles the box), which may be before the plan's last states.
     if (at.mode.find("drive") == std::string::npos) break;
-    const Pose2& robot = at.robot;
     std::size_t nearest = 0;
     for (std::size_t j = 1; j < leg->plan_poses.size(); ++j) {
-      if (pose_distance(robot, leg->plan_poses[j], sc.planning) <
-          pose_distance(robot, leg->plan_poses[nearest], sc.planning)) {
+      if (pose_distance(at.robot, leg->plan_poses[j], sc.planning) <
+          pose_distance(at.robot, leg->plan_poses[nearest], sc.planning)) {
         nearest = j;
       }
     }
-    EXPECT_LE(std::abs(static_cast<long>(nearest) - static_cast<long>(k)), 1)
-        << "step " << k << " at t " << t << " s: the robot at (" << robot.x << ", " << robot.y
-        << ", " << robot.phi << ") is nearest to the plan's state " << nearest;
-    ++checked;
+    out.worst = std::max(out.worst, std::abs(static_cast<int>(nearest) - static_cast<int>(k)));
+    ++out.checked;
   }
+  return out;
+}
+
+class TimeAxis : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(TimeAxis, TheRobotIsAtThePlansStateWhenItsPenaltyStepComes) {
+  const AxisCheck c = check_axis(GetParam(), true);
+  EXPECT_LE(c.worst, 1);
   // The leg ran on its first plan (an empty map gives no reason to replan)
   // up to its last state or the goal tolerance.
-  EXPECT_GE(checked, static_cast<int>(leg->step_times_s.size()) - 4);
+  EXPECT_GE(c.checked, c.states - 4);
+}
+
+// The check can fail: the planner's own clock (k·T) is not where the robot is.
+TEST_P(TimeAxis, ThePlannersOwnClockIsNotTheExecutives) {
+  const AxisCheck c = check_axis(GetParam(), false);
+  EXPECT_GE(c.worst, 2);
 }
 
 INSTANTIATE_TEST_SUITE_P(Abstractions, TimeAxis, ::testing::Values("lattice", "grid"));
