@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli_harness.h"
+#include "strata/knowledge/experience_store.h"
 
 namespace {
 
@@ -89,7 +90,7 @@ TEST(CampaignCli, ShardsMergeIntoExactlyTheUnshardedCampaign) {
   TempDir tmp;
   const std::string base =
       "campaign scenarios/kitchen.yaml scenarios/kitchen_busy.yaml --seeds 5 "
-      "--first-seed 10011 --json --jobs 2 --person-model social_force "
+      "--first-seed 10011 --json --jobs 2 --person-model social_force --no-experience "
       "--set executive.max_mission_s=45";
   const Outcome whole = run_strata(base, tmp.path());
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
@@ -150,6 +151,60 @@ TEST(CampaignCli, ThePlazasRunWithTheirRecordedCrowds) {
   EXPECT_EQ(b["scenarios"][0]["person_model"], "recorded");
   EXPECT_EQ(without_wall_times(b["scenarios"][0]["per_seed"][0]),
             without_wall_times(a["scenarios"][1]["per_seed"][0]));
+}
+
+// With a writable experience store each scenario's missions run in seed
+// order and learn from the ones before; each block gets `learning`, and the
+// same seeds against an empty store give the same results and the same store.
+TEST(CampaignCli, AWritableStoreRunsInSeedOrderAndReportsLearning) {
+  TempDir tmp;
+  const auto campaign = [&](const std::string& store, const std::string& jobs) {
+    return run_strata(
+        "campaign scenarios/kitchen.yaml scenarios/corridor.yaml --seeds 3 --first-seed 10001 "
+        "--json --set executive.max_mission_s=40 --jobs " +
+            jobs + " --experience '" + (tmp.path() / store).string() + "'",
+        tmp.path());
+  };
+  const Outcome one = campaign("a.sqlite", "1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.err.find("experience: " + (tmp.path() / "a.sqlite").string()), std::string::npos)
+      << one.err;
+  const Outcome two = campaign("b.sqlite", "2");
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json a = nlohmann::json::parse(one.out);
+  EXPECT_EQ(without_wall_times(a), without_wall_times(nlohmann::json::parse(two.out)));
+  for (const nlohmann::json& s : a["scenarios"]) {
+    ASSERT_TRUE(s.contains("learning")) << s["name"];
+    const nlohmann::json& l = s["learning"];
+    EXPECT_EQ(l["missions"], 3);
+    EXPECT_EQ(l["last10_seeds"], nlohmann::json::array({10001, 10002, 10003}));
+    for (const char* key :
+         {"mean_mission_time_last10_s", "mean_mission_time_last10_fresh_s", "contacts_last10",
+          "contacts_last10_fresh", "kb_hit_rate_last10", "kb_hit_rate_last10_fresh",
+          "planning_episodes_last10", "planning_episodes_last10_fresh"}) {
+      EXPECT_TRUE(l.contains(key)) << key;
+    }
+    // The first mission had an empty store too: it is its own fresh run.
+    const nlohmann::json& first = s["per_seed"][0];
+    EXPECT_GT(first["planning_episodes"].get<int>(), 0);
+  }
+  // The same store out: both files hold the same experience.
+  strata::ExperienceStore sa((tmp.path() / "a.sqlite").string()),
+      sb((tmp.path() / "b.sqlite").string());
+  EXPECT_GT(sa.count_blobs("q_table"), 0);
+  EXPECT_EQ(sa.count_blobs(), sb.count_blobs());
+  for (const char* scenario : {"kitchen", "corridor"}) {
+    EXPECT_EQ(sa.get_blob("kb_scenario", scenario), sb.get_blob("kb_scenario", scenario))
+        << scenario;
+  }
+
+  // A shard cannot write a store; read-only it may.
+  const Outcome shard = run_strata(
+      "campaign --seeds 2 --shard 1/2 --experience '" + (tmp.path() / "a.sqlite").string() + "'",
+      tmp.path());
+  EXPECT_EQ(shard.exit_code, 2);
+  EXPECT_NE(shard.err.find("--shard: a shard cannot write the experience store"), std::string::npos)
+      << shard.err;
 }
 
 TEST(CampaignCli, BadPersonModelAndShardAreInputErrors) {

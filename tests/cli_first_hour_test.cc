@@ -83,7 +83,8 @@ TEST(Logs, DefaultLevelIsQuietAndInfoHasNoDebugLines) {
   const Scratch tmp;
   const Outcome quiet = tmp.strata(kPassage + " --out " + quoted(tmp / "q"));
   ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
-  EXPECT_EQ(quiet.err, "");
+  // Only the line that says which experience store the run used.
+  EXPECT_EQ(quiet.err, "experience: :memory:\n");
   const Outcome info =
       tmp.strata(kPassage + " --out " + quoted(tmp / "i"), "STRATA_LOG_LEVEL=info");
   ASSERT_EQ(info.exit_code, 0) << info.err;

@@ -57,12 +57,16 @@ class ScratchDir {
 
 // Runs `env strata ARGS` in `cwd`; stdout and stderr go through files in
 // `scratch`. `env` is prepended as shell assignments ("STRATA_EXPERIENCE=...").
+// Unless the caller's environment or `env` names one, the experience store
+// is a private in-memory one: a test never reads or writes the user's store,
+// and runs that use the default store start empty every time.
 inline Outcome run_strata(const std::string& args, const std::filesystem::path& scratch,
                           const std::filesystem::path& cwd, const std::string& env = "") {
   const std::filesystem::path out = scratch / "stdout.txt";
   const std::filesystem::path err = scratch / "stderr.txt";
-  const std::string cmd = "cd '" + cwd.string() + "' && " + env + " '" STRATA_BINARY "' " + args +
-                          " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd =
+      "cd '" + cwd.string() + "' && STRATA_EXPERIENCE=\"${STRATA_EXPERIENCE:-:memory:}\" " + env +
+      " '" STRATA_BINARY "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   Outcome o;
   o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

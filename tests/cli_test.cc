@@ -240,7 +240,10 @@ TEST(Cli, PlanSetOverridesAPlanningParameterAndRejectsAnUnknownKey) {
 
 TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
   TempDir tmp;
-  const Outcome o = run_strata("campaign --seeds 2 --first-seed 5 --json", tmp.path());
+  // Without a store every episode is its own mission (with one, each learns
+  // from those before it).
+  const Outcome o =
+      run_strata("campaign --seeds 2 --first-seed 5 --json --no-experience", tmp.path());
   ASSERT_EQ(o.exit_code, 0) << o.err;
   const nlohmann::json j = nlohmann::json::parse(o.out);
   ASSERT_EQ(j["per_seed"].size(), 2u);
@@ -266,9 +269,10 @@ TEST(Cli, CampaignJsonListsEveryEpisodeAndItsCountsAddUp) {
   EXPECT_EQ(j["collisions"].get<int>(), collisions);
 
   // An episode re-run alone is the same mission, and --out writes its run folder.
-  const Outcome one = run_strata(
-      "campaign --seeds 1 --first-seed 6 --json --out '" + (tmp.path() / "c").string() + "'",
-      tmp.path());
+  const Outcome one =
+      run_strata("campaign --seeds 1 --first-seed 6 --json --no-experience --out '" +
+                     (tmp.path() / "c").string() + "'",
+                 tmp.path());
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(nlohmann::json::parse(one.out)["per_seed"][0], j["per_seed"][1]);
   EXPECT_TRUE(fs::exists(tmp.path() / "c" / "kitchen" / "seed-6" / "run.json"));

@@ -22,9 +22,11 @@
 #include "strata/executive/mission.h"
 #include "strata/executive/run_json.h"
 #include "strata/experiment/campaign.h"
+#include "strata/experiment/experience.h"
 #include "strata/experiment/mission_output.h"
 #include "strata/experiment/scenario_check.h"
 #include "strata/hybrid/person_model.h"
+#include "strata/knowledge/experience_store.h"
 #include "strata/scenario/scenario.h"
 
 namespace strata::python {
@@ -150,14 +152,19 @@ py::array_t<double> person_array(const MissionResult& r) {
 
 std::shared_ptr<Run> run_scenario(const Scenario& scenario, std::optional<std::uint64_t> seed,
                                   const py::object& settings, const py::object& experience,
-                                  bool record_samples) {
-  if (!experience.is_none()) {
-    // A mission reads no experience store (neither does `strata run`):
-    // refused rather than ignored.
-    throw InputError({path_text(experience), 0, 0}, "experience",
-                     "missions keep no experience store yet; plan() reads and writes one");
-  }
+                                  bool experience_read_only, bool record_samples) {
   MissionOptions mo;
+  // Like plan(): no store unless `experience` names one (`strata run` uses
+  // the default store; a script says which it wants).
+  std::string note;
+  const std::unique_ptr<ExperienceStore> store =
+      experience.is_none()
+          ? nullptr
+          : open_experience(
+                {.use = true, .read_only = experience_read_only, .path = path_text(experience)},
+                note);
+  mo.experience = store.get();
+  mo.experience_read_only = experience_read_only;
   auto sc =
       std::make_shared<Scenario>(with_settings(scenario, setting_strings(settings), mo.executive));
   mo.seed = seed.value_or(sc->seed);
@@ -334,10 +341,12 @@ void bind_scenario_and_runs(py::module_& m) {
 
   m.def("run", &run_scenario, py::arg("scenario"), py::kw_only(), py::arg("seed") = py::none(),
         py::arg("settings") = py::none(), py::arg("experience") = py::none(),
-        py::arg("record_samples") = true,
+        py::arg("experience_read_only") = false, py::arg("record_samples") = true,
         "Runs the scenario's mission through the executive (`strata run`): seed defaults to\n"
         "the scenario's; settings is a dict of `--set` keys (planning.*, control.*,\n"
-        "executive.*, ...). Returns a strata.Run.");
+        "executive.*, ...). With `experience` (a path) the mission reads that experience\n"
+        "store and, unless experience_read_only, writes what it learned into it (no store\n"
+        "otherwise). Returns a strata.Run.");
   m.def("campaign", &campaign, py::arg("scenarios") = py::none(), py::kw_only(),
         py::arg("seeds") = 10, py::arg("jobs") = 0, py::arg("first_seed") = 1,
         py::arg("settings") = py::none(), py::arg("person_model") = "", py::arg("shard") = "",

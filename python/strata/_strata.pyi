@@ -108,6 +108,7 @@ def run(
     seed: Optional[int] = None,
     settings: Settings = None,
     experience: Optional[PathLike] = None,
+    experience_read_only: bool = False,
     record_samples: bool = True,
 ) -> Run: ...
 def campaign(

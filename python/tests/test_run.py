@@ -32,7 +32,8 @@ def kitchen_run():
 
 
 def test_the_kitchen_run_equals_the_clis_run_json(kitchen_run, cli, tmp_path):
-    code, out, err = cli("run", "--seed", SEED, "--out", tmp_path, "--no-figures", "--json")
+    code, out, err = cli("run", "--seed", SEED, "--out", tmp_path, "--no-figures", "--json",
+                         "--no-experience")
     assert code == 0, err
     run_json = json.loads((tmp_path / "run.json").read_text())
     r = kitchen_run
@@ -90,13 +91,22 @@ def test_run_writes_the_run_folder(kitchen_run, tmp_path):
     assert json.loads((tmp_path / "run.json").read_text())["seed"] == SEED
 
 
-def test_an_experience_store_for_a_mission_is_refused():
-    with pytest.raises(strata.InputError, match="experience"):
-        strata.run(strata.kitchen(), experience="x.sqlite")
+def test_a_mission_with_an_experience_store_learns_from_the_one_before(tmp_path):
+    store = tmp_path / "experience.sqlite"
+    short = {"executive.max_mission_s": 60}
+    first = strata.run(strata.kitchen(), seed=SEED, settings=short, experience=store,
+                       record_samples=False)
+    assert store.exists()
+    assert first.experience_tables_loaded == 0 and first.experience_observed_s > 0
+    second = strata.run(strata.kitchen(), seed=SEED, settings=short, experience=store,
+                        experience_read_only=True, record_samples=False)
+    assert second.experience_tables_loaded > 0
+    assert second.experience_situations_loaded > 0
 
 
 def test_the_campaign_dict_equals_the_clis_json(cli):
-    expected = cli_json(cli, "campaign", "kitchen", "--seeds", "2", "--jobs", "2")
+    expected = cli_json(cli, "campaign", "kitchen", "--seeds", "2", "--jobs", "2",
+                        "--no-experience")
     got = strata.campaign(["kitchen"], seeds=2, jobs=2)
     assert without_wall_clock(got) == without_wall_clock(expected)
     assert got["episodes"] == 2

@@ -89,7 +89,7 @@ if [ "$up" -ne 1 ]; then
   exit 1
 fi
 
-campaign=(scenarios/kitchen.yaml --seeds 4 --first-seed 10021 --jobs 1 --set executive.max_mission_s=120)
+campaign=(scenarios/kitchen.yaml --seeds 4 --first-seed 10021 --jobs 1 --no-experience --set executive.max_mission_s=120)
 cd "$src"
 "$src/scripts/slurm-campaign.sh" --shards 4 --dir "$work/campaign" --strata "$strata" --wait \
   -- "${campaign[@]}"

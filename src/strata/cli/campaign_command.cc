@@ -34,6 +34,8 @@ struct CampaignOptions {
   int jobs = 0;              ///< 0: all cores
   std::string shard;         ///< "I/N"
   bool no_experience = false;
+  bool experience_read_only = false;
+  std::string experience_path;
   std::string faults;  ///< "random": one fault per mission drawn from its seed
 };
 
@@ -85,11 +87,15 @@ int run_campaign_command(const CampaignOptions& opt) {
                     .person_model = opt.person_model,
                     .jobs = opt.jobs,
                     .shard = opt.shard,
-                    .random_faults = opt.faults == "random"};
+                    .random_faults = opt.faults == "random",
+                    .use_experience = !opt.no_experience,
+                    .experience_read_only = opt.experience_read_only,
+                    .experience_path = opt.experience_path};
   if (!opt.faults.empty() && opt.faults != "random") {
     throw InputError({}, "--faults", "must be 'random', got '" + opt.faults + "'");
   }
   spec.on_warning = [](const std::string& w) { std::cerr << w << "\n"; };
+  spec.on_note = [](const std::string& n) { std::cerr << n << "\n"; };
   ProgressBar bar(isatty(STDERR_FILENO) != 0);
   spec.on_mission = [&bar](int total, bool success) { bar.tick(total, success); };
   const nlohmann::json j = run_campaign(spec);
@@ -136,8 +142,13 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
       "(standing on the way to a place with no one within 2 m), freezing_fraction, replans,\n"
       "infeasible_solves and wall_time_s; with --json the blocks `scenarios` (each with its\n"
       "per_seed rows), `totals`, and the totals' keys at the top level. Re-run one episode with\n"
-      "--first-seed N --seeds=1 (and the same --set seed: scenario_seed is the root of the\n"
-      "randomisation).");
+      "--first-seed N --seeds=1 --no-experience (and the same --set seed: scenario_seed is the\n"
+      "root of the randomisation). With the experience store (the default; --no-experience for "
+      "none)\n"
+      "each scenario's missions run in seed order, each learning from the ones before it,\n"
+      "and its block gets `learning`: the last 10 missions against the same seeds run\n"
+      "once more on an empty store (mean mission time, contacts, KB hit rate, planning\n"
+      "episodes).");
   cmd->add_option("SCENARIO", opt->scenarios, "scenario YAML files, or `kitchen` (default)");
   cmd->add_option("--seeds", opt->seeds, "number of episodes per scenario")
       ->check(CLI::Range(1, 1000000));
@@ -156,8 +167,9 @@ void add_campaign_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--shard", opt->shard,
                   "I/N: run the I-th of N contiguous slices of the seeds (merge the shards'\n"
                   "--json with `strata campaign-merge`)");
-  cmd->add_flag("--no-experience", opt->no_experience,
-                "missions share no experience store (campaigns have none yet: the default)");
+  // With a writable store each scenario's missions run in seed order and
+  // learn from the ones before; its block gets `learning`.
+  add_experience_flags(cmd, opt->no_experience, opt->experience_read_only, opt->experience_path);
   cmd->add_option("--faults", opt->faults,
                   "random: inject one fault per mission, drawn from its seed (kind, time in\n"
                   "[5, 60] s and size; see `run --fault`); the JSON gets a `faults` block\n"

@@ -32,4 +32,8 @@ inline const CLI::Validator kSeedValidator(
     },
     "SEED");
 
+/// --experience PATH, --no-experience, --experience-read-only (the same
+/// flags and texts for `run`, `campaign` and `plan`); defined in main.cc.
+void add_experience_flags(CLI::App* cmd, bool& none, bool& read_only, std::string& path);
+
 }  // namespace strata::cli

@@ -13,6 +13,19 @@
 #include "strata/core/error.h"
 #include "strata/core/version.h"
 
+namespace strata::cli {
+
+void add_experience_flags(CLI::App* cmd, bool& none, bool& read_only, std::string& path) {
+  cmd->add_flag("--no-experience", none, "neither read nor write the experience store");
+  cmd->add_flag("--experience-read-only", read_only,
+                "read the experience store, write nothing into it");
+  cmd->add_option("--experience", path,
+                  "experience store path (default: $STRATA_EXPERIENCE, else "
+                  "$XDG_DATA_HOME/strata/experience.sqlite, ~/.local/share/strata/ when unset)");
+}
+
+}  // namespace strata::cli
+
 namespace {
 
 constexpr int kExitOk = 0;

@@ -17,7 +17,9 @@
 #include "strata/core/error.h"
 #include "strata/executive/mission.h"
 #include "strata/executive/run_json.h"
+#include "strata/experiment/experience.h"
 #include "strata/experiment/mission_output.h"
+#include "strata/knowledge/experience_store.h"
 #include "strata/scenario/scenario.h"
 
 namespace strata::cli {
@@ -31,6 +33,9 @@ struct RunOptions {
   bool json = false;
   bool no_figures = false;
   std::vector<std::string> faults;  // KIND@T[:A[:B]]
+  bool no_experience = false;
+  bool experience_read_only = false;
+  std::string experience_path;
 };
 
 int run(const RunOptions& opt) {
@@ -57,6 +62,15 @@ int run(const RunOptions& opt) {
   std::ofstream file(csv_path, std::ios::binary | std::ios::trunc);
   if (!file) throw InputError({csv_path.string(), 0, 0}, "--out", "cannot write file");
   mo.trajectory_csv = &file;
+  std::string note;
+  const std::unique_ptr<ExperienceStore> store =
+      open_experience({.use = !opt.no_experience,
+                       .read_only = opt.experience_read_only,
+                       .path = opt.experience_path},
+                      note);
+  if (!note.empty()) std::cerr << note << "\n";
+  mo.experience = store.get();
+  mo.experience_read_only = opt.experience_read_only;
 
   const MissionResult r = run_mission(scenario, mo);
   file.close();
@@ -69,6 +83,7 @@ int run(const RunOptions& opt) {
   if (opt.json) {
     nlohmann::json j = summary_json(s);
     j["run_folder"] = out_dir.string();
+    j["experience"] = store ? nlohmann::json(store->path()) : nlohmann::json();
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << fmt::format(
@@ -90,6 +105,13 @@ int run(const RunOptions& opt) {
         fmt::format("{} (median {:.1f} us, p99 {:.1f} us, {} infeasible)", s.mpc_solves,
                     s.mpc_median_us, s.mpc_p99_us, s.infeasible_solves));
     row("knowledge base", fmt::format("{} hits of {} lookups", s.kb_hits, s.kb_lookups));
+    if (store) {
+      row("experience", fmt::format("{} tables and {} situations read, {:.1f} s of driving "
+                                    "observed{}",
+                                    s.experience_tables_loaded, s.experience_situations_loaded,
+                                    s.experience_observed_s,
+                                    opt.experience_read_only ? " (read-only: not kept)" : ""));
+    }
     row("final mode", s.final_mode);
     for (const DeliveryRecord& d : r.trace.deliveries) {
       row("  " + d.object, d.placed_s >= 0
@@ -120,11 +142,11 @@ void add_run_command(CLI::App& app, int& exit_code) {
          "--seed", [opt](std::uint64_t s) { opt->seed = s; }, "override the scenario's seed")
       ->check(kSeedValidator);
   cmd->add_option("--out", opt->out_dir, "output folder (default: runs/<scenario>-<seed>/)");
-  cmd->add_option(
-         "--set", opt->settings,
-         "key=value for any scenario parameter (planning.*, control.*, knowledge_base.*,\n"
-         "executive.*, duration_s, seed, measurement_noise, robot.radius, robot.slow_radius, robot.accel_limit, robot.turn_accel_limit);\n"
-         "one per --set, repeat it for more")
+  cmd->add_option("--set", opt->settings,
+                  "key=value for any scenario parameter (planning.*, control.*, knowledge_base.*,\n"
+                  "executive.*, duration_s, seed, measurement_noise, robot.radius, "
+                  "robot.slow_radius, robot.accel_limit, robot.turn_accel_limit);\n"
+                  "one per --set, repeat it for more")
       ->allow_extra_args(false);
   cmd->add_option("--fault", opt->faults,
                   "KIND@T[:A[:B]]: inject a fault at simulated time T s (repeat for more):\n"
@@ -134,6 +156,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
                   "solution for D s; slow_tick@T[:D=2[:F=3]] for D s the control loop runs only\n"
                   "every F ticks (the robot drives the held command in between)")
       ->allow_extra_args(false);
+  add_experience_flags(cmd, opt->no_experience, opt->experience_read_only, opt->experience_path);
   cmd->add_flag("--json", opt->json, "print the summary as JSON");
   cmd->add_flag("--no-figures", opt->no_figures,
                 "write run.json and trajectory.csv only (no replay.html, no PNG figures)");

@@ -48,6 +48,7 @@ namespace strata {
 
 class FaultSchedule;
 class KnowledgeBase;
+class MissionExperience;
 class PersonTrails;
 class PlanningLayer;
 
@@ -63,6 +64,8 @@ struct MissionContext {
   /// The persons' observed ways, written by person_tracker and read by
   /// evade_persons (nullptr: constant-velocity forecasts only).
   PersonTrails* trails = nullptr;
+  /// What the mission learns across missions (mission_experience.h); nullptr: nothing.
+  MissionExperience* experience = nullptr;
   /// The faults injected into the mission (faults.h); nullptr: none.
   FaultSchedule* faults = nullptr;
   std::uint64_t seed = 1;

@@ -15,6 +15,7 @@
 #include "strata/core/geometry.h"
 #include "strata/executive/components.h"
 #include "strata/executive/faults.h"
+#include "strata/executive/mission_experience.h"
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/executive/simulator.h"
@@ -158,6 +159,9 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   }
   std::unique_ptr<KnowledgeBase> kb;
   if (sc.knowledge_base.enabled) kb = std::make_unique<KnowledgeBase>(sc.knowledge_base);
+  MissionExperience experience(opt.experience, !opt.experience_read_only, sc);
+  std::size_t situations_loaded = 0;
+  if (kb && experience.enabled()) situations_loaded = experience.load_situations(*kb);
 
   PersonTrails trails;
   trails.set_max_hypotheses(opt.executive.evade_trail_hypotheses);
@@ -179,6 +183,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
                      .planning = planning,
                      .trace = &trace,
                      .trails = &trails,
+                     .experience = experience.enabled() ? &experience : nullptr,
                      .faults = faults.empty() ? nullptr : &faults,
                      .seed = result.seed,
                      .record_mpc = true,
@@ -371,6 +376,12 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   s.infeasible_solves = trace.infeasible_solves;
   s.kb_hits = trace.kb_hits;
   s.kb_lookups = trace.kb_lookups;
+  for (const PlanRecord& p : trace.plans) s.planning_episodes += p.episodes;
+  // What the mission learned is kept only when it ran to its end.
+  experience.save(kb.get());
+  s.experience_tables_loaded = experience.tables_loaded();
+  s.experience_situations_loaded = static_cast<std::int64_t>(situations_loaded);
+  s.experience_observed_s = experience.observed_s();
   s.distance_m = metrics.path_length_m();
   s.collisions_person = metrics.contacts();
   s.collisions_person_moving = metrics.contacts_robot_moving();

@@ -41,6 +41,7 @@
 
 namespace strata {
 
+class ExperienceStore;
 class PlanningLayer;
 
 struct MissionOptions {
@@ -53,6 +54,11 @@ struct MissionOptions {
   bool record_samples = true;              ///< keep the poses of every tick (figures)
   /// Faults to inject besides the scenario's `faults:` (faults.h).
   std::vector<FaultSpec> faults{};
+  /// Borrowed; the experience store the mission reads when it starts (the
+  /// planner's Q-tables, the knowledge base's situations: mission_experience.h)
+  /// and writes what it learned into when it ends. nullptr: no experience.
+  ExperienceStore* experience = nullptr;
+  bool experience_read_only = false;
   /// Called after every mode switch with the re-configured system.
   std::function<void(const ModeSwitchRecord&, const System&)> on_switch{};
 };
@@ -95,6 +101,14 @@ struct MissionSummary {
   std::int64_t braking_ics_entered = 0;
   std::int64_t kb_hits = 0;
   std::int64_t kb_lookups = 0;
+  /// Learning episodes the planner ran over the mission (plans and replans).
+  std::int64_t planning_episodes = 0;
+  /// With an experience store: the Q-tables read from it, the situations
+  /// the knowledge base started with, and the seconds of plan following
+  /// whose observed cost entered the delay map (mission_experience.h).
+  std::int64_t experience_tables_loaded = 0;
+  std::int64_t experience_situations_loaded = 0;
+  double experience_observed_s = 0.0;
   /// The MPC solve times (wall, µs) by where the command came from: the
   /// solver's optimised answer, a knowledge-base hit (no optimisation), or
   /// the braking fallback (the solver's answer was unusable).

@@ -20,12 +20,14 @@
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/executive/components.h"
+#include "strata/executive/mission_experience.h"
 #include "strata/executive/person_trails.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/planning/abstraction.h"
 #include "strata/planning/learners.h"
 #include "strata/planning/person_penalty.h"
 #include "strata/planning/planner.h"
+#include "strata/planning/q_experience.h"
 #include "strata/planning/replanner.h"
 #include "strata/planning/value_iteration.h"
 
@@ -56,6 +58,7 @@ struct GoalModel {
   TransitionSystem system;
   ValueIterationResult static_solution;
   std::vector<signed char> reachable;  // per state: −1 not yet known, 0 no, 1 yes
+  std::string experience_key;          // empty until a mission with experience asks
 };
 
 struct PlanningLayer::Impl {
@@ -231,6 +234,7 @@ class PlannerComponent final : public Component {
     }
     resume_ = false;
     if (!trigger.empty()) plan(*pose, *goal, tracks, trigger, t);
+    if (ctx_.experience != nullptr) observe_execution(*pose, tracks, mpc);
 
     PlanMessage msg{.feasible = plan_feasible_,
                     .goal = goal_name_,
@@ -430,10 +434,14 @@ class PlannerComponent final : public Component {
 
   StepPenalties penalties_now(const PersonTracks* tracks) const {
     const Abstraction& a = *layer().abstraction;
-    if (tracks == nullptr || tracks->empty()) return {};
     const PlanningConfig& pc = ctx_.scenario->planning;
     const double step = a.params().primitive_time_s;
     const int steps = std::max(1, static_cast<int>(std::ceil(pc.person_forecast_s / step)));
+    if (tracks == nullptr || tracks->empty()) {
+      StepPenalties learned;
+      if (ctx_.experience != nullptr) ctx_.experience->add_costs(a, steps + 1, learned);
+      return learned;
+    }
     std::vector<RouteForecast> forecasts;
     for (const PersonTrack& p : *tracks) {
       RouteForecast f{.positions = {}, .step_s = step, .radius_m = p.radius_m};
@@ -451,10 +459,54 @@ class PlannerComponent final : public Component {
                              .radius_m = radius});
       }
     }
-    return person_penalties(a, forecasts, pc.person_penalty, pc.person_margin_m);
+    StepPenalties pen = person_penalties(a, forecasts, pc.person_penalty, pc.person_margin_m);
+    // Where persons really got in the way, learned from earlier legs.
+    if (ctx_.experience != nullptr) ctx_.experience->add_costs(a, steps + 1, pen);
+    return pen;
   }
 
   PlanningLayer::Impl& layer() const { return ctx_.planning->impl(); }
+
+  // The experience store's key of the leg's table: the scenario, then the
+  // map, robot, abstraction and goal states (q_experience.h).
+  const std::string& experience_key() {
+    if (model_->experience_key.empty()) {
+      const Scenario& sc = *ctx_.scenario;
+      const PlanningLayer::Impl& L = layer();
+      model_->experience_key = ctx_.experience->scope() + "/" +
+                               q_table_key(sc.grid, sc.robot, L.params, model_->system.goals(),
+                                           lattice_seeds(sc.robot_start, sc.places));
+    }
+    return model_->experience_key;
+  }
+
+  // The observed cost of the leg's real execution (mission_experience.h):
+  // each tick of following a plan, whether the robot was held up (slowed in
+  // z2, stopped, or without a feasible MPC solution) where it is.
+  void observe_execution(const Pose2& pose, const PersonTracks* tracks,
+                         const MpcResultMessage* mpc) {
+    const double dt = ctx_.scenario->control.dt_s;
+    const bool following =
+        plan_feasible_ && !reference_.empty() &&
+        (pose.position() - goal_.position()).norm() > ctx_.config->goal_tolerance_m;
+    bool held = mpc != nullptr && !mpc->feasible;
+    if (tracks != nullptr) {
+      for (const PersonTrack& p : *tracks) {
+        held = held || (p.position - pose.position()).norm() < ctx_.scenario->robot.slow_radius_m;
+      }
+    }
+    if (has_last_pose_) {
+      // Moving slower than this counts as stopped (the contact metrics' threshold).
+      constexpr double kStoppedMS = 0.05;
+      const double moved = (pose.position() - last_pose_.position()).norm();
+      const double turned = std::abs(wrap_angle(pose.phi - last_pose_.phi));
+      held = held || (moved < kStoppedMS * dt &&
+                      turned < kStoppedMS * dt / std::max(ctx_.scenario->robot.radius_m, 1e-3));
+    }
+    last_pose_ = pose;
+    has_last_pose_ = true;
+    if (following) ctx_.experience->observe(pose.position(), dt, held);
+  }
 
   // Plans (new goal) or replans (the other triggers) from `pose`.
   void plan(const Pose2& pose, const Pose2& goal, const PersonTracks* tracks,
@@ -498,11 +550,27 @@ class PlannerComponent final : public Component {
     std::vector<StateId> blocked;
     if (fresh) {
       if (pc.init == "static") problem.initial_q = model_->static_solution.q;
+      if (ctx_.experience != nullptr) {
+        // The last table learned for this goal, in this or an earlier mission.
+        std::vector<double> q = ctx_.experience->q_table(
+            experience_key(), model_->system.num_states(), model_->system.num_actions());
+        if (!q.empty()) problem.initial_q = std::move(q);
+      }
       const int episodes = cfg.leg_episodes >= 0 ? cfg.leg_episodes : pc.episodes;
       result = make_planner(learner_, lo)
                    ->solve(problem, {.max_episodes = episodes, .track_greedy_return = false}, rng_);
       replanner_ = std::make_unique<Replanner>(model_->system, make_planner(learner_, lo), result.q,
                                                pc.max_steps, L.params.obstacle_reward);
+      if (ctx_.experience != nullptr && result.status == PlanStatus::kOk) {
+        // The stationary (last) time layer: the part that does not depend
+        // on this leg's forecasts.
+        const int ns = model_->system.num_states(), na = model_->system.num_actions();
+        const std::size_t layer = static_cast<std::size_t>(ns) * static_cast<std::size_t>(na);
+        if (result.q.size() >= layer) {
+          ctx_.experience->keep_q_table(experience_key(), ns, na,
+                                        std::span<const double>(result.q).last(layer));
+        }
+      }
     } else {
       // Cells are blocked only where persons stand now: earlier reports are stale.
       replanner_->clear_blocked();
@@ -596,6 +664,7 @@ class PlannerComponent final : public Component {
         for (const RobotState& y : reference_trajectory(a, from, g.actions)) {
           reference_.push_back({y[0], y[1], y[2]});
         }
+
         append_final_approach(a.params().speed_factor_m_s * a.substep_s());
       } else {
         reason_ = "the greedy plan does not reach the goal: " + g.message;
@@ -661,6 +730,9 @@ class PlannerComponent final : public Component {
   double held_s_ = 0.0;  // time the pause held the robot on this leg
   double last_plan_s_ = -1e9;
   double ended_s_ = -1.0;
+  // The pose of the last tick (whether the robot stood still since).
+  Pose2 last_pose_{};
+  bool has_last_pose_ = false;
 };
 
 }  // namespace

@@ -52,6 +52,10 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["braking_ics_entered"] = s.braking_ics_entered;
   j["kb_hits"] = s.kb_hits;
   j["kb_lookups"] = s.kb_lookups;
+  j["planning_episodes"] = s.planning_episodes;
+  j["experience_tables_loaded"] = s.experience_tables_loaded;
+  j["experience_situations_loaded"] = s.experience_situations_loaded;
+  j["experience_observed_s"] = s.experience_observed_s;
   // Flat keys: every clock figure ends in _us (what differs between two runs).
   const std::pair<const char*, const MissionSummary::MpcTimes*> sources[] = {
       {"mpc_optimised", &s.mpc_optimised},

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <set>
 #include <tuple>
 
@@ -25,8 +26,10 @@
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/experiment/campaign_json.h"
+#include "strata/experiment/experience.h"
 #include "strata/experiment/mission_output.h"
 #include "strata/hybrid/person_model.h"
+#include "strata/knowledge/experience_store.h"
 #include "strata/report/campaign_report.h"
 
 namespace strata {
@@ -121,12 +124,22 @@ std::string models_of(const Scenario& sc) {
   return out.empty() ? "none" : out;
 }
 
+// The experience a mission runs with: none, the campaign's store (borrowed,
+// one connection per thread), or a private empty one (the learning block's
+// fresh runs: the mission learns as it drives, and nothing is kept).
+struct MissionStore {
+  ExperienceStore* store = nullptr;
+  bool read_only = false;
+};
+
 MissionSummary run_one(CampaignScenario& cs, std::uint64_t seed, const std::string& out_dir,
-                       bool random_fault) {
+                       bool random_fault, MissionStore experience = {}) {
   const Scenario sc = randomise_persons(cs.base, seed);
   PlanningLease planning(cs);
   MissionOptions mo{
       .seed = seed, .executive = cs.exec, .planning = planning.get(), .record_samples = false};
+  mo.experience = experience.store;
+  mo.experience_read_only = experience.read_only;
   if (random_fault) mo.faults.push_back(draw_random_fault(seed));
   std::filesystem::path dir;
   std::ofstream csv;
@@ -204,16 +217,48 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
     scenarios.push_back(std::move(cs));
   }
 
+  // The experience store: opened once here, so that a bad path fails before
+  // any mission and the note names the file; the missions open their own
+  // connections to it.
+  const ExperienceChoice experience{.use = opt.use_experience,
+                                    .read_only = opt.experience_read_only,
+                                    .path = opt.experience_path};
+  if (experience.use && !experience.read_only && meta.shard) {
+    throw InputError({}, "--shard",
+                     "a shard cannot write the experience store (its missions would learn "
+                     "from a part of the sequence): add --no-experience or --experience-read-only");
+  }
+  std::string store_path;
+  std::optional<std::string> reader_path;
+  {
+    std::string note;
+    const std::unique_ptr<ExperienceStore> probe = open_experience(experience, note);
+    if (!note.empty() && opt.on_note) opt.on_note(note);
+    if (probe) {
+      store_path = probe->path();
+      // A private in-memory store cannot be shared: each connection starts empty.
+      if (experience.read_only) reader_path = store_path;
+    }
+  }
+
   const int per_scenario = hi - lo;
   const int total = per_scenario * static_cast<int>(scenarios.size());
   std::vector<MissionSlot> slots(static_cast<std::size_t>(total));
   std::vector<double> wall(static_cast<std::size_t>(total), 0.0);
-  const auto mission = [&](int index) {
+  // With a read-only store each mission opens its own connection; with a
+  // writable one each scenario's sequence has one (`store`).
+  const auto mission = [&](int index, ExperienceStore* store) {
     CampaignScenario& cs = *scenarios[static_cast<std::size_t>(index / per_scenario)];
     const std::uint64_t seed =
         opt.first_seed + static_cast<std::uint64_t>(lo + index % per_scenario);
+    std::unique_ptr<ExperienceStore> own;
+    if (store == nullptr && reader_path) {
+      own = std::make_unique<ExperienceStore>(*reader_path);
+      store = own.get();
+    }
     slots[static_cast<std::size_t>(index)].summary =
-        run_one(cs, seed, opt.out_dir, opt.random_faults);
+        run_one(cs, seed, opt.out_dir, opt.random_faults,
+                {.store = store, .read_only = experience.read_only});
     wall[static_cast<std::size_t>(index)] =
         slots[static_cast<std::size_t>(index)].summary.wall_time_s;
     if (opt.on_mission)
@@ -221,17 +266,38 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
   };
   const int jobs = opt.jobs > 0 ? opt.jobs : tbb::info::default_concurrency();
   tbb::task_arena arena(jobs);
-  // No experience store exists for campaigns yet: missions never write one.
-  const MissionOrder order = mission_order(false);
+  const bool writable = experience.use && !experience.read_only;
+  const MissionOrder order = mission_order(writable);
   arena.execute([&] {
     if (order == MissionOrder::kSpread) {
-      tbb::parallel_for(0, total, 1, [&](int i) { mission(i); });
+      tbb::parallel_for(0, total, 1, [&](int i) { mission(i, nullptr); });
     } else {
       tbb::parallel_for(0, static_cast<int>(scenarios.size()), 1, [&](int k) {
-        for (int e = 0; e < per_scenario; ++e) mission(k * per_scenario + e);
+        // One connection per scenario's sequence (SQLite serialises the writes).
+        ExperienceStore store(store_path);
+        for (int e = 0; e < per_scenario; ++e) mission(k * per_scenario + e, &store);
       });
     }
   });
+
+  // The learning block: the last 10 missions of each sequence once more,
+  // each on an empty store, so that the difference is the experience.
+  const int last = std::min(per_scenario, 10);
+  std::vector<MissionSummary> fresh;
+  if (writable) {
+    fresh.resize(static_cast<std::size_t>(last) * scenarios.size());
+    arena.execute([&] {
+      tbb::parallel_for(0, static_cast<int>(fresh.size()), 1, [&](int i) {
+        const int k = i / last;
+        const int e = per_scenario - last + i % last;
+        ExperienceStore empty(":memory:");
+        fresh[static_cast<std::size_t>(i)] =
+            run_one(*scenarios[static_cast<std::size_t>(k)],
+                    opt.first_seed + static_cast<std::uint64_t>(lo + e), "", opt.random_faults,
+                    {.store = &empty, .read_only = false});
+      });
+    });
+  }
 
   std::vector<ScenarioBlock> blocks;
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
@@ -248,6 +314,15 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
       b.rows.push_back(
           mission_row(opt.first_seed + static_cast<std::uint64_t>(lo + e), slots[i].summary));
       b.wall_time_s += wall[i];
+    }
+    if (writable) {
+      nlohmann::json fresh_rows = nlohmann::json::array();
+      for (int e = 0; e < last; ++e) {
+        fresh_rows.push_back(
+            mission_row(opt.first_seed + static_cast<std::uint64_t>(lo + per_scenario - last + e),
+                        fresh[k * static_cast<std::size_t>(last) + static_cast<std::size_t>(e)]));
+      }
+      b.learning = learning_block(b.rows, fresh_rows);
     }
     blocks.push_back(std::move(b));
   }

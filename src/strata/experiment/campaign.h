@@ -27,6 +27,16 @@ struct CampaignSpec {
   /// One fault per mission, drawn from its seed (executive/faults.h
   /// draw_random_fault): `--faults random`.
   bool random_faults = false;
+  /// The experience store (experience.h; the CLI's default is to use one).
+  /// Writable, each scenario's missions run in seed order against it (the
+  /// scenarios in parallel: their keys differ), and every scenario block
+  /// gets `learning` (campaign_json.h learning_block). Read-only, missions
+  /// only read it. A shard may not write one.
+  bool use_experience = false;
+  bool experience_read_only = false;
+  std::string experience_path;  ///< empty: default_experience_path()
+  /// "experience: PATH", when a store is used (for stderr).
+  std::function<void(const std::string&)> on_note{};
   /// Called after every mission with the campaign's number of missions and
   /// the mission's success, from the worker threads (concurrently): progress only.
   std::function<void(int total, bool success)> on_mission{};

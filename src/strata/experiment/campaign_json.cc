@@ -51,7 +51,10 @@ nlohmann::json mission_row(std::uint64_t seed, const MissionSummary& s) {
                         {"replans", s.replans},
                         {"infeasible_solves", s.infeasible_solves},
                         {"braking_ticks", s.braking_ticks},
-                        {"braking_ics_entered", s.braking_ics_entered}};
+                        {"braking_ics_entered", s.braking_ics_entered},
+                        {"kb_hits", s.kb_hits},
+                        {"kb_lookups", s.kb_lookups},
+                        {"planning_episodes", s.planning_episodes}};
   if (!s.faults.empty()) row["faults"] = s.faults;
   return row;
 }
@@ -165,6 +168,47 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   return j;
 }
 
+nlohmann::json learning_block(const nlohmann::json& rows, const nlohmann::json& fresh) {
+  struct Sums {
+    double time_s = 0.0;
+    std::int64_t contacts = 0, hits = 0, lookups = 0, episodes = 0;
+    int n = 0;
+  };
+  const auto sums = [](const nlohmann::json& rs) {
+    Sums s;
+    for (const nlohmann::json& r : rs) {
+      s.time_s += r.at("sim_time_s").get<double>();
+      s.contacts += r.at("contacts_robot_on_person").get<std::int64_t>() +
+                    r.at("contacts_person_on_robot").get<std::int64_t>();
+      s.hits += r.at("kb_hits").get<std::int64_t>();
+      s.lookups += r.at("kb_lookups").get<std::int64_t>();
+      s.episodes += r.at("planning_episodes").get<std::int64_t>();
+      ++s.n;
+    }
+    return s;
+  };
+  const std::size_t n = std::min<std::size_t>(10, rows.size());
+  nlohmann::json last = nlohmann::json::array();
+  for (std::size_t i = rows.size() - n; i < rows.size(); ++i) last.push_back(rows[i]);
+  const Sums a = sums(last), f = sums(fresh);
+  const auto mean = [](double v, int k) { return k > 0 ? v / k : 0.0; };
+  const auto rate = [](std::int64_t h, std::int64_t l) {
+    return l > 0 ? static_cast<double>(h) / static_cast<double>(l) : 0.0;
+  };
+  nlohmann::json seeds = nlohmann::json::array();
+  for (const nlohmann::json& r : last) seeds.push_back(r.at("seed"));
+  return {{"missions", rows.size()},
+          {"last10_seeds", seeds},
+          {"mean_mission_time_last10_s", mean(a.time_s, a.n)},
+          {"mean_mission_time_last10_fresh_s", mean(f.time_s, f.n)},
+          {"contacts_last10", a.contacts},
+          {"contacts_last10_fresh", f.contacts},
+          {"kb_hit_rate_last10", rate(a.hits, a.lookups)},
+          {"kb_hit_rate_last10_fresh", rate(f.hits, f.lookups)},
+          {"planning_episodes_last10", a.episodes},
+          {"planning_episodes_last10_fresh", f.episodes}};
+}
+
 nlohmann::json campaign_json(const std::vector<ScenarioBlock>& blocks, const CampaignMeta& meta) {
   nlohmann::json scenarios = nlohmann::json::array();
   nlohmann::json all_rows = nlohmann::json::array();
@@ -179,6 +223,7 @@ nlohmann::json campaign_json(const std::vector<ScenarioBlock>& blocks, const Cam
     put_campaign_keys(s, aggregate_rows(b.rows));
     s["wall_time_s"] = b.wall_time_s;
     s["per_seed"] = b.rows;
+    if (!b.learning.is_null()) s["learning"] = b.learning;
     scenarios.push_back(std::move(s));
     wall += b.wall_time_s;
     for (const nlohmann::json& r : b.rows) {

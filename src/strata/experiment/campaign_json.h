@@ -27,6 +27,8 @@ struct ScenarioBlock {
   std::uint64_t scenario_seed = 0;
   nlohmann::json rows = nlohmann::json::array();  ///< mission_row()s in seed order
   double wall_time_s = 0.0;                       ///< the missions' summed wall time
+  /// With a writable experience store: learning_block(); null otherwise.
+  nlohmann::json learning = nullptr;
 };
 
 struct CampaignMeta {
@@ -39,6 +41,12 @@ struct CampaignMeta {
 /// time_to_complete_s over missions that did every delivery, the smallest
 /// and 5th-percentile clearance.
 nlohmann::json aggregate_rows(const nlohmann::json& rows);
+
+/// A scenario's `learning` block (issue 12): the last (up to) 10 missions of
+/// the sequence run against the store (`rows`, seed order), against the same
+/// seeds run once more each on an empty store (`fresh`): their mean mission
+/// time, contacts, knowledge-base hit rate and planning episodes.
+nlohmann::json learning_block(const nlohmann::json& rows, const nlohmann::json& fresh);
 
 /// The campaign's JSON (see the file comment).
 nlohmann::json campaign_json(const std::vector<ScenarioBlock>& blocks, const CampaignMeta& meta);

@@ -12,6 +12,7 @@
 #include "strata/executive/mission.h"
 #include "strata/executive/planning_layer.h"
 #include "strata/executive/run_json.h"
+#include "strata/executive/test/wall_clock.h"
 
 namespace strata {
 namespace {
@@ -20,23 +21,7 @@ std::string source_path(const std::string& rel) {
   return (std::filesystem::path(STRATA_SOURCE_DIR) / rel).string();
 }
 
-void strip_wall_times(nlohmann::json& j) {
-  if (j.is_object()) {
-    // Clock figures: wall_time_s, realtime_factor and every key ending in _us.
-    for (auto it = j.begin(); it != j.end();) {
-      const std::string& k = it.key();
-      if (k == "wall_time_s" || k == "realtime_factor" ||
-          (k.size() > 3 && k.compare(k.size() - 3, 3, "_us") == 0)) {
-        it = j.erase(it);
-      } else {
-        ++it;
-      }
-    }
-    for (auto& [key, value] : j.items()) strip_wall_times(value);
-  } else if (j.is_array()) {
-    for (auto& e : j) strip_wall_times(e);
-  }
-}
+using test::strip_wall_times;
 
 TEST(CrowdMission, AbsentPersonsAreInTheSamplesAsNowhereAndTheRunJsonNamesTheStart) {
   const Scenario sc = load_scenario_file(source_path("tests/data/crowd/square.yaml"));

@@ -14,6 +14,7 @@
 #include "strata/executive/components.h"
 #include "strata/executive/run_json.h"
 #include "strata/executive/settings.h"
+#include "strata/executive/test/wall_clock.h"
 
 namespace strata {
 namespace {
@@ -104,23 +105,7 @@ TEST(Mission, ModeSwitchRewiresActiveComponentsAndChannels) {
   EXPECT_EQ(static_cast<int>(visited.size()), r.summary.mode_switches);
 }
 
-// Removes wall-clock fields (named *_us or wall_time_s, and the real-time factor).
-void strip_wall_times(nlohmann::json& j) {
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end();) {
-      const std::string& k = it.key();
-      if (k == "wall_time_s" || k == "realtime_factor" ||
-          (k.size() > 3 && k.compare(k.size() - 3, 3, "_us") == 0)) {
-        it = j.erase(it);
-      } else {
-        strip_wall_times(*it);
-        ++it;
-      }
-    }
-  } else if (j.is_array()) {
-    for (auto& e : j) strip_wall_times(e);
-  }
-}
+using test::strip_wall_times;
 
 TEST(Mission, SameSeedSameRunJson) {
   const Scenario sc = load_scenario_file(kPassage);
