@@ -91,6 +91,11 @@ TEST(FaultSchedule, RandomFaultsAreDrawnFromTheSeed) {
 Scenario short_kitchen() {
   Scenario sc = builtin_kitchen();
   sc.tasks.resize(1);
+  // The fault windows below lie where the robot drives under the MPC on the
+  // grid Σ's plan; on the lattice's (faster, issue 12) plan it yields to a
+  // person then, with no MPC solve to fault. These tests are about the
+  // faults, so they keep the plan they were timed for.
+  sc.planning.abstraction = "grid";
   return sc;
 }
 
