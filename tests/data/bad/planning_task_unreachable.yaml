@@ -79,6 +79,7 @@ tasks:
 planning:
   # 231 drivable 0.35 m cells x 4 headings = 924 states; one forward
   # primitive drives one cell in T = 2 s (the defaults of planning_config.h).
+  abstraction: grid  # the grid of 2 m cells cuts the places off; a lattice would not
   cell_size_m: 2.0
   heading_bins: 4
   primitive_time_s: 2.0
