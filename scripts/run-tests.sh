@@ -4,7 +4,13 @@ set -uo pipefail
 preset=${1:-release}
 log=$(mktemp)
 # The soak test (label soak, minutes long) runs only with `make soak`.
-ctest --preset "$preset" -LE soak 2>&1 | tee "$log"
+exclude=soak
+# Under the sanitizers the tests that drive the built binary through the
+# README (docs), a browser (browser) or a Slurm cluster (slurm) are left to
+# the release run: they add no code path the unit and CLI tests do not run
+# sanitized, and take most of the sanitized run's time.
+if [ "$preset" = asan ]; then exclude='soak|docs|browser|slurm'; fi
+ctest --preset "$preset" -LE "$exclude" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 summary=$(grep -E "tests passed|No tests were found" "$log" | tail -n 1)
 rm -f "$log"

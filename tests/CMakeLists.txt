@@ -67,7 +67,7 @@ endif()
 # (scripts/check-readme.sh says which lines it skips and why).
 add_test(NAME readme.commands
   COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-readme.sh $<TARGET_FILE:strata> ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(readme.commands PROPERTIES TIMEOUT 300)
+set_tests_properties(readme.commands PROPERTIES TIMEOUT 300 LABELS docs)
 if(STRATA_PYTHON)
   # The README's Python lines run with the interpreter the package is built for.
   set_tests_properties(readme.commands PROPERTIES ENVIRONMENT "STRATA_PYTHON3=${Python3_EXECUTABLE}")

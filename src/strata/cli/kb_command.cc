@@ -89,12 +89,20 @@ void add_kb_command(CLI::App& app, int& exit_code) {
         {"mean_persons",
          all.empty() ? 0.0 : static_cast<double>(persons) / static_cast<double>(all.size())},
         {"oldest_id", all.empty() ? 0 : all.front().id},
-        {"newest_id", all.empty() ? 0 : all.back().id}};
+        {"newest_id", all.empty() ? 0 : all.back().id},
+        // What missions keep (executive/mission_experience.h): one record
+        // of situations and one delay map per scenario, Q-tables per goal.
+        {"mission_scenarios", store.count_blobs("kb_scenario")},
+        {"delay_maps", store.count_blobs("delay_map")},
+        {"q_tables", store.count_blobs("q_table")}};
     if (args->json) {
       std::cout << j.dump(2) << "\n";
     } else {
       std::cout << "store: " << store.path() << "\nsituations: " << all.size()
-                << "\nmean cost: " << j["mean_cost"].get<double>() << "\n";
+                << "\nmean cost: " << j["mean_cost"].get<double>()
+                << "\nscenarios with mission situations: " << j["mission_scenarios"].dump()
+                << "\ndelay maps: " << j["delay_maps"].dump()
+                << "\nQ-tables: " << j["q_tables"].dump() << "\n";
     }
     exit_code = 0;
   });

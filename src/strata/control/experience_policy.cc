@@ -55,29 +55,37 @@ KbStepResult ExperienceGuidedMpc::solve(const MpcProblem& p, std::span<const Rob
   const int h = p.horizon();
   guess_.resize(static_cast<std::size_t>(std::max(h, 0)));
   const bool valid = validate_problem(p).empty();
-  const Situation* match = nullptr;
+  // The nearest situations within the ball, tried nearest first: the first
+  // whose inputs, re-simulated on this problem, keep every constraint and
+  // cost no more than they promised is a hit; else the nearest starts the solver.
+  std::size_t found = 0;
   if (valid && kb_->config().enabled && kb_->size() > 0) {
     // The key needs only state, persons, reference and goal: no inputs yet.
     const Situation probe = situation_of(p, {}, 0.0);
-    std::array<Neighbor, 1> nn{};
-    if (kb_->lookup(kb_->key_of(probe), kb_->config().max_distance, nn) == 1) {
-      match = kb_->find(nn[0].id);
-      step.matched_id = nn[0].id;
-      step.distance = nn[0].distance;
-    }
+    candidates_.resize(static_cast<std::size_t>(std::max(1, kb_->config().candidates)));
+    found = kb_->lookup(kb_->key_of(probe), kb_->config().max_distance, candidates_);
   }
-  if (match && static_cast<int>(match->inputs.size()) == h) {
-    for (int j = 0; j < h; ++j) {
-      guess_[static_cast<std::size_t>(j)] = match->inputs[static_cast<std::size_t>(j)];
+  const Situation* match = nullptr;
+  for (std::size_t c = 0; c < found; ++c) {
+    const Situation* s = kb_->find(candidates_[c].id);
+    if (s == nullptr || static_cast<int>(s->inputs.size()) != h) continue;
+    if (match == nullptr) {
+      match = s;
+      step.matched_id = candidates_[c].id;
+      step.distance = candidates_[c].distance;
     }
+    std::vector<RobotInput>& u = trial_;
+    u.assign(s->inputs.begin(), s->inputs.end());
     out.states.resize(static_cast<std::size_t>(h) + 1);
-    const MpcEvaluation ev = evaluate(p, guess_, out.states, {});
-    const KnowledgeConfig& c = kb_->config();
-    if (ev.finite && ev.max_violation <= 1e-6 && inputs_within_bounds(p, guess_) &&
-        ev.cost <= match->cost * (1.0 + c.hit_relative_tolerance) + c.hit_absolute_tolerance) {
+    const MpcEvaluation ev = evaluate(p, u, out.states, {});
+    const KnowledgeConfig& cfg = kb_->config();
+    if (ev.finite && ev.max_violation <= 1e-6 && inputs_within_bounds(p, u) &&
+        ev.cost <= s->cost * (1.0 + cfg.hit_relative_tolerance) + cfg.hit_absolute_tolerance) {
       step.outcome = KbOutcome::kHit;
+      step.matched_id = candidates_[c].id;
+      step.distance = candidates_[c].distance;
       out.status = MpcStatus::kFeasible;
-      out.inputs = guess_;
+      out.inputs = u;
       out.cost = ev.cost;
       out.iterations = 0;
       out.max_violation = ev.max_violation;
@@ -88,6 +96,11 @@ KbStepResult ExperienceGuidedMpc::solve(const MpcProblem& p, std::span<const Rob
       out.solve_time_us =
           std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
       return step;
+    }
+  }
+  if (match != nullptr) {
+    for (int j = 0; j < h; ++j) {
+      guess_[static_cast<std::size_t>(j)] = match->inputs[static_cast<std::size_t>(j)];
     }
     step.outcome = KbOutcome::kWarm;
   } else {

@@ -53,6 +53,8 @@ class ExperienceGuidedMpc {
   KnowledgeBase* kb_;
   std::unique_ptr<MpcWorkspace> workspace_;
   std::vector<RobotInput> guess_;
+  std::vector<RobotInput> trial_;  // a candidate's inputs under the hit test
+  std::vector<Neighbor> candidates_;
 };
 
 }  // namespace strata

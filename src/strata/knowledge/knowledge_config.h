@@ -41,6 +41,12 @@ struct KnowledgeConfig {
   /// bounds the lookup's cost: at 10⁵ entries a situation unlike the stored
   /// ones takes ~1.1 µs in this ball and ~2.4 µs in 0.5 (`strata bench mpc`).
   double max_distance = 0.15;
+  /// The nearest situations tried in turn, nearest first, until one passes
+  /// the hit test. A store that outlives missions holds many situations
+  /// near a new one whose persons stood elsewhere; trying only the nearest
+  /// then misses a slightly farther one that would do. OMPL Lightning
+  /// recalls its 10 nearest paths for the same reason (Berenson et al. 2012).
+  int candidates = 10;
   double hit_relative_tolerance = 0.05;  ///< re-simulated cost may exceed the promise by this share
   double hit_absolute_tolerance = 1e-3;  ///< ... plus this much
   SimilarityWeights weights;
@@ -51,6 +57,8 @@ struct KnowledgeConfig {
     v.choice("index", index, "nearest-neighbour index", {"kdtree", "nanoflann", "linear"});
     v.field("max_distance", max_distance, "largest key distance still similar",
             {.min = 0.0, .max = 1e6});
+    v.field("candidates", candidates, "nearest situations tried for a hit, nearest first",
+            {.min = 1, .max = 1000});
     v.field("hit_relative_tolerance", hit_relative_tolerance,
             "a stored strategy is reused if its re-simulated cost is within this share",
             {.min = 0.0, .max = 100.0});
