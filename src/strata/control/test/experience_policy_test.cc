@@ -89,6 +89,40 @@ TEST(ExperienceGuidedMpc, InvalidatedExperienceIsOnlyAWarmStart) {
   }
 }
 
+// When the nearest stored situation fails the hit test, a farther one
+// within the ball that passes it is a hit (knowledge_base.candidates); with
+// one candidate the same lookup is only a warm start.
+TEST(ExperienceGuidedMpc, AFartherCandidateThatPassesIsAHit) {
+  auto native = make_mpc_solver("native", ControlConfig{});
+  const auto outcome = [&](int candidates) {
+    KnowledgeConfig c;
+    c.candidates = candidates;
+    KnowledgeBase kb(c);
+    ExperienceGuidedMpc mpc(*native, kb);
+    MpcResult r;
+    MpcProblem p = test::straight_problem(0.8);
+    p.persons.push_back(test::standing_person(Vec2(3.0, 3.0), p.horizon()));
+    // Stored: the answer to a problem a centimetre away ...
+    MpcProblem beside = p;
+    beside.persons[0] = test::standing_person(Vec2(3.0, 3.01), p.horizon());
+    mpc.solve(beside, {}, r);
+    EXPECT_TRUE(r.ok());
+    // ... and, nearer (the very same key), inputs that do not keep their
+    // promise: standing still costs more than the 0 they claim.
+    kb.insert(situation_of(
+        p, std::vector<RobotInput>(static_cast<std::size_t>(p.horizon()), RobotInput::Zero()),
+        0.0));
+    const KbStepResult k = mpc.solve(p, {}, r, false);
+    if (k.outcome == KbOutcome::kHit) {
+      EXPECT_LE(evaluate(p, r.inputs, {}, {}).max_violation, 1e-6);
+      EXPECT_GT(k.distance, 0.0);  // not the nearest
+    }
+    return k.outcome;
+  };
+  EXPECT_EQ(outcome(1), KbOutcome::kWarm);
+  EXPECT_EQ(outcome(10), KbOutcome::kHit);
+}
+
 TEST(ExperienceGuidedMpc, ASecondRunStartsWithTheFirstRunsExperience) {
   const auto path = std::filesystem::temp_directory_path() / "strata-test" / "kb-runs.sqlite";
   std::filesystem::remove(path);
