@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace strata {
 
@@ -25,8 +26,81 @@ ActionId greedy_action(const TransitionSystem& ts, std::span<const double> q, St
   return best;
 }
 
-ValueIterationResult value_iteration(const PlanningProblem& problem, double gamma, double tolerance,
-                                     int max_iterations) {
+namespace {
+
+// Σ's pairs as a deterministic unit-cost graph: one successor per available
+// pair; every move into another, admitted state has the same reward
+// `step` < 0; every outcome that stays (a hit, a refused move) has a reward
+// no higher. Then every path to a goal of d steps earns at most the sum of d
+// steps and any path that never reaches a goal less than every finite one, so
+// the optimum of each state is the shortest path's: a breadth-first search
+// is the exact solution (Dijkstra with unit costs). Every state but the goals
+// needs an action: a state without any ends the episode with 0, like a goal.
+struct UnitSteps {
+  bool holds = false;
+  double step = 0.0;
+};
+
+UnitSteps unit_steps(const PlanningProblem& problem, std::span<const std::uint8_t> mask) {
+  const TransitionSystem& ts = *problem.system;
+  const auto to = ts.successor_states();
+  const auto prob = ts.successor_probabilities();
+  const auto rew = ts.successor_rewards();
+  UnitSteps u;
+  bool have_step = false;
+  double worst_stay = -std::numeric_limits<double>::infinity();
+  for (StateId s = 0; s < ts.num_states(); ++s) {
+    if (!ts.is_goal(s) && ts.available_actions(s).empty()) return u;
+    for (ActionId a : ts.available_actions(s)) {
+      const std::int32_t i = ts.begin(s, a);
+      if (ts.end(s, a) != i + 1 || prob[i] != 1.0) return u;
+      const bool refused = mask[to[i]] != 0;
+      if (refused || to[i] == s) {
+        worst_stay = std::max(worst_stay, refused ? problem.blocked_reward : rew[i]);
+      } else if (!have_step) {
+        have_step = true;
+        u.step = rew[i];
+      } else if (rew[i] != u.step) {
+        return u;
+      }
+    }
+  }
+  u.holds = have_step && u.step < 0.0 && worst_stay <= u.step;
+  return u;
+}
+
+// Predecessor lists of the admitted moves (s → t, t ≠ s, t not refused) as
+// CSR arrays: the predecessors of t are list[first[t] .. first[t + 1]).
+struct Predecessors {
+  std::vector<std::int32_t> first;
+  std::vector<StateId> list;
+};
+
+Predecessors predecessors_of(const TransitionSystem& ts, std::span<const std::uint8_t> mask) {
+  const int n = ts.num_states();
+  const auto to = ts.successor_states();
+  Predecessors p;
+  p.first.assign(static_cast<std::size_t>(n) + 1, 0);
+  auto each_move = [&](auto&& f) {
+    for (StateId s = 0; s < n; ++s) {
+      for (ActionId a : ts.available_actions(s)) {
+        for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+          if (!mask[to[i]] && to[i] != s) f(s, to[i]);
+        }
+      }
+    }
+  };
+  each_move([&](StateId, StateId t) { ++p.first[t + 1]; });
+  for (int t = 0; t < n; ++t) p.first[t + 1] += p.first[t];
+  p.list.resize(static_cast<std::size_t>(p.first[n]));
+  std::vector<std::int32_t> fill(p.first.begin(), p.first.end() - 1);
+  each_move([&](StateId s, StateId t) { p.list[fill[t]++] = s; });
+  return p;
+}
+
+ValueIterationResult value_iteration_impl(const PlanningProblem& problem, double gamma,
+                                          double tolerance, int max_iterations,
+                                          bool shortest_path_start) {
   const TransitionSystem& ts = *problem.system;
   const int n = ts.num_states(), m = ts.num_actions();
   const std::vector<std::uint8_t> mask = refused_mask(problem);
@@ -39,32 +113,47 @@ ValueIterationResult value_iteration(const PlanningProblem& problem, double gamm
   // Sweep order: backward breadth-first from the goals, so one Gauss–Seidel
   // sweep carries values along shortest paths; states that cannot reach a goal
   // come last.
-  std::vector<std::vector<StateId>> predecessors(n);
-  for (StateId s = 0; s < n; ++s) {
-    for (ActionId a : ts.available_actions(s)) {
-      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
-        if (!mask[to[i]] && to[i] != s) predecessors[to[i]].push_back(s);
-      }
-    }
-  }
+  const Predecessors pred = predecessors_of(ts, mask);
   std::vector<StateId> order;
-  std::vector<std::uint8_t> seen(n, 0);
+  std::vector<std::int32_t> depth(n, -1);  // steps to the nearest goal, -1: none
   for (StateId s = 0; s < n; ++s) {
     if (ts.is_goal(s)) {
-      seen[s] = 1;
+      depth[s] = 0;
       order.push_back(s);
     }
   }
   for (std::size_t head = 0; head < order.size(); ++head) {
-    for (StateId p : predecessors[order[head]]) {
-      if (!seen[p]) {
-        seen[p] = 1;
+    const StateId t = order[head];
+    for (std::int32_t i = pred.first[t]; i < pred.first[t + 1]; ++i) {
+      const StateId p = pred.list[i];
+      if (depth[p] < 0) {
+        depth[p] = depth[t] + 1;
         order.push_back(p);
       }
     }
   }
   for (StateId s = 0; s < n; ++s) {
-    if (!seen[s]) order.push_back(s);
+    if (depth[s] < 0) order.push_back(s);
+  }
+  // On a deterministic unit-cost Σ (unit_steps) the breadth-first depths are
+  // the exact solution: start the sweeps there, so that the first sweep only
+  // confirms the Bellman equation (the shortest path's value is computed as
+  // a sweep computes it, r + γ·V(s') along the path, so it is the sweeps'
+  // fixed point to the last bit). Without this start the sweeps need about
+  // as many passes as the longest shortest path has steps.
+  if (shortest_path_start) {
+    if (const UnitSteps u = unit_steps(problem, mask); u.holds) {
+      std::vector<double> at_depth{0.0};
+      for (StateId s : order) {
+        if (depth[s] < 0 || ts.is_goal(s) || ts.available_actions(s).empty()) continue;
+        while (static_cast<int>(at_depth.size()) <= depth[s]) {
+          double c = 0.0;
+          c += 1.0 * (u.step + gamma * at_depth.back());
+          at_depth.push_back(c);
+        }
+        v[s] = at_depth[depth[s]];
+      }
+    }
   }
   std::vector<StateId> active;
   for (StateId s : order) {
@@ -118,6 +207,18 @@ ValueIterationResult value_iteration(const PlanningProblem& problem, double gamm
     }
   }
   return out;
+}
+
+}  // namespace
+
+ValueIterationResult value_iteration(const PlanningProblem& problem, double gamma, double tolerance,
+                                     int max_iterations) {
+  return value_iteration_impl(problem, gamma, tolerance, max_iterations, true);
+}
+
+ValueIterationResult value_iteration_by_sweeps(const PlanningProblem& problem, double gamma,
+                                               double tolerance, int max_iterations) {
+  return value_iteration_impl(problem, gamma, tolerance, max_iterations, false);
 }
 
 ValueIterationResult soft_value_iteration(const PlanningProblem& problem, double gamma,
@@ -192,7 +293,15 @@ double penalty(const StepPenalties* pen, int k, StateId s) {
 
 }  // namespace
 
-double optimal_expected_return(const PlanningProblem& problem) {
+namespace {
+
+// Backward induction over (s, k); with `reach` the states are visited in
+// order of their distance from the start and step k stops after those within
+// k steps (reach_count[k] of them): the others cannot be occupied at step k,
+// and their successors are within k + 1 steps, so every value read was
+// written in the step before.
+double backward_induction(const PlanningProblem& problem, std::span<const StateId> reach_order,
+                          std::span<const std::int32_t> reach_count) {
   const TransitionSystem& ts = *problem.system;
   const int n = ts.num_states();
   const std::vector<std::uint8_t> mask = refused_mask(problem);
@@ -201,8 +310,12 @@ double optimal_expected_return(const PlanningProblem& problem) {
   const auto rew = ts.successor_rewards();
   std::vector<double> next_v(n, 0.0), v(n, 0.0);
   const StepPenalties* pen = problem.penalties;
+  const bool restricted = !reach_order.empty();
   for (int k = problem.max_steps - 1; k >= 0; --k) {
-    for (StateId s = 0; s < n; ++s) {
+    const int count =
+        restricted ? reach_count[std::min<std::size_t>(k, reach_count.size() - 1)] : n;
+    for (int j = 0; j < count; ++j) {
+      const StateId s = restricted ? reach_order[j] : j;
       if (ts.is_goal(s) || ts.available_actions(s).empty()) {
         v[s] = 0.0;
         continue;
@@ -224,6 +337,66 @@ double optimal_expected_return(const PlanningProblem& problem) {
   }
   const StateId start = problem.start_state();
   return ts.is_goal(start) ? 0.0 : next_v[start];
+}
+
+}  // namespace
+
+double optimal_expected_return_by_induction(const PlanningProblem& problem) {
+  return backward_induction(problem, {}, {});
+}
+
+double optimal_expected_return(const PlanningProblem& problem) {
+  const TransitionSystem& ts = *problem.system;
+  const int n = ts.num_states();
+  const StateId start = problem.start_state();
+  if (ts.is_goal(start)) return 0.0;
+  const std::vector<std::uint8_t> mask = refused_mask(problem);
+  const auto to = ts.successor_states();
+  // Breadth first from the start over every possible outcome (a refused move
+  // stays); a goal ends the episode, so it is not expanded.
+  std::vector<std::int32_t> dist(n, -1);
+  std::vector<StateId> order{start};
+  dist[start] = 0;
+  int goal_steps = -1;
+  for (std::size_t head = 0; head < order.size(); ++head) {
+    const StateId s = order[head];
+    if (ts.is_goal(s)) {
+      if (goal_steps < 0) goal_steps = dist[s];
+      continue;
+    }
+    if (dist[s] >= problem.max_steps) continue;
+    for (ActionId a : ts.available_actions(s)) {
+      for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
+        const StateId t = mask[to[i]] ? s : to[i];
+        if (dist[t] < 0) {
+          dist[t] = dist[s] + 1;
+          order.push_back(t);
+        }
+      }
+    }
+  }
+  if (problem.penalties == nullptr && goal_steps >= 0) {
+    if (const UnitSteps u = unit_steps(problem, mask); u.holds) {
+      // The return the induction computes along the shortest path, summed as
+      // it sums: V_k = r + V_{k+1} from the goal's 0.
+      double value = 0.0;
+      for (int k = 0; k < goal_steps; ++k) {
+        double qa = 0.0;
+        qa += 1.0 * ((u.step - 0.0) + value);
+        value = qa;
+      }
+      return value;
+    }
+  }
+  // order is by distance; reach_count[k]: how many are within k steps.
+  std::vector<std::int32_t> reach_count;
+  for (std::size_t j = 0; j < order.size(); ++j) {
+    while (static_cast<int>(reach_count.size()) < dist[order[j]]) {
+      reach_count.push_back(static_cast<std::int32_t>(j));
+    }
+  }
+  reach_count.push_back(static_cast<std::int32_t>(order.size()));
+  return backward_induction(problem, order, reach_count);
 }
 
 double greedy_expected_return(const PlanningProblem& problem, std::span<const double> q) {

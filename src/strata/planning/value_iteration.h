@@ -23,9 +23,19 @@ struct ValueIterationResult {
 /// Gauss–Seidel value iteration of the stationary problem (person penalties
 /// ignored): V(s) = max_a Σ p·(r + γ·V(s')), V = 0 in goals; blocked and
 /// forbidden successors are replaced by (s, blocked_reward); a state without
-/// actions has V = 0 (the episode ends there). Precondition: valid problem.
+/// actions has V = 0 (the episode ends there). On a deterministic Σ whose
+/// moves all have the same negative reward and whose hits and refusals earn
+/// no more (the lattice), the sweeps start from the breadth-first shortest
+/// paths, which are then the exact solution, and one sweep confirms them.
+/// Precondition: valid problem.
 ValueIterationResult value_iteration(const PlanningProblem& problem, double gamma,
                                      double tolerance = 1e-10, int max_iterations = 100000);
+
+/// value_iteration with the sweeps started from V = 0 always: the reference
+/// the shortest-path start is tested against.
+ValueIterationResult value_iteration_by_sweeps(const PlanningProblem& problem, double gamma,
+                                               double tolerance = 1e-10,
+                                               int max_iterations = 100000);
 
 /// The fixed point of the ε-greedy policy on the stationary problem (person
 /// penalties ignored): Q(s,a) = Σ p·(r + γ·V(s')), V(s) = (1−ε)·max_b Q(s,b)
@@ -40,8 +50,17 @@ ValueIterationResult soft_value_iteration(const PlanningProblem& problem, double
 
 /// The optimum of the problem as an episode sees it: the largest expected
 /// undiscounted return within max_steps steps over all (time-dependent)
-/// policies, penalties included, by backward induction over (s, k).
+/// policies, penalties included, by backward induction over (s, k), step k
+/// over the states within k steps of the start only (no other state can be
+/// there then). Without penalties on a deterministic unit-cost Σ (see
+/// value_iteration) it is the shortest path's return when a goal lies within
+/// max_steps: every step earns at most the step reward, so no policy does
+/// better than reaching a goal in the fewest steps.
 double optimal_expected_return(const PlanningProblem& problem);
+
+/// optimal_expected_return by backward induction over every (s, k): the
+/// reference its shortcuts are tested against.
+double optimal_expected_return_by_induction(const PlanningProblem& problem);
 
 /// Expected undiscounted return within max_steps of the greedy policy of `q`
 /// (argmax over available actions, ties split evenly as the learners break

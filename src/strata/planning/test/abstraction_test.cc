@@ -311,6 +311,64 @@ TEST(Lattice, BuiltTwiceIsIdentical) {
   EXPECT_TRUE(std::equal(ra.begin(), ra.end(), rb.begin(), rb.end()));
 }
 
+// The kitchenette → table leg on the kitchen lattice.
+TransitionSystem kitchen_leg(const Abstraction& ab, const Scenario& sc) {
+  return ab.system()
+      .with_start(ab.nearest_state(sc.find_place("kitchenette")->approach))
+      .with_goals(
+          ab.states_near(sc.find_place("table")->approach.position(), sc.planning.goal_radius_m));
+}
+
+// On the lattice the sweeps start from the breadth-first shortest paths:
+// the same table to the last bit as plain sweeps from zero, in one sweep.
+TEST(Lattice, ShortestPathStartEqualsPlainSweeps) {
+  const Scenario sc = builtin_kitchen();
+  const Abstraction ab = kitchen_lattice(sc);
+  const TransitionSystem ts = kitchen_leg(ab, sc);
+  const PlanningProblem problem{.system = &ts, .max_steps = 300};
+  for (const double gamma : {1.0, 0.99, 0.9}) {
+    const ValueIterationResult fast = value_iteration(problem, gamma);
+    const ValueIterationResult plain = value_iteration_by_sweeps(problem, gamma);
+    ASSERT_TRUE(fast.converged);
+    ASSERT_TRUE(plain.converged);
+    EXPECT_EQ(fast.iterations, 1) << "gamma " << gamma;
+    EXPECT_GT(plain.iterations, 5) << "gamma " << gamma;
+    ASSERT_EQ(fast.q.size(), plain.q.size());
+    int differ = 0;
+    for (std::size_t i = 0; i < fast.q.size(); ++i) differ += fast.q[i] != plain.q[i];
+    EXPECT_EQ(differ, 0) << "gamma " << gamma;
+    EXPECT_TRUE(std::equal(fast.values.begin(), fast.values.end(), plain.values.begin()));
+  }
+}
+
+// The optimum's shortcuts (the shortest path without penalties, the
+// induction over the states within reach) against the induction over all.
+TEST(Lattice, OptimalReturnShortcutsEqualFullInduction) {
+  const Scenario sc = builtin_kitchen();
+  const Abstraction ab = kitchen_lattice(sc);
+  const TransitionSystem ts = kitchen_leg(ab, sc);
+  PlanningProblem problem{.system = &ts, .max_steps = 300};
+  EXPECT_EQ(optimal_expected_return(problem), optimal_expected_return_by_induction(problem));
+  // A horizon shorter than the shortest path: no shortcut applies.
+  problem.max_steps = 5;
+  EXPECT_EQ(optimal_expected_return(problem), optimal_expected_return_by_induction(problem));
+  // Penalties on the states of the static plan at the steps it would be there.
+  problem.max_steps = 300;
+  std::vector<ActionId> plan;
+  std::vector<StateId> path;
+  ASSERT_TRUE(greedy_path(problem, value_iteration(problem, 1.0).q, &plan, &path));
+  StepPenalties pen(40, ts.num_states());
+  for (std::size_t k = 1; k < path.size(); ++k) pen.add(static_cast<int>(k), path[k], 10.0);
+  problem.penalties = &pen;
+  const double with_persons = optimal_expected_return(problem);
+  EXPECT_EQ(with_persons, optimal_expected_return_by_induction(problem));
+  EXPECT_LT(with_persons, -static_cast<double>(plan.size()));
+  // A blocked state on the plan.
+  problem.penalties = nullptr;
+  problem.blocked = {path[path.size() / 2]};
+  EXPECT_EQ(optimal_expected_return(problem), optimal_expected_return_by_induction(problem));
+}
+
 TEST(Lattice, NeedsAFreeSeed) {
   const DistanceField df(small_room());
   AbstractionParams p = small_params();

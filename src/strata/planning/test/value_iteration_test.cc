@@ -148,6 +148,33 @@ TEST(ValueIteration, TimeExpandedOptimumAvoidsPenalties) {
   EXPECT_DOUBLE_EQ(optimal_expected_return(problem), -12.0);
 }
 
+// Stochastic Σ: no shortest-path start, the same sweeps; the induction over
+// the states within reach equals the one over all states.
+TEST(ValueIteration, ShortcutsEqualThePlainMethodsOnRandomMdps) {
+  Rng rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    const TransitionSystem ts = testing::random_mdp(12, 3, rng);
+    StepPenalties pen(6, ts.num_states());
+    for (int k = 0; k < 6; ++k) pen.add(k, static_cast<StateId>(rng.uniform_index(12)), 3.0);
+    PlanningProblem problem{.system = &ts, .max_steps = 15};
+    const ValueIterationResult a = value_iteration(problem, 0.9),
+                               b = value_iteration_by_sweeps(problem, 0.9);
+    EXPECT_EQ(a.q, b.q);
+    EXPECT_EQ(optimal_expected_return(problem), optimal_expected_return_by_induction(problem));
+    problem.penalties = &pen;
+    EXPECT_EQ(optimal_expected_return(problem), optimal_expected_return_by_induction(problem));
+  }
+  // A deterministic grid: the shortest-path start and the shortcut apply.
+  const TransitionSystem grid = testing::grid_world(6);
+  const PlanningProblem gp{.system = &grid, .max_steps = 50};
+  const ValueIterationResult fast = value_iteration(gp, 0.95),
+                             plain = value_iteration_by_sweeps(gp, 0.95);
+  EXPECT_EQ(fast.q, plain.q);
+  EXPECT_EQ(fast.iterations, 1);
+  EXPECT_EQ(optimal_expected_return(gp), -10.0);
+  EXPECT_EQ(optimal_expected_return_by_induction(gp), -10.0);
+}
+
 // The soft fixed point is the value of the ε-greedy policy it defines: V_ε
 // solves (I − γ P_π) V = r_π for π(a|s) = (1−ε)·[a greedy] + ε/|A(s)|, and it
 // lies below V*.
