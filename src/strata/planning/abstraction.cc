@@ -294,8 +294,16 @@ std::vector<Pose2> Abstraction::sample_poses(StateId s) const {
 
 PrimitiveOutcome Abstraction::simulate_swept(const Pose2& from, ActionId a) const {
   const RobotInput u = input(a);
-  const double h = substep_s();
-  RobotState x(from.x, from.y, from.phi);
+  // robot_flow's Euler step in z1, x' = x + k·(sin φ, cos φ)·u1, φ' = φ + k·u2,
+  // written out with the same arithmetic so that the end poses are the same
+  // to the last bit: a straight primitive keeps its heading (one sin/cos),
+  // a turn on the spot keeps its position (none).
+  const double k = location_speed_factor(RobotLocation::kZ1) * substep_s();
+  // The chord of every step is k·|u1| long (a bound on the distance between
+  // two vertices is all that the tracing below needs).
+  const double step = std::abs(k * u[0]);
+  double px = from.x, py = from.y, phi = from.phi;
+  double sin_phi = std::sin(phi), cos_phi = std::cos(phi);
   PrimitiveOutcome out;
   // Sphere tracing as in build(): a lookup only once the travel since the
   // last one could have used up its clearance.
@@ -303,15 +311,22 @@ PrimitiveOutcome Abstraction::simulate_swept(const Pose2& from, ActionId a) cons
   double safe_until = field_->clearance(from.position(), robot_.radius_m) / kLipschitz;
   if (safe_until < 0) out.hit = true;
   for (int i = 0; i < substeps_ && !out.hit; ++i) {
-    const RobotState nx = robot_flow(RobotLocation::kZ1, x, u, h);
-    travelled += std::hypot(nx[0] - x[0], nx[1] - x[1]);
-    x = nx;
+    if (u[0] != 0.0) {
+      if (u[1] != 0.0 && i > 0) {
+        sin_phi = std::sin(phi);
+        cos_phi = std::cos(phi);
+      }
+      px = px + k * sin_phi * u[0];
+      py = py + k * cos_phi * u[0];
+    }
+    phi = phi + k * u[1];
+    travelled += step;
     if (travelled < safe_until) continue;
-    const double cl = field_->clearance(Vec2(x[0], x[1]), robot_.radius_m);
+    const double cl = field_->clearance(Vec2(px, py), robot_.radius_m);
     if (cl < 0) out.hit = true;
     safe_until = travelled + cl / kLipschitz;
   }
-  out.end = {x[0], x[1], wrap_angle(x[2])};
+  out.end = {px, py, wrap_angle(phi)};
   return out;
 }
 
@@ -456,43 +471,39 @@ void Abstraction::build() {
   system_ = std::move(builder).build(1e-9);
 }
 
-std::int64_t Abstraction::lattice_key(int ix, int iy, int ih) const {
-  const int h = ((ih % lattice_heading_cells_) + lattice_heading_cells_) % lattice_heading_cells_;
-  return ((static_cast<std::int64_t>(ix) * 2097152 + iy) * 64) + h;
+int Abstraction::bucket_column(double x) const {
+  const double c = std::floor((x - bucket_x0_) / bucket_m_);
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(bucket_columns_ - 1)));
+}
+
+int Abstraction::bucket_row(double y) const {
+  const double r = std::floor((y - bucket_y0_) / bucket_m_);
+  return static_cast<int>(std::clamp(r, 0.0, static_cast<double>(bucket_rows_ - 1)));
 }
 
 StateId Abstraction::lattice_find(const Pose2& pose, double reach, StateId exclude) const {
-  const double d = params_.merge_distance_m, hw = kTwoPi / lattice_heading_cells_;
-  const int ix = static_cast<int>(std::floor(pose.x / d)),
-            iy = static_cast<int>(std::floor(pose.y / d));
-  double phi = std::fmod(pose.phi, kTwoPi);
-  if (phi < 0) phi += kTwoPi;
-  const int ih = static_cast<int>(std::floor(phi / hw));
-  // Hash cells are one merge tolerance wide: `reach` tolerances need that
-  // many neighbours on each side.
-  const int r = static_cast<int>(std::ceil(reach));
-  const int rh = static_cast<int>(std::ceil(reach * params_.merge_heading_rad / hw));
-  const bool all_headings = 2 * rh + 1 >= lattice_heading_cells_;
-  const int h_first = all_headings ? 0 : ih - rh;
-  const int h_last = all_headings ? lattice_heading_cells_ - 1 : ih + rh;
+  const double d = params_.merge_distance_m;
+  // Every state within `reach` merge distances lies in these buckets; which
+  // of them are near enough is decided per state, so the result does not
+  // depend on the buckets.
+  const double span = reach * d;
+  const int x_first = bucket_column(pose.x - span), x_last = bucket_column(pose.x + span);
+  const int y_first = bucket_row(pose.y - span), y_last = bucket_row(pose.y + span);
   StateId best = kNoState;
   double best_d = std::numeric_limits<double>::infinity();
-  for (int dx = -r; dx <= r; ++dx) {
-    for (int dy = -r; dy <= r; ++dy) {
-      for (int hh = h_first; hh <= h_last; ++hh) {
-        const auto it = lattice_hash_.find(lattice_key(ix + dx, iy + dy, hh));
-        if (it == lattice_hash_.end()) continue;
-        for (StateId s : it->second) {
-          if (s == exclude) continue;
-          const double ep = (reps_[s].position() - pose.position()).norm() / d;
-          const double eh =
-              std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
-          if (ep > reach || eh > reach) continue;
-          // Ties go to the older state: the order of the build, deterministic.
-          if (const double e = ep * ep + eh * eh; e < best_d || (e == best_d && s < best)) {
-            best_d = e;
-            best = s;
-          }
+  for (int iy = y_first; iy <= y_last; ++iy) {
+    for (int ix = x_first; ix <= x_last; ++ix) {
+      for (StateId s = bucket_head_[static_cast<std::size_t>(iy) * bucket_columns_ + ix];
+           s != kNoState; s = bucket_next_[s]) {
+        if (s == exclude) continue;
+        const double eh = std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
+        if (eh > reach) continue;
+        const double ep = (reps_[s].position() - pose.position()).norm() / d;
+        if (ep > reach) continue;
+        // Ties go to the older state: the order of the build, deterministic.
+        if (const double e = ep * ep + eh * eh; e < best_d || (e == best_d && s < best)) {
+          best_d = e;
+          best = s;
         }
       }
     }
@@ -501,21 +512,37 @@ StateId Abstraction::lattice_find(const Pose2& pose, double reach, StateId exclu
 }
 
 void Abstraction::build_lattice(std::span<const Pose2> seeds) {
-  const double hw_target = params_.merge_heading_rad;
-  lattice_heading_cells_ = std::clamp(static_cast<int>(std::floor(kTwoPi / hw_target)), 1, 63);
   reps_.clear();
-  lattice_hash_.clear();
-  const double d = params_.merge_distance_m, hw = kTwoPi / lattice_heading_cells_;
+  bucket_next_.clear();
+  // The buckets cover the map's bounding box (a rotated map's too), one
+  // merge distance wide, coarser only if that would take more than 2^22
+  // buckets (16 MB), plus one on each side.
+  const OccupancyGrid& g = field_->grid();
+  double x_lo = origin_x_, x_hi = origin_x_, y_lo = origin_y_, y_hi = origin_y_;
+  for (const auto& [lx, ly] : {std::pair{g.width_m(), 0.0}, std::pair{0.0, g.height_m()},
+                               std::pair{g.width_m(), g.height_m()}}) {
+    const double x = origin_x_ + cos_yaw_ * lx - sin_yaw_ * ly;
+    const double y = origin_y_ + sin_yaw_ * lx + cos_yaw_ * ly;
+    x_lo = std::min(x_lo, x);
+    x_hi = std::max(x_hi, x);
+    y_lo = std::min(y_lo, y);
+    y_hi = std::max(y_hi, y);
+  }
+  constexpr double kMaxBuckets = 4194304.0;
+  bucket_m_ =
+      std::max(params_.merge_distance_m, std::sqrt((x_hi - x_lo) * (y_hi - y_lo) / kMaxBuckets));
+  bucket_x0_ = x_lo - bucket_m_;
+  bucket_y0_ = y_lo - bucket_m_;
+  bucket_columns_ = static_cast<int>(std::ceil((x_hi - x_lo) / bucket_m_)) + 2;
+  bucket_rows_ = static_cast<int>(std::ceil((y_hi - y_lo) / bucket_m_)) + 2;
+  bucket_head_.assign(static_cast<std::size_t>(bucket_columns_) * bucket_rows_, kNoState);
   auto add_state = [&](const Pose2& p) {
     const StateId id = static_cast<StateId>(reps_.size());
-    Pose2 q{p.x, p.y, wrap_angle(p.phi)};
-    reps_.push_back(q);
-    double phi = std::fmod(q.phi, kTwoPi);
-    if (phi < 0) phi += kTwoPi;
-    lattice_hash_[lattice_key(static_cast<int>(std::floor(q.x / d)),
-                              static_cast<int>(std::floor(q.y / d)),
-                              static_cast<int>(std::floor(phi / hw)))]
-        .push_back(id);
+    reps_.push_back({p.x, p.y, wrap_angle(p.phi)});
+    StateId& head = bucket_head_[static_cast<std::size_t>(bucket_row(p.y)) * bucket_columns_ +
+                                 bucket_column(p.x)];
+    bucket_next_.push_back(head);
+    head = id;
     return id;
   };
   for (const Pose2& p : seeds) {

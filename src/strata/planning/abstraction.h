@@ -40,7 +40,6 @@
 #include <cstdint>
 #include <span>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 #include "strata/hybrid/robot.h"
@@ -180,7 +179,9 @@ class Abstraction {
   /// simulate() without the end state, sphere-traced; stops at the first hit.
   PrimitiveOutcome simulate_swept(const Pose2& from, ActionId a) const;
   void build_lattice(std::span<const Pose2> seeds);
-  std::int64_t lattice_key(int ix, int iy, int ih) const;
+  /// The lattice bucket of a position's column / row, clamped to the grid.
+  int bucket_column(double x) const;
+  int bucket_row(double y) const;
   /// The lattice state nearest to `pose` within `reach` merge tolerances
   /// (both axes), other than `exclude`, else kNoState.
   StateId lattice_find(const Pose2& pose, double reach, StateId exclude = kNoState) const;
@@ -195,10 +196,15 @@ class Abstraction {
   std::vector<int> cell_index_;  // drivable rank → linear cell
   std::vector<int> cell_rank_;   // linear cell → drivable rank, -1
   TransitionSystem system_;
-  // Lattice: representatives and a hash of them on a merge-tolerance grid.
+  // Lattice: representatives, and buckets of them on a square grid over the
+  // map (every representative's disc is free, so it lies on the map): a
+  // bucket's states are linked from bucket_head_ through bucket_next_.
   std::vector<Pose2> reps_;
-  std::unordered_map<std::int64_t, std::vector<StateId>> lattice_hash_;
-  int lattice_heading_cells_ = 1;
+  double bucket_m_ = 1.0;
+  double bucket_x0_ = 0.0, bucket_y0_ = 0.0;
+  int bucket_columns_ = 1, bucket_rows_ = 1;
+  std::vector<StateId> bucket_head_;
+  std::vector<StateId> bucket_next_;
 };
 
 /// The poses a lattice grows from: the robot's start pose first (state 0),

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace strata {
 
@@ -37,21 +38,27 @@ ActionId TransitionSystem::find_action(std::string_view name) const {
   return -1;
 }
 
-TransitionSystem TransitionSystem::with_start(StateId start) const {
-  if (start < 0 || start >= num_states()) throw std::invalid_argument("start state out of range");
-  TransitionSystem copy = *this;
-  copy.start_ = start;
-  return copy;
+TransitionSystem TransitionSystem::with_start(StateId start) const& {
+  return TransitionSystem(*this).with_start(start);
 }
 
-TransitionSystem TransitionSystem::with_goals(std::span<const StateId> goals) const {
-  TransitionSystem copy = *this;
-  std::fill(copy.goal_.begin(), copy.goal_.end(), std::uint8_t{0});
+TransitionSystem TransitionSystem::with_start(StateId start) && {
+  if (start < 0 || start >= num_states()) throw std::invalid_argument("start state out of range");
+  start_ = start;
+  return std::move(*this);
+}
+
+TransitionSystem TransitionSystem::with_goals(std::span<const StateId> goals) const& {
+  return TransitionSystem(*this).with_goals(goals);
+}
+
+TransitionSystem TransitionSystem::with_goals(std::span<const StateId> goals) && {
   for (StateId g : goals) {
     if (g < 0 || g >= num_states()) throw std::invalid_argument("goal state out of range");
-    copy.goal_[g] = 1;
   }
-  return copy;
+  std::fill(goal_.begin(), goal_.end(), std::uint8_t{0});
+  for (StateId g : goals) goal_[g] = 1;
+  return std::move(*this);
 }
 
 TransitionSystemBuilder::TransitionSystemBuilder(int num_states, int num_actions)
@@ -108,8 +115,11 @@ void TransitionSystemBuilder::reserve(std::size_t n) {
 }
 
 TransitionSystem TransitionSystemBuilder::build(double probability_tolerance) && {
-  std::stable_sort(entries_.begin(), entries_.end(),
-                   [](const Entry& a, const Entry& b) { return a.pair < b.pair; });
+  // Builders that add in pair order (the abstractions) need no sort.
+  const auto by_pair = [](const Entry& a, const Entry& b) { return a.pair < b.pair; };
+  if (!std::is_sorted(entries_.begin(), entries_.end(), by_pair)) {
+    std::stable_sort(entries_.begin(), entries_.end(), by_pair);
+  }
   TransitionSystem ts;
   const std::size_t pairs = static_cast<std::size_t>(num_states_) * num_actions_;
   if (entries_.size() > static_cast<std::size_t>(INT32_MAX)) {

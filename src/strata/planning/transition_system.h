@@ -96,9 +96,12 @@ class TransitionSystem {
   StateId find_state(std::string_view name) const;
   ActionId find_action(std::string_view name) const;
 
-  /// The same Σ with another start state or goal set (cheap to state, copies arrays).
-  TransitionSystem with_start(StateId start) const;
-  TransitionSystem with_goals(std::span<const StateId> goals) const;
+  /// The same Σ with another start state or goal set (cheap to state, copies
+  /// arrays; a temporary's are moved, so a chain copies once).
+  TransitionSystem with_start(StateId start) const&;
+  TransitionSystem with_start(StateId start) &&;
+  TransitionSystem with_goals(std::span<const StateId> goals) const&;
+  TransitionSystem with_goals(std::span<const StateId> goals) &&;
 
  private:
   friend class TransitionSystemBuilder;
