@@ -10,6 +10,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "strata/core/rng.h"
 #include "strata/planning/abstraction.h"
@@ -97,13 +98,44 @@ void BM_ValueIterationKitchen(benchmark::State& state) {
 }
 BENCHMARK(BM_ValueIterationKitchen)->Unit(benchmark::kMicrosecond);
 
-// The reference optimum over the time-expanded Σ (300 steps), for comparison.
-void BM_TimeExpandedOptimumKitchen(benchmark::State& state) {
+void BM_ValueIterationSweepsKitchen(benchmark::State& state) {
   const Kitchen& k = kitchen();
   const PlanningProblem problem{.system = &k.system, .max_steps = 300};
-  for (auto _ : state) benchmark::DoNotOptimize(optimal_expected_return(problem));
+  int sweeps = 0;
+  for (auto _ : state) {
+    const ValueIterationResult vi = value_iteration_by_sweeps(problem, 0.99);
+    sweeps = vi.iterations;
+    benchmark::DoNotOptimize(vi.values.data());
+  }
+  state.counters["sweeps"] = sweeps;
 }
-BENCHMARK(BM_TimeExpandedOptimumKitchen)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ValueIterationSweepsKitchen)->Unit(benchmark::kMicrosecond);
+
+// The reference optimum over the time-expanded Σ (300 steps): without persons
+// (the shortest path's return), with persons' penalties on the static plan's
+// states for 30 steps (the induction over the states within reach), and with
+// those penalties the induction over every (step, state), for comparison.
+void BM_TimeExpandedOptimumKitchen(benchmark::State& state, int mode) {
+  const Kitchen& k = kitchen();
+  PlanningProblem problem{.system = &k.system, .max_steps = 300};
+  StepPenalties pen(30, k.system.num_states());
+  if (mode >= 1) {
+    std::vector<ActionId> plan;
+    std::vector<StateId> path;
+    greedy_path(problem, value_iteration(problem, 1.0).q, &plan, &path);
+    for (std::size_t i = 1; i < path.size() && i < 30; ++i) {
+      pen.add(static_cast<int>(i), path[i], 10.0);
+    }
+    problem.penalties = &pen;
+  }
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(mode == 2 ? optimal_expected_return_by_induction(problem)
+                                       : optimal_expected_return(problem));
+  }
+}
+BENCHMARK_CAPTURE(BM_TimeExpandedOptimumKitchen, no_persons, 0)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TimeExpandedOptimumKitchen, persons, 1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TimeExpandedOptimumKitchen, full_induction, 2)->Unit(benchmark::kMillisecond);
 
 void BM_AbstractionBuildKitchen(benchmark::State& state) {
   const Kitchen& k = kitchen();
@@ -167,6 +199,8 @@ LegTiming plan_leg(const DistanceField& field, const RobotParams& robot, const P
   const PlanningProblem problem{.system = &ts, .max_steps = cfg.max_steps};
   const ValueIterationResult vi = value_iteration(problem, cfg.gamma);
   const GroundedPlan g = ground_greedy_plan(ab, problem, vi.q, from);
+  // The reference optimum `strata plan` reports.
+  benchmark::DoNotOptimize(optimal_expected_return(problem));
   return {ts.num_states(), g.actions.size(), g.reached_goal};
 }
 
@@ -187,6 +221,22 @@ void BM_PlanLegWarehouse50m(benchmark::State& state) {
   state.counters["plan_actions"] = static_cast<double>(t.plan_actions);
 }
 BENCHMARK(BM_PlanLegWarehouse50m)->Unit(benchmark::kMillisecond);
+
+// The warehouse's lattice alone (the map loaded once).
+void BM_LatticeBuildWarehouse50m(benchmark::State& state) {
+  static const Scenario sc =
+      load_scenario_file(std::string(STRATA_SOURCE_DIR) + "/benchmarks/data/warehouse_30x50.yaml");
+  const AbstractionParams params = AbstractionParams::from(sc.planning);
+  const std::vector<Pose2> seeds = lattice_seeds(sc.robot_start, sc.places);
+  int states = 0;
+  for (auto _ : state) {
+    const Abstraction ab(sc.distance_field, sc.robot, params, seeds);
+    states = ab.system().num_states();
+    benchmark::DoNotOptimize(states);
+  }
+  state.counters["states"] = states;
+}
+BENCHMARK(BM_LatticeBuildWarehouse50m)->Unit(benchmark::kMillisecond);
 
 // The depot ROS map (scenarios/depot.yaml if the repository holds it, else
 // the shared maps folder), between its two free poses farthest apart in scan

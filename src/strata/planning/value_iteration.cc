@@ -314,8 +314,11 @@ double backward_induction(const PlanningProblem& problem, std::span<const StateI
   for (int k = problem.max_steps - 1; k >= 0; --k) {
     const int count =
         restricted ? reach_count[std::min<std::size_t>(k, reach_count.size() - 1)] : n;
+    // Once every state is within reach the order does not matter (each step
+    // reads only the step after it): plain index order then.
+    const bool indexed = restricted && count < n;
     for (int j = 0; j < count; ++j) {
-      const StateId s = restricted ? reach_order[j] : j;
+      const StateId s = indexed ? reach_order[j] : j;
       if (ts.is_goal(s) || ts.available_actions(s).empty()) {
         v[s] = 0.0;
         continue;
