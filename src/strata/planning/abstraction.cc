@@ -487,6 +487,7 @@ StateId Abstraction::lattice_find(const Pose2& pose, double reach, StateId exclu
   // of them are near enough is decided per state, so the result does not
   // depend on the buckets.
   const double span = reach * d;
+  const double far2 = span * span * (1.0 + 1e-6);
   const int x_first = bucket_column(pose.x - span), x_last = bucket_column(pose.x + span);
   const int y_first = bucket_row(pose.y - span), y_last = bucket_row(pose.y + span);
   StateId best = kNoState;
@@ -496,10 +497,14 @@ StateId Abstraction::lattice_find(const Pose2& pose, double reach, StateId exclu
       for (StateId s = bucket_head_[static_cast<std::size_t>(iy) * bucket_columns_ + ix];
            s != kNoState; s = bucket_next_[s]) {
         if (s == exclude) continue;
-        const double eh = std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
-        if (eh > reach) continue;
+        // A cheap test first that only drops states well beyond reach; the
+        // exact tests below decide.
+        const double dx = reps_[s].x - pose.x, dy = reps_[s].y - pose.y;
+        if (dx * dx + dy * dy > far2) continue;
         const double ep = (reps_[s].position() - pose.position()).norm() / d;
         if (ep > reach) continue;
+        const double eh = std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
+        if (eh > reach) continue;
         // Ties go to the older state: the order of the build, deterministic.
         if (const double e = ep * ep + eh * eh; e < best_d || (e == best_d && s < best)) {
           best_d = e;
