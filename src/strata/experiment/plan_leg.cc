@@ -142,7 +142,9 @@ LegPlan plan_leg(const Scenario& sc, const LegPlanOptions& args) {
   // goal) or the static solution (the paper); --init zero: zero.
   std::string init_source = cfg.init;
   std::unique_ptr<ExperienceStore> store;
-  const std::string key = q_table_key(sc.grid, sc.robot, ap, system.goals(), seeds);
+  // The scenario first, as a mission keys its tables (mission_experience.h):
+  // the same goal of the same scenario is one table for plan and run.
+  const std::string key = sc.name + "/" + q_table_key(sc.grid, sc.robot, ap, system.goals(), seeds);
   const auto t_init = std::chrono::steady_clock::now();
   if (args.use_experience) {
     const std::string path =
