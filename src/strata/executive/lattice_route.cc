@@ -95,6 +95,27 @@ GroundedPlan search_plan(const Abstraction& abstraction, const PlanningProblem& 
 
 }  // namespace
 
+StateId lattice_start_state(const Abstraction& abstraction, const Pose2& pose) {
+  const AbstractionParams& p = abstraction.params();
+  const double reach = 2.0 * p.merge_distance_m;
+  StateId best = kNoState;
+  double best_e = std::numeric_limits<double>::infinity();
+  if (std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.phi)) {
+    for (StateId s = 0; s < abstraction.system().num_states(); ++s) {
+      const Pose2 r = abstraction.representative(s);
+      const double d = (r.position() - pose.position()).norm();
+      if (d > reach) continue;
+      const double ep = d / p.merge_distance_m;
+      const double eh = std::abs(wrap_angle(r.phi - pose.phi)) / p.merge_heading_rad;
+      if (const double e = ep * ep + eh * eh; e < best_e) {
+        best_e = e;
+        best = s;
+      }
+    }
+  }
+  return best != kNoState ? best : abstraction.nearest_state(pose);
+}
+
 GroundedPlan lattice_plan(const Abstraction& abstraction, const PlanningProblem& problem,
                           std::span<const double> q, StateId start) {
   GroundedPlan plan;

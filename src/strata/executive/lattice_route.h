@@ -20,6 +20,15 @@
 
 namespace strata {
 
+/// The state a plan from `pose` starts in: the representative nearest to the
+/// pose (position in merge distances, heading in merge headings) among those
+/// within two merge distances of its position, else nearest_state(pose).
+/// The robot turns on the spot to any heading but cannot step sideways, so
+/// position decides first: nearest_state weighs the heading as much as the
+/// position and, for a heading between the lattice's (after an evasion),
+/// picks a state up to a metre away, behind the robot or in a person's way.
+StateId lattice_start_state(const Abstraction& abstraction, const Pose2& pose);
+
 /// The greedy path of q on the lattice from `start`: in each state the
 /// available actions in order of decreasing Q (time layer = step), the first
 /// whose successor is neither the state itself (a hit) nor refused (forbidden

@@ -650,7 +650,7 @@ class PlannerComponent final : public Component {
       ++trace.replans;
       trace.event(t, "replan", trigger);
     }
-    const StateId start = a.nearest_state(pose);
+    const StateId start = a.is_lattice() ? lattice_start_state(a, pose) : a.nearest_state(pose);
     const std::vector<double> axis = time_axis(pose, start, tracks);
     const StepPenalties penalties = penalties_now(tracks, axis);
     PlanningProblem problem{.system = &model_->system,
