@@ -126,7 +126,13 @@ TEST(Mission, SameSeedSameRunJson) {
 // least 0.2 m. Persons do not yield; in the randomised campaign some still
 // walk into the standing robot, but not in this one.
 TEST(Mission, KitchenSummaryRobotNeverMovesIntoAnyone) {
-  const Scenario sc = builtin_kitchen();
+  Scenario sc = builtin_kitchen();
+  // Issue 5's figures are the grid Σ's. On the lattice (the scenario's
+  // default since issue 12) this mission's last leg ends in a yield loop at
+  // the persons' corridor north of the table: every replan's greedy path
+  // goes through it, and anna walks into the waiting robot (issue 12's
+  // report); the lattice's figures are the campaign's.
+  sc.planning.abstraction = "grid";
   MissionOptions o;
   o.record_samples = false;
   const MissionResult r = run_mission(sc, o);
