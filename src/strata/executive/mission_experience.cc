@@ -1,12 +1,12 @@
 #include "strata/executive/mission_experience.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <optional>
 #include <utility>
 
 #include "strata/core/error.h"
+#include "strata/core/little_endian.h"
 #include "strata/knowledge/experience_store.h"
 #include "strata/knowledge/knowledge_base.h"
 #include "strata/knowledge/knowledge_store.h"
@@ -20,24 +20,6 @@ namespace {
 
 constexpr std::uint32_t kSituationsMagic = 0x314b5453;  // "STK1"
 constexpr std::uint32_t kDelayMagic = 0x31445453;       // "STD1"
-
-void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-std::uint32_t get_u32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
-void put_f64(std::vector<std::uint8_t>& out, double v) {
-  const auto bits = std::bit_cast<std::uint64_t>(v);
-  for (int i = 0; i < 8; ++i) out.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
-}
-double get_f64(const std::uint8_t* p) {
-  std::uint64_t bits = 0;
-  for (int i = 0; i < 8; ++i) bits |= static_cast<std::uint64_t>(p[i]) << (8 * i);
-  return std::bit_cast<double>(bits);
-}
 
 }  // namespace
 
@@ -62,15 +44,15 @@ MissionExperience::MissionExperience(ExperienceStore* store, bool writable,
   if (!blob) return;
   const std::vector<std::uint8_t>& b = *blob;
   const std::size_t cells = visit_s_.size();
-  if (b.size() != 12 + 16 * cells || get_u32(b.data()) != kDelayMagic ||
-      static_cast<int>(get_u32(b.data() + 4)) != cols_ ||
-      static_cast<int>(get_u32(b.data() + 8)) != rows_) {
+  if (b.size() != 12 + 16 * cells || get_u32_le(b.data()) != kDelayMagic ||
+      static_cast<int>(get_u32_le(b.data() + 4)) != cols_ ||
+      static_cast<int>(get_u32_le(b.data() + 8)) != rows_) {
     throw InputError({store_->path(), 0, 0}, kDelayMapKind,
                      "corrupt delay map of scenario '" + scope_ + "'");
   }
   for (std::size_t i = 0; i < cells; ++i) {
-    visit_s_[i] = get_f64(b.data() + 12 + 16 * i);
-    held_s_[i] = get_f64(b.data() + 20 + 16 * i);
+    visit_s_[i] = get_f64_le(b.data() + 12 + 16 * i);
+    held_s_[i] = get_f64_le(b.data() + 20 + 16 * i);
     if (!(visit_s_[i] >= 0.0) || !(held_s_[i] >= 0.0) || held_s_[i] > visit_s_[i] + 1e-9 ||
         !std::isfinite(visit_s_[i])) {
       throw InputError({store_->path(), 0, 0}, kDelayMapKind,
@@ -152,13 +134,13 @@ std::size_t MissionExperience::load_situations(KnowledgeBase& kb) const {
     return InputError({store_->path(), 0, 0}, kMissionSituationsKind,
                       "corrupt situations of scenario '" + scope_ + "'");
   };
-  if (b.size() < 8 || get_u32(b.data()) != kSituationsMagic) throw corrupt();
-  const std::uint32_t n = get_u32(b.data() + 4);
+  if (b.size() < 8 || get_u32_le(b.data()) != kSituationsMagic) throw corrupt();
+  const std::uint32_t n = get_u32_le(b.data() + 4);
   std::size_t at = 8;
   std::vector<Situation> all;
   for (std::uint32_t i = 0; i < n; ++i) {
     if (at + 4 > b.size()) throw corrupt();
-    const std::uint32_t len = get_u32(b.data() + at);
+    const std::uint32_t len = get_u32_le(b.data() + at);
     at += 4;
     if (len > b.size() - at) throw corrupt();
     Situation s;
@@ -178,25 +160,25 @@ void MissionExperience::save(const KnowledgeBase* kb) {
     store_q_table(*store_, key, t->num_states, t->num_actions, t->q);
   {
     std::vector<std::uint8_t> out;
-    put_u32(out, kDelayMagic);
-    put_u32(out, static_cast<std::uint32_t>(cols_));
-    put_u32(out, static_cast<std::uint32_t>(rows_));
+    put_u32_le(out, kDelayMagic);
+    put_u32_le(out, static_cast<std::uint32_t>(cols_));
+    put_u32_le(out, static_cast<std::uint32_t>(rows_));
     for (std::size_t i = 0; i < visit_s_.size(); ++i) {
-      put_f64(out, visit_s_[i]);
-      put_f64(out, held_s_[i]);
+      put_f64_le(out, visit_s_[i]);
+      put_f64_le(out, held_s_[i]);
     }
     store_->put_blob(kDelayMapKind, map_key_, out);
   }
   if (kb != nullptr) {
     std::vector<std::uint8_t> out;
-    put_u32(out, kSituationsMagic);
-    put_u32(out, 0);
+    put_u32_le(out, kSituationsMagic);
+    put_u32_le(out, 0);
     std::uint32_t n = 0;
     for (std::uint64_t id : kb->order()) {
       const Situation* s = kb->find(id);
       if (s == nullptr) continue;
       const std::vector<std::uint8_t> rec = encode_situation(*s);
-      put_u32(out, static_cast<std::uint32_t>(rec.size()));
+      put_u32_le(out, static_cast<std::uint32_t>(rec.size()));
       out.insert(out.end(), rec.begin(), rec.end());
       ++n;
     }

@@ -1,7 +1,6 @@
 #include "strata/planning/q_experience.h"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +9,7 @@
 #include <limits>
 
 #include "strata/core/error.h"
+#include "strata/core/little_endian.h"
 
 namespace strata {
 namespace {
@@ -32,15 +32,6 @@ struct Fnv {
   }
   void i64(std::int64_t v) { bytes(&v, sizeof v); }
 };
-
-void put_u32(std::vector<std::uint8_t>& out, std::uint32_t v) {
-  for (int i = 0; i < 4; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
-}
-std::uint32_t get_u32(const std::uint8_t* p) {
-  std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<std::uint32_t>(p[i]) << (8 * i);
-  return v;
-}
 
 }  // namespace
 
@@ -90,13 +81,10 @@ void store_q_table(ExperienceStore& store, const std::string& key, int num_state
                    std::span<const double> q) {
   std::vector<std::uint8_t> blob;
   blob.reserve(12 + q.size() * 8);
-  put_u32(blob, kMagic);
-  put_u32(blob, static_cast<std::uint32_t>(num_states));
-  put_u32(blob, static_cast<std::uint32_t>(num_actions));
-  for (double v : q) {
-    const auto bits = std::bit_cast<std::uint64_t>(v);
-    for (int i = 0; i < 8; ++i) blob.push_back(static_cast<std::uint8_t>(bits >> (8 * i)));
-  }
+  put_u32_le(blob, kMagic);
+  put_u32_le(blob, static_cast<std::uint32_t>(num_states));
+  put_u32_le(blob, static_cast<std::uint32_t>(num_actions));
+  for (double v : q) put_f64_le(blob, v);
   store.put_blob(kQTableKind, key, blob);
 }
 
@@ -108,15 +96,13 @@ std::optional<std::vector<double>> load_q_table(const ExperienceStore& store,
   const std::size_t n = static_cast<std::size_t>(num_states) * num_actions;
   if (blob->size() != 12 + n * 8) return std::nullopt;
   const std::uint8_t* p = blob->data();
-  if (get_u32(p) != kMagic || get_u32(p + 4) != static_cast<std::uint32_t>(num_states) ||
-      get_u32(p + 8) != static_cast<std::uint32_t>(num_actions)) {
+  if (get_u32_le(p) != kMagic || get_u32_le(p + 4) != static_cast<std::uint32_t>(num_states) ||
+      get_u32_le(p + 8) != static_cast<std::uint32_t>(num_actions)) {
     return std::nullopt;
   }
   std::vector<double> q(n);
   for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t bits = 0;
-    for (int b = 0; b < 8; ++b) bits |= static_cast<std::uint64_t>(p[12 + i * 8 + b]) << (8 * b);
-    q[i] = std::bit_cast<double>(bits);
+    q[i] = get_f64_le(p + 12 + i * 8);
     // −∞ marks an action that is refused; NaN or +∞ would poison every
     // update that reads it.
     if (std::isnan(q[i]) || q[i] == std::numeric_limits<double>::infinity()) return std::nullopt;
