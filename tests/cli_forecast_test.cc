@@ -144,8 +144,10 @@ TEST(CliForecast, EveryBadTrackFileFailsWithItsOneLineMessageAndExit2) {
 // spatial query exact (no problem solved differently with every disc).
 TEST(CliBenchCrowd, ReportsEveryCrowdSizeAndTheQueryChangesNoSolution) {
   TempDir tmp;
+  // --missions 0: the knowledge-base figures from closed-loop suite
+  // missions are cli_kb_bench_test's; here they would only take minutes.
   const auto o = run_strata(
-      "bench mpc --problems 4 --solvers native --persons 1,20 --json --tracks "
+      "bench mpc --problems 4 --solvers native --persons 1,20 --json --missions 0 --tracks "
       "data/pedestrians/eth_hotel.csv,data/pedestrians/ucy_zara01.csv",
       tmp.path());
   ASSERT_EQ(o.exit_code, 0) << o.err;
