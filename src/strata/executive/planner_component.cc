@@ -247,14 +247,7 @@ class PlannerComponent final : public Component {
     // it is compressed by up to executive.reference_speedup where the next
     // steps' speed and turn rate stay within reference_limit_fraction of the
     // robot's bounds (the plan's primitives are timed for a slow robot).
-    double factor = 1.0;
-    if (tracks != nullptr) {
-      for (const PersonTrack& p : *tracks) {
-        if ((p.position - pose->position()).norm() < ctx_.scenario->robot.slow_radius_m) {
-          factor = 0.5;
-        }
-      }
-    }
+    const double factor = in_z2(*pose, tracks) ? 0.5 : 1.0;
     const int h = ctx_.scenario->control.horizon;
     double rate = factor * time_rate(h);
     // Wait on the spot (it is safe, or person_threat would have switched to
@@ -602,6 +595,15 @@ class PlannerComponent final : public Component {
     return model_->experience_key;
   }
 
+  // Whether a tracked person is within the slow radius (z2: half speed).
+  bool in_z2(const Pose2& pose, const PersonTracks* tracks) const {
+    if (tracks == nullptr) return false;
+    const double r = ctx_.scenario->robot.slow_radius_m;
+    return std::any_of(tracks->begin(), tracks->end(), [&](const PersonTrack& p) {
+      return (p.position - pose.position()).norm() < r;
+    });
+  }
+
   // The observed cost of the leg's real execution (mission_experience.h):
   // each tick of following a plan, whether the robot was held up (slowed in
   // z2, stopped, or without a feasible MPC solution) where it is.
@@ -611,12 +613,7 @@ class PlannerComponent final : public Component {
     const bool following =
         plan_feasible_ && !reference_.empty() &&
         (pose.position() - goal_.position()).norm() > ctx_.config->goal_tolerance_m;
-    bool held = mpc != nullptr && !mpc->feasible;
-    if (tracks != nullptr) {
-      for (const PersonTrack& p : *tracks) {
-        held = held || (p.position - pose.position()).norm() < ctx_.scenario->robot.slow_radius_m;
-      }
-    }
+    bool held = (mpc != nullptr && !mpc->feasible) || in_z2(pose, tracks);
     if (has_last_pose_) {
       // Moving slower than this counts as stopped (the contact metrics' threshold).
       constexpr double kStoppedMS = 0.05;

@@ -116,6 +116,7 @@ TEST(MissionExperience, ACorruptDelayMapIsRefusedWithTheStoresPath) {
     FAIL() << "a corrupt delay map was read";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("corrupt delay map"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind(store.path(), 0), 0u) << e.what();
   }
 }
 
