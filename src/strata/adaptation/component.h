@@ -115,8 +115,8 @@ class Component {
 
   /// One tick while active: read inputs, send outputs.
   void step(ComponentContext& context) {
-    ++step_count_;
     do_step(context);
+    ++step_count_;
   }
   /// Called when the component becomes active, or stays active with another
   /// algorithm (`algorithm` = "" when the component has no choice).
@@ -124,7 +124,8 @@ class Component {
   /// Called when the component leaves the active set.
   void deactivate() { do_deactivate(); }
 
-  /// Steps taken so far (all activations).
+  /// Steps completed so far (all activations). Whether a step produced an
+  /// output is System::fresh_output's to say, not this count's.
   std::int64_t step_count() const { return step_count_; }
 
  protected:

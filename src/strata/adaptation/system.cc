@@ -23,6 +23,7 @@ struct Node {
   SourceLocation location;
   std::vector<InputSlot> inputs;
   std::vector<std::optional<Message>> outputs;
+  std::vector<std::int64_t> output_step;          // per output port: the step() that sent it last
   std::vector<std::vector<int>> output_channels;  // per output port
   bool active = true;
 };
@@ -45,6 +46,7 @@ struct System::Impl {
   std::vector<int> order;                 // step order (node indices)
   Configuration config;
   std::vector<std::pair<int, Message>> pending;  // delayed deliveries of this step
+  std::int64_t steps = 0;                        // step() calls so far
 
   bool channel_active(int c) const {
     const auto& ch = channels[static_cast<std::size_t>(c)];
@@ -133,6 +135,7 @@ void ComponentContext::send(std::string_view port, Message message) {
     }
   }
   node.outputs[static_cast<std::size_t>(i)] = std::move(message);
+  node.output_step[static_cast<std::size_t>(i)] = impl.steps;
 }
 
 // ---------------------------------------------------------------- system
@@ -143,6 +146,7 @@ System& System::operator=(System&&) noexcept = default;
 System::~System() = default;
 
 void System::step(double time_s) {
+  ++impl_->steps;
   for (int i : impl_->order) {
     Node& node = impl_->nodes[static_cast<std::size_t>(i)];
     if (!node.active) continue;
@@ -268,6 +272,16 @@ const Message* System::output(std::string_view component, std::string_view port)
   if (i < 0) return nullptr;
   const auto& value = node->outputs[static_cast<std::size_t>(i)];
   return value ? &*value : nullptr;
+}
+
+const Message* System::fresh_output(std::string_view component, std::string_view port) const {
+  const Node* node = impl_->find(component);
+  if (node == nullptr) return nullptr;
+  const int i = node->component->ports().output_index(port);
+  if (i < 0) return nullptr;
+  const auto p = static_cast<std::size_t>(i);
+  if (node->output_step[p] != impl_->steps || impl_->steps == 0) return nullptr;
+  return node->outputs[p] ? &*node->outputs[p] : nullptr;
 }
 
 VariableMap System::variables() const {
@@ -401,6 +415,7 @@ System SystemBuilder::build() {
     const PortSpecs& ports = entry.component->ports();
     node.inputs.resize(ports.inputs.size());
     node.outputs.resize(ports.outputs.size());
+    node.output_step.assign(ports.outputs.size(), -1);
     node.output_channels.resize(ports.outputs.size());
     node.component = std::move(entry.component);
     impl->index[node.name] = static_cast<int>(impl->nodes.size());

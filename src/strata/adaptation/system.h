@@ -92,6 +92,12 @@ class System {
   Component* component(std::string_view name) const;
   /// The last message sent on `component.port`, or nullptr.
   const Message* output(std::string_view component, std::string_view port) const;
+  /// The message sent on `component.port` during the latest step(), or
+  /// nullptr when the component did not send on it then (it was inactive,
+  /// or returned without sending). An actuator's command must come from
+  /// here: output() keeps the previous tick's message, which would be
+  /// applied again.
+  const Message* fresh_output(std::string_view component, std::string_view port) const;
   /// The predicate variables (message.h) of the last message on every output
   /// port of every active component. Ports that have sent nothing yet give no
   /// variables.

@@ -339,5 +339,40 @@ TEST(System, ConfigureRejectsUnknownOrUndrivenAndKeepsTheSystem) {
   EXPECT_EQ(system.active_components(), (Strings{"sensor", "planner"}));
 }
 
+// An actuator that returns early sends nothing: the tick's command must not
+// be the previous tick's message, which output() still holds.
+TEST(System, FreshOutputIsOnlyWhatTheLatestStepSent) {
+  int tick = 0;
+  SystemBuilder b;
+  b.add("actuator", make(number_source(), [&tick](ComponentContext& c) {
+          if (tick == 1) return;  // e.g. no pose this tick
+          c.send("value", Message{static_cast<double>(tick)});
+        }));
+  System system = b.build();
+  EXPECT_EQ(system.fresh_output("actuator", "value"), nullptr);
+  system.step(0.0);
+  ASSERT_NE(system.fresh_output("actuator", "value"), nullptr);
+  EXPECT_EQ(std::get<double>(*system.fresh_output("actuator", "value")), 0.0);
+  tick = 1;
+  system.step(0.1);
+  EXPECT_EQ(system.fresh_output("actuator", "value"), nullptr);
+  ASSERT_NE(system.output("actuator", "value"), nullptr);  // held, but stale
+  EXPECT_EQ(system.component("actuator")->step_count(), 2);
+  tick = 2;
+  system.step(0.2);
+  ASSERT_NE(system.fresh_output("actuator", "value"), nullptr);
+  EXPECT_EQ(std::get<double>(*system.fresh_output("actuator", "value")), 2.0);
+  EXPECT_EQ(system.fresh_output("actuator", "nonexistent"), nullptr);
+}
+
+// A step that throws did not complete and is not counted.
+TEST(Component, StepCountCountsCompletedSteps) {
+  SystemBuilder b;
+  b.add("failing", make(number_source(), [](ComponentContext&) { throw std::runtime_error("x"); }));
+  System system = b.build();
+  EXPECT_THROW(system.step(0.0), std::runtime_error);
+  EXPECT_EQ(system.component("failing")->step_count(), 0);
+}
+
 }  // namespace
 }  // namespace strata
