@@ -392,7 +392,8 @@ void send_safe(MissionContext& ctx, ComponentContext& c, const Pose2& pose, Robo
                               .min_weight = sc.control.hypothesis_min_weight,
                               .slow_radius_m = sc.robot.slow_radius_m,
                               .substeps = 10,
-                              .margin_m = 0.0};
+                              .margin_m = 0.0,
+                              .map = &sc.distance_field};
   const SafeCommand safe =
       passive_safety(sc.robot, RobotState(pose.x, pose.y, pose.phi), now,
                      RobotInput(cmd.speed_m_s, cmd.turn_rate_rad_s),

@@ -172,5 +172,61 @@ TEST(PassiveSafety, AStandingRobotIsSafeAndANonFiniteCommandIsNeverApplied) {
   EXPECT_TRUE(s.ics);
 }
 
+// Whatever the weights, no person is left out: a forecast split over seven
+// hypotheses of weight 1/7 (each below the 0.15 threshold) still stops the
+// robot short of the person standing in its way.
+TEST(PassiveSafety, APersonWhoseHypothesesAreAllLightIsStillChecked) {
+  const RobotParams robot = limited_robot();
+  const BrakingCheckConfig cfg{.dt_s = 0.1, .min_weight = 0.15, .slow_radius_m = 0.8};
+  const auto split = [](PersonForecast f, int n) {
+    const ForecastHypothesis h = f.hypotheses.front();
+    f.hypotheses.assign(static_cast<std::size_t>(n), h);
+    for (ForecastHypothesis& x : f.hypotheses) x.weight = 1.0 / n;
+    return f;
+  };
+  // At 0.5 m/s the robot needs 0.05 m for the tick and 0.125 m to brake: a
+  // person standing 0.6 m ahead (centres) is within reach of the bodies.
+  const PersonForecast near = split(exact_forecast({0.0, 0.6}, {0.0, 0.0}, 0.0, 3.0), 7);
+  const PersonForecast far = split(exact_forecast({0.0, 3.0}, {0.0, 0.0}, 0.0, 3.0), 7);
+  const RobotState x = RobotState::Zero();
+  const RobotInput u(0.5, 0.0);
+  EXPECT_FALSE(check_braking(robot, x, u, {&near, 1}, 0.0, cfg).safe);
+  EXPECT_TRUE(check_braking(robot, x, u, {&far, 1}, 0.0, cfg).safe);
+  const SafeCommand s = passive_safety(robot, x, u, RobotInput(0.8, 0.0), {&near, 1}, 0.0, cfg);
+  EXPECT_TRUE(s.braking);
+  EXPECT_NEAR(s.input[0], 0.4, 1e-12);
+}
+
+// The braking manoeuvre is checked against the map too: at 1 m/s the PMB2
+// needs 0.5 m to stop, so a wall whose face is 0.4 m ahead of the robot's
+// disc calls for braking now, with no person in sight. A robot that grazes
+// the wall may still move away from it.
+TEST(PassiveSafety, BrakingIsCheckedAgainstTheMap) {
+  const RobotParams robot = limited_robot();
+  // A 4 m x 4 m room at 5 cm with a wall across it at y = 3.0 .. 3.2.
+  OccupancyGrid grid(80, 80, 0.05);
+  for (int ix = 0; ix < 80; ++ix) {
+    for (int iy = 60; iy < 64; ++iy) grid.set(ix, iy, CellState::kOccupied);
+  }
+  const DistanceField map(grid);
+  BrakingCheckConfig cfg{.dt_s = 0.1, .min_weight = 0.15, .slow_radius_m = 0.8};
+  const double face = 3.0 - robot.radius_m;
+  const RobotState near(2.0, face - 0.4, 0.0);  // heading north, towards the wall
+  const RobotInput fast(1.0, 0.0);
+  EXPECT_TRUE(check_braking(robot, near, fast, {}, 0.0, cfg).safe);  // persons only
+  cfg.map = &map;
+  const BrakingCheck c = check_braking(robot, near, fast, {}, 0.0, cfg);
+  EXPECT_FALSE(c.safe);
+  EXPECT_TRUE(c.hits_map);
+  const RobotState far(2.0, face - 1.0, 0.0);
+  EXPECT_TRUE(check_braking(robot, far, fast, {}, 0.0, cfg).safe);
+  const SafeCommand s = passive_safety(robot, near, fast, fast, {}, 0.0, cfg);
+  EXPECT_TRUE(s.braking);
+  EXPECT_NEAR(s.input[0], 0.9, 1e-12);
+  // Grazing the wall (1 cm into it) and backing away is allowed.
+  const RobotState grazing(2.0, face + 0.01, 0.0);
+  EXPECT_TRUE(check_braking(robot, grazing, RobotInput(-0.3, 0.0), {}, 0.0, cfg).safe);
+}
+
 }  // namespace
 }  // namespace strata
