@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
 
 #include "strata/adaptation/mode_controller.h"
@@ -23,80 +24,11 @@
 #include "strata/executive/task_list.h"
 #include "strata/executive/trajectory_csv.h"
 #include "strata/knowledge/knowledge_base.h"
+#include "strata/world/connectivity.h"
 
 namespace strata {
 
 namespace {
-
-constexpr const char* kDefaultAdaptation = R"(adaptation:
-  components:
-    sensor: robot_sensor
-    tracker: person_tracker
-    tasks: task_list
-    planner: rl_planner
-    mpc: mpc
-    holder: hold_position
-    evader: evade_persons
-    kb: knowledge_base
-    braker: brake
-  channels:
-    - {id: pose_tracker, from: sensor.pose, to: tracker.pose}
-    - {id: persons, from: sensor.persons, to: tracker.persons}
-    - {id: pose_tasks, from: sensor.pose, to: tasks.pose}
-    - {id: pose_planner, from: sensor.pose, to: planner.pose}
-    - {id: goal, from: tasks.goal, to: planner.goal}
-    - {id: tracks_planner, from: tracker.tracks, to: planner.tracks}
-    - {id: pose_mpc, from: sensor.pose, to: mpc.pose}
-    - {id: tracks_mpc, from: tracker.tracks, to: mpc.tracks}
-    - {id: reference, from: planner.reference, to: mpc.reference}
-    - {id: feasibility, from: mpc.command, to: planner.mpc, delayed: true}
-    - {id: pose_holder, from: sensor.pose, to: holder.pose}
-    - {id: tracks_holder, from: tracker.tracks, to: holder.tracks}
-    - {id: pose_evader, from: sensor.pose, to: evader.pose}
-    - {id: tracks_evader, from: tracker.tracks, to: evader.tracks}
-    - {id: forecasts_mpc, from: tracker.forecasts, to: mpc.forecasts}
-    - {id: velocity_mpc, from: sensor.velocity, to: mpc.velocity}
-    - {id: forecasts_holder, from: tracker.forecasts, to: holder.forecasts}
-    - {id: velocity_holder, from: sensor.velocity, to: holder.velocity}
-    - {id: forecasts_evader, from: tracker.forecasts, to: evader.forecasts}
-    - {id: velocity_evader, from: sensor.velocity, to: evader.velocity}
-  initial: deliver
-  modes:
-    deliver:
-      components: [sensor, tracker, tasks, kb]
-      transitions:
-        - {to: done, when: "tasks_left == 0", priority: 100}
-        - {to: yield, when: "person_threat", priority: 20}
-        # Blind (no person measurements, faults.h): the tracker coasts for
-        # 0.3 s, in which constant velocity errs by a·t²/2 < 0.1 m for a
-        # pedestrian's 2 m/s² (the person margin); then brake to rest.
-        - {to: blind, when: "blind_s > 0.25", priority: 90}
-      modes:
-        drive:
-          components: [planner, mpc]
-          transitions:
-            - {to: wait, when: "!plan_feasible", priority: 10}
-            - {to: handle, when: "goal_reached"}
-        handle:
-          components: [holder]
-          transitions:
-            - {to: drive, when: "!goal_reached"}
-        wait:
-          components: [holder]
-          transitions:
-            - {to: drive, when: "time_in_mode_s >= 1 && way_clear"}
-        yield:
-          components: [evader]
-          transitions:
-            - {to: handle, when: "goal_reached && !person_threat", priority: 5}
-            - {to: drive, when: "time_in_mode_s >= 1 && !person_threat && way_clear"}
-    blind:
-      components: [sensor, tracker, tasks, kb, braker]
-      transitions:
-        - {to: wait, when: "blind_s == 0"}
-    done:
-      components: [sensor, tasks]
-)";
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -131,7 +63,7 @@ std::vector<std::uint8_t> presence(const WorldSimulator& world) {
 }  // namespace
 
 std::string_view default_adaptation_yaml() {
-  return kDefaultAdaptation;
+  return builtin_kitchen_yaml();
 }
 
 MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
@@ -192,8 +124,8 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   const bool has_block = sc.adaptation.IsDefined() && !sc.adaptation.IsNull();
   const ModeSwitchDiagram diagram =
       has_block ? ModeSwitchDiagram::parse(sc.adaptation, sc.source, registry)
-                : parse_mode_switch_diagram_text(std::string(kDefaultAdaptation),
-                                                 "<default adaptation>", registry);
+                : parse_mode_switch_diagram_text(std::string(default_adaptation_yaml()),
+                                                 "scenarios/kitchen.yaml (built in)", registry);
   result.modes = diagram.leaf_modes();
   System system = build_system(diagram.system_spec(), registry);
   ModeController controller(diagram, system, 0.0);
@@ -227,6 +159,11 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   bool static_contact = false;
   MissionSummary& s = result.summary;
   SocialMetrics metrics(world.persons().size());
+  // Failure to progress is judged on the static path length to the goal,
+  // one field per place the mission drives to (places recur across legs).
+  StallMeter stall;
+  int goal_serial = 0;  // changes with every new goal
+  std::map<const PlaceSpec*, PathLengthField> path_to;
   const std::vector<double>& radii = result.person_radii;
   // Presence at t_k and over the tick; the samples show an absent person
   // nowhere (NaN), never where it left or will appear.
@@ -247,9 +184,6 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
     faults.advance(t, trace);
     const bool control_tick = t >= next_control_s - 1e-9;
     if (control_tick) next_control_s = t + faults.tick_factor(t) * dt;
-    std::vector<std::int64_t> steps_before;
-    for (const std::string& a : actuators)
-      steps_before.push_back(system.component(a)->step_count());
     if (control_tick) system.step(t);
     if (tasks.leg() != logged_leg || tasks.goal() != logged_goal) {
       if (logged_goal != nullptr) {
@@ -265,11 +199,14 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       logged_leg = tasks.leg();
       logged_goal = tasks.goal();
       leg_start_s = t;
+      ++goal_serial;
     }
+    // Only a command sent in this tick is applied: an actuator that returned
+    // without one (no pose yet, no solver) leaves the base braking.
     RobotInput u = RobotInput::Zero();
-    for (std::size_t i = 0; i < actuators.size(); ++i) {
-      if (system.component(actuators[i])->step_count() == steps_before[i]) continue;
-      if (const Message* m = system.output(actuators[i], "command")) {
+    for (const std::string& a : actuators) {
+      if (!control_tick) break;
+      if (const Message* m = system.fresh_output(a, "command")) {
         const auto& cmd = std::get<MpcResultMessage>(*m);
         u = RobotInput(cmd.speed_m_s, cmd.turn_rate_rad_s);
       }
@@ -330,6 +267,17 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       trace.event(world.time_s(), "collision_static", "");
     }
     static_contact = contact;
+    if (en_route) {
+      auto it = path_to.find(goal);
+      if (it == path_to.end()) {
+        it =
+            path_to.emplace(goal, path_lengths_to(sc.distance_field, goal->approach.position(), rr))
+                .first;
+      }
+      stall.add(world.time_s(), true, goal_serial, it->second.length_from(r1));
+    } else {
+      stall.add(world.time_s(), false, -1, 0.0);
+    }
     before = after;
     present_before = present_after;
   }
@@ -393,6 +341,12 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   s.personal_intrusion_s = metrics.personal_intrusion_s();
   s.freezing_s = metrics.freezing_s();
   s.freezing_fraction = metrics.freezing_fraction();
+  s.stalled_s = stall.stalled_s();
+  s.stalled_fraction = s.sim_time_s > 0.0 ? s.stalled_s / s.sim_time_s : 0.0;
+  s.braking_ticks = trace.braking_ticks;
+  s.braking_ics_entered = trace.braking_ics_entered;
+  s.robot_accel_limit_m_s2 = sc.robot.accel_limit_m_s2;
+  s.robot_turn_accel_limit_rad_s2 = sc.robot.turn_accel_limit_rad_s2;
   const bool all_done = s.deliveries_done == s.deliveries_total;
   s.time_to_complete_s = all_done ? s.sim_time_s : std::numeric_limits<double>::quiet_NaN();
   s.timeout = !sc.tasks.empty() && !tasks.done();

@@ -86,6 +86,12 @@ struct MissionSummary {
   double personal_intrusion_s = 0.0;
   double freezing_s = 0.0;
   double freezing_fraction = 0.0;  ///< freezing_s / sim_time_s
+  /// Failure to progress (social_metrics.h StallMeter) and its share of sim_time_s.
+  double stalled_s = 0.0;
+  double stalled_fraction = 0.0;
+  /// The base that ran (hybrid/robot.h): +∞ is the paper's instant stop.
+  double robot_accel_limit_m_s2 = 0.0;
+  double robot_turn_accel_limit_rad_s2 = 0.0;
   /// sim_time_s when every delivery was done, NaN otherwise.
   double time_to_complete_s = 0.0;
   /// The time limit ended the mission with deliveries neither done nor
@@ -158,7 +164,9 @@ struct MissionResult {
 /// Runs the mission. Throws InputError for a bad adaptation block or tasks.
 MissionResult run_mission(const Scenario& scenario, const MissionOptions& options = {});
 
-/// The mode switch diagram used when a scenario has no `adaptation:` block.
+/// The mode switch diagram used when a scenario has no `adaptation:` block:
+/// the built-in kitchen's (scenarios/kitchen.yaml), its one source. The YAML
+/// text of the whole scenario; the diagram is its `adaptation:` block.
 std::string_view default_adaptation_yaml();
 
 }  // namespace strata

@@ -43,6 +43,10 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["personal_intrusion_s"] = s.personal_intrusion_s;
   j["freezing_s"] = s.freezing_s;
   j["freezing_fraction"] = s.freezing_fraction;
+  j["stalled_s"] = s.stalled_s;
+  j["stalled_fraction"] = s.stalled_fraction;
+  j["robot_accel_limit"] = number(s.robot_accel_limit_m_s2);  // null: the paper's instant stop
+  j["robot_turn_accel_limit"] = number(s.robot_turn_accel_limit_rad_s2);
   j["min_clearance_m"] = number(s.min_person_clearance_m);
   j["mpc_median_us"] = s.mpc_median_us;
   j["mpc_p99_us"] = s.mpc_p99_us;

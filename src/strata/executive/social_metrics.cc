@@ -49,4 +49,21 @@ std::vector<ContactStart> SocialMetrics::add(const MetricTick& t) {
   return started;
 }
 
+void StallMeter::add(double t_s, bool judged, int goal, double remaining_m) {
+  if (!judged || !std::isfinite(remaining_m) || goal != goal_) {
+    window_.clear();
+    goal_ = judged ? goal : -1;
+    if (!judged || !std::isfinite(remaining_m)) return;
+  }
+  window_.emplace_back(t_s, remaining_m);
+  // Keep the newest sample at or before t − window as the window's start.
+  const double start = t_s - p_.window_s + 1e-9;
+  while (window_.size() > 1 && window_[1].first <= start) window_.pop_front();
+  if (window_.front().first > start) return;  // not a full window yet
+  if (window_.front().second - remaining_m < p_.min_progress_m) {
+    stalled_s_ += t_s - std::max(window_.front().first, counted_until_s_);
+    counted_until_s_ = t_s;
+  }
+}
+
 }  // namespace strata

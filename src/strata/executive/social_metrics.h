@@ -25,6 +25,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <limits>
 #include <span>
 #include <vector>
@@ -95,6 +96,38 @@ class SocialMetrics {
   double intimate_s_ = 0.0, personal_s_ = 0.0, freezing_s_ = 0.0;
   double min_clearance_m_ = std::numeric_limits<double>::infinity();
   double path_m_ = 0.0, time_s_ = 0.0;
+};
+
+/// Failure to progress (Francis et al. 2023, "Principles and guidelines for
+/// evaluating social robot navigation algorithms"): seconds outside
+/// handling during which the robot's static path length to its current goal
+/// did not drop by at least `min_progress_m` over the last `window_s`. Unlike
+/// freezing it also sees a robot that oscillates, or that stands near a
+/// person. A tick is stalled when some window of that length containing it
+/// made too little progress; the first window_s of a leg are judged once the
+/// window is full, so a robot that never starts is stalled from the leg's
+/// start.
+struct StallParams {
+  double window_s = 5.0;        ///< Francis et al.'s horizon
+  double min_progress_m = 0.2;  ///< less than the robot's own radius in 5 s
+};
+
+class StallMeter {
+ public:
+  explicit StallMeter(StallParams params = {}) : p_(params) {}
+
+  /// The robot at `t_s` with `remaining_m` of static path to goal `goal`.
+  /// `judged` false (handling, done, no goal) or a non-finite length ends
+  /// the window; so does another goal.
+  void add(double t_s, bool judged, int goal, double remaining_m);
+  double stalled_s() const { return stalled_s_; }
+
+ private:
+  StallParams p_;
+  std::deque<std::pair<double, double>> window_;  // (t, remaining)
+  int goal_ = -1;
+  double counted_until_s_ = -std::numeric_limits<double>::infinity();
+  double stalled_s_ = 0.0;
 };
 
 }  // namespace strata

@@ -48,6 +48,10 @@ nlohmann::json mission_row(std::uint64_t seed, const MissionSummary& s) {
                         {"personal_intrusion_s", s.personal_intrusion_s},
                         {"freezing_s", s.freezing_s},
                         {"freezing_fraction", s.freezing_fraction},
+                        {"stalled_s", s.stalled_s},
+                        {"stalled_fraction", s.stalled_fraction},
+                        {"robot_accel_limit", number_or_null(s.robot_accel_limit_m_s2)},
+                        {"robot_turn_accel_limit", number_or_null(s.robot_turn_accel_limit_rad_s2)},
                         {"replans", s.replans},
                         {"infeasible_solves", s.infeasible_solves},
                         {"braking_ticks", s.braking_ticks},
@@ -98,6 +102,7 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   std::int64_t robot_on = 0, person_on = 0, statics = 0, replans = 0, infeasible = 0;
   std::int64_t braking = 0, ics = 0;
   double mission_time = 0.0, path = 0.0, intimate = 0.0, personal = 0.0, freezing = 0.0;
+  double stalled = 0.0;
   double complete_sum = 0.0;
   std::int64_t completed = 0;
   double min_clearance = std::numeric_limits<double>::infinity();
@@ -121,6 +126,8 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
     intimate += r.at("intimate_intrusion_s").get<double>();
     personal += r.at("personal_intrusion_s").get<double>();
     freezing += r.at("freezing_s").get<double>();
+    // Rows merged from an older campaign's shards may lack it.
+    stalled += r.value("stalled_s", 0.0);
     if (!r.at("time_to_complete_s").is_null()) {
       complete_sum += r.at("time_to_complete_s").get<double>();
       ++completed;
@@ -158,6 +165,8 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   j["personal_intrusion_s"] = personal;
   j["freezing_s"] = freezing;
   j["freezing_fraction"] = mission_time > 0.0 ? freezing / mission_time : 0.0;
+  j["stalled_s"] = stalled;
+  j["stalled_fraction"] = mission_time > 0.0 ? stalled / mission_time : 0.0;
   j["replans"] = replans;
   j["infeasible_solves"] = infeasible;
   j["braking_ticks"] = braking;
@@ -221,6 +230,10 @@ nlohmann::json campaign_json(const std::vector<ScenarioBlock>& blocks, const Cam
     s["person_model"] = b.person_model;
     s["scenario_seed"] = b.scenario_seed;
     put_campaign_keys(s, aggregate_rows(b.rows));
+    // Which base ran: a block's missions share the scenario's robot.
+    for (const char* key : {"robot_accel_limit", "robot_turn_accel_limit"}) {
+      s[key] = b.rows.empty() ? nlohmann::json() : b.rows.front().value(key, nlohmann::json());
+    }
     s["wall_time_s"] = b.wall_time_s;
     s["per_seed"] = b.rows;
     if (!b.learning.is_null()) s["learning"] = b.learning;

@@ -36,6 +36,32 @@ class ReachableSet {
   bool start_fits_ = false;
 };
 
+/// Shortest static path lengths to one goal for a disc robot: Dijkstra over
+/// the cells where the disc fits (disc_fits_cell), 8-connected, a diagonal
+/// step only where both side cells fit too (the disc must not cut a corner).
+/// The length of a path between cell centres, so it over-estimates the
+/// Euclidean shortest path by at most 8 % (the octile metric's bound).
+class PathLengthField {
+ public:
+  PathLengthField() = default;
+
+  /// Length of the shortest path from `p` to the goal, m: from the best of
+  /// the 3 x 3 cells around p (plus the straight distance to that cell's
+  /// centre), so a robot whose own cell is too tight for the conservative
+  /// centre test still has a length. +∞ where no such cell reaches the goal.
+  double length_from(const Vec2& p) const;
+
+ private:
+  friend PathLengthField path_lengths_to(const DistanceField&, const Vec2&, double);
+  OccupancyGrid grid_;  // geometry only
+  std::vector<double> length_m_;
+};
+
+/// The path lengths to `goal` (seeded from the fitting cells of the 3 x 3
+/// around it, like PathLengthField::length_from). Cost O(cells log cells).
+/// Throws std::invalid_argument when radius_m is negative or not finite.
+PathLengthField path_lengths_to(const DistanceField& field, const Vec2& goal, double radius_m);
+
 /// True when a disc of `radius_m` centred at the cell's centre touches no
 /// obstacle: the distance field's clearance at the centre is >= 0
 /// (cell_distance − resolution/2 >= radius_m, the same test as

@@ -121,6 +121,35 @@ TEST(Mission, SameSeedSameRunJson) {
   EXPECT_NE(a.dump(), c.dump());
 }
 
+// The safety filter's counters reach the summary and run.json: with PMB2's
+// limits the robot cannot stop at once, and in the kitchen the persons'
+// forecasts make the filter brake. The summary says which base ran, and how
+// long the robot failed to progress.
+TEST(Mission, TheSafetyFilterBrakesAndTheSummarySaysSo) {
+  Scenario sc = load_scenario_file(std::string(STRATA_SOURCE_DIR) + "/scenarios/kitchen.yaml");
+  sc.robot.accel_limit_m_s2 = kPmb2AccelLimitMS2;
+  sc.robot.turn_accel_limit_rad_s2 = kPmb2TurnAccelLimitRadS2;
+  MissionOptions o;
+  o.record_samples = false;
+  const MissionResult r = run_mission(sc, o);
+  const MissionSummary& s = r.summary;
+  EXPECT_GT(s.braking_ticks, 0);
+  EXPECT_EQ(s.braking_ticks, r.trace.braking_ticks);
+  EXPECT_EQ(s.braking_ics_entered, r.trace.braking_ics_entered);
+  const nlohmann::json j = run_json(r);
+  EXPECT_EQ(j.at("summary").at("braking_ticks").get<std::int64_t>(), s.braking_ticks);
+  EXPECT_EQ(j.at("summary").at("robot_accel_limit").get<double>(), kPmb2AccelLimitMS2);
+  EXPECT_EQ(j.at("summary").at("robot_turn_accel_limit").get<double>(), kPmb2TurnAccelLimitRadS2);
+  // The robot waits for persons on its way: time without progress.
+  EXPECT_GT(s.stalled_s, 0.0);
+  EXPECT_LE(s.stalled_s, s.sim_time_s);
+  EXPECT_NEAR(j.at("summary").at("stalled_fraction").get<double>(), s.stalled_s / s.sim_time_s,
+              1e-12);
+  // The paper's robot stops at once: its limits are null.
+  const MissionResult paper = run_mission(load_scenario_file(kPassage), passage_options());
+  EXPECT_TRUE(run_json(paper).at("summary").at("robot_accel_limit").is_null());
+}
+
 // The built-in kitchen's mission (`strata run`), held to issue 5's figures:
 // every delivery, no contact of either kind, clearance to persons of at
 // least 0.2 m. Persons do not yield; in the randomised campaign some still

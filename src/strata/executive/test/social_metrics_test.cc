@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -137,6 +138,42 @@ TEST(SocialMetrics, RejectsTicksWithTheWrongNumberOfPersons) {
   const std::vector<double> radii{0.25};
   EXPECT_THROW(m.add({.persons_before = one, .persons_after = one, .person_radii = radii}),
                std::invalid_argument);
+}
+
+// Failure to progress: a robot that drives on is never stalled; one that
+// stands, or oscillates, is stalled for the whole time it does (its first
+// window counts back to where it stopped progressing); handling is not
+// judged.
+TEST(StallMeter, CountsStandingAndOscillatingButNotProgressOrHandling) {
+  const double dt = 0.1;
+  StallMeter driving;
+  for (int k = 0; k <= 300; ++k) driving.add(k * dt, true, 0, 20.0 - 0.5 * k * dt);
+  EXPECT_EQ(driving.stalled_s(), 0.0);
+
+  StallMeter standing;
+  for (int k = 0; k <= 200; ++k) standing.add(k * dt, true, 0, 7.0);
+  EXPECT_NEAR(standing.stalled_s(), 20.0, 1e-9);
+
+  // Back and forth by 0.5 m every second: no net progress.
+  StallMeter oscillating;
+  for (int k = 0; k <= 200; ++k) {
+    oscillating.add(k * dt, true, 0, 7.0 + 0.25 * std::sin(2.0 * 3.14159265358979 * k * dt));
+  }
+  EXPECT_GT(oscillating.stalled_s(), 19.0);
+
+  // Ten seconds of handling, then a new goal reached by driving.
+  StallMeter handling;
+  for (int k = 0; k <= 100; ++k) handling.add(k * dt, false, 0, 0.0);
+  for (int k = 0; k <= 100; ++k) handling.add(10.0 + k * dt, true, 1, 10.0 - 0.3 * k * dt);
+  EXPECT_EQ(handling.stalled_s(), 0.0);
+
+  // Progress of 0.1 m per 5 s is too little; a new goal restarts the window.
+  StallMeter slow;
+  for (int k = 0; k <= 100; ++k) slow.add(k * dt, true, 0, 5.0 - 0.02 * k * dt);
+  EXPECT_NEAR(slow.stalled_s(), 10.0, 1e-9);
+  StallMeter switching;
+  for (int k = 0; k <= 100; ++k) switching.add(k * dt, true, k / 40, 5.0);
+  EXPECT_EQ(switching.stalled_s(), 0.0);  // no window of 5 s on one goal
 }
 
 }  // namespace

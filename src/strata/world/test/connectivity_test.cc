@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "strata/world/shapes.h"
@@ -75,6 +76,25 @@ TEST(Connectivity, UnknownCellsBlockLikeObstacles) {
   EXPECT_TRUE(r.start_fits());
   EXPECT_EQ(r.count(), 20u * 20u);  // the left half, radius 0: every free cell fits
   EXPECT_FALSE(r.contains(25, 10));
+}
+
+// Through the door the path bends: from (1, 0.5) to (5, 0.5) it goes up to
+// the door at y = 2 and down again, longer than the 4 m straight line and
+// within the octile metric's 8 % of the bent line's length.
+TEST(PathLengths, GoThroughTheDoorAndAreInfiniteBeyondAClosedOne) {
+  const DistanceField df(split_room(0.8));
+  const PathLengthField f = path_lengths_to(df, {5.0, 0.5}, 0.2);
+  EXPECT_NEAR(f.length_from({5.0, 0.5}), 0.0, 0.1);  // via a cell centre: two half-diagonals
+  const double bent = 2.0 * std::hypot(2.0, 1.5);    // via the door's centre
+  const double l = f.length_from({1.0, 0.5});
+  EXPECT_GT(l, 4.2);
+  EXPECT_LT(l, 1.08 * bent);
+  // Lengths drop by about one step per step towards the goal.
+  EXPECT_NEAR(f.length_from({4.0, 0.5}), 1.0, 0.1);
+  const PathLengthField closed = path_lengths_to(DistanceField(split_room(0.3)), {5.0, 0.5}, 0.2);
+  EXPECT_TRUE(std::isinf(closed.length_from({1.0, 0.5})));
+  EXPECT_LT(closed.length_from({4.0, 0.5}), 1.1);
+  EXPECT_THROW(path_lengths_to(df, {5.0, 0.5}, -1.0), std::invalid_argument);
 }
 
 }  // namespace
