@@ -149,6 +149,9 @@ adaptation:
       transitions:
         - {to: done, when: "tasks_left == 0", priority: 100}
         - {to: yield, when: "person_threat", priority: 20}
+        # Blind (no person measurements, faults.h): the tracker coasts for
+        # 0.3 s, in which constant velocity errs by a·t²/2 < 0.1 m for a
+        # pedestrian's 2 m/s² (the person margin); then brake to rest.
         - {to: blind, when: "blind_s > 0.25", priority: 90}
       modes:
         drive:

@@ -4,6 +4,7 @@
 // once).
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -113,6 +114,28 @@ TEST(ScenarioSuite, TheWorkspotKitchenHasAWayWithin08MetresOfAWorkSpot) {
     }
   }
   EXPECT_LT(nearest, 0.8);
+}
+
+// One source of the mode switch diagram: the built-in kitchen's. A scenario
+// that needs another diagram writes its own; a copy of the kitchen's would
+// drift from it unnoticed, so none is allowed, and the kitchen variants run
+// the kitchen's diagram by having none.
+TEST(ScenarioSuite, TheKitchensModeDiagramHasOneSource) {
+  const Scenario kitchen = builtin_kitchen();
+  ASSERT_TRUE(kitchen.adaptation.IsDefined());
+  const std::string source = YAML::Dump(kitchen.adaptation);
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::filesystem::path(STRATA_SOURCE_DIR) / "scenarios")) {
+    if (entry.path().extension() != ".yaml" || entry.path().stem() == "kitchen") continue;
+    const Scenario sc = load_scenario_file(entry.path().string());
+    if (!sc.adaptation.IsDefined() || sc.adaptation.IsNull()) continue;
+    EXPECT_NE(YAML::Dump(sc.adaptation), source)
+        << entry.path() << " copies the kitchen's diagram: drop its adaptation: block";
+  }
+  for (const char* variant : {"kitchen_busy", "kitchen_rush", "kitchen_workspot"}) {
+    const Scenario sc = load_scenario_file(scenario_path(variant));
+    EXPECT_FALSE(sc.adaptation.IsDefined() && !sc.adaptation.IsNull()) << variant;
+  }
 }
 
 }  // namespace
