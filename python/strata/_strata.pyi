@@ -59,6 +59,7 @@ class Run:
     deliveries_unreachable: int
     sim_time_s: float
     wall_time_s: float
+    cpu_time_s: float
     distance_m: float
     mode_switches: int
     replans: int

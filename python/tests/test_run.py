@@ -15,7 +15,7 @@ SEED = 3
 
 def wall_clock(key):
     """Keys measured on the clock, which differ between any two runs."""
-    return key.endswith("_us") or key in ("wall_time_s", "realtime_factor")
+    return key.endswith("_us") or key in ("wall_time_s", "cpu_time_s", "realtime_factor")
 
 
 def without_wall_clock(value):

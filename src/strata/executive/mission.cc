@@ -12,6 +12,7 @@
 
 #include "strata/adaptation/mode_controller.h"
 #include "strata/adaptation/mode_switch_diagram.h"
+#include "strata/core/cpu_time.h"
 #include "strata/core/geometry.h"
 #include "strata/executive/components.h"
 #include "strata/executive/faults.h"
@@ -136,6 +137,7 @@ std::string_view default_adaptation_yaml() {
 
 MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   const auto wall0 = std::chrono::steady_clock::now();
+  const double cpu0_us = thread_cpu_us();
   MissionResult result;
   result.scenario = sc.name;
   result.seed = opt.seed.value_or(sc.seed);
@@ -399,6 +401,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   s.final_mode = controller.current_mode();
   s.success = all_done && s.collisions_static == 0 && s.collisions_person == 0;
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  s.cpu_time_s = (thread_cpu_us() - cpu0_us) * 1e-6;
   spdlog::info("{}: ended at t {:.1f} s in mode {}: {} of {} delivered, {} replans, {} contacts",
                label, s.sim_time_s, s.final_mode, s.deliveries_done, s.deliveries_total, s.replans,
                s.collisions_person + s.collisions_static);

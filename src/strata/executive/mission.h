@@ -70,6 +70,10 @@ struct MissionSummary {
   int deliveries_unreachable = 0;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
+  /// CPU time (user + system) of the mission's thread over the same span as
+  /// wall_time_s: a mission runs on one thread, so this is what the process
+  /// spent on it, also when a campaign runs several missions at once.
+  double cpu_time_s = 0.0;
   double distance_m = 0.0;
   int mode_switches = 0;
   std::int64_t replans = 0;

@@ -25,6 +25,7 @@ nlohmann::json summary_json(const MissionSummary& s) {
   j["deliveries_unreachable"] = s.deliveries_unreachable;
   j["sim_time_s"] = s.sim_time_s;
   j["wall_time_s"] = s.wall_time_s;
+  j["cpu_time_s"] = s.cpu_time_s;
   j["realtime_factor"] =
       s.wall_time_s > 0 ? number(s.sim_time_s / s.wall_time_s) : nlohmann::json();
   j["distance_m"] = s.distance_m;

@@ -267,6 +267,7 @@ TEST(FaultsInTheLoop, SameFaultsSameRun) {
     nlohmann::json j = run_json(run_mission(short_kitchen(), o));
     j.erase("mpc_solves");
     j["summary"].erase("wall_time_s");
+    j["summary"].erase("cpu_time_s");
     j["summary"].erase("realtime_factor");
     // Clock figures (every *_us key) differ from run to run.
     std::vector<std::string> clock;

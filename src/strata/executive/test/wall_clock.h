@@ -6,12 +6,12 @@
 
 namespace strata::test {
 
-// Removes wall-clock fields (named *_us or wall_time_s, and the real-time factor).
+// Removes clock fields (named *_us, wall_time_s or cpu_time_s, and the real-time factor).
 inline void strip_wall_times(nlohmann::json& j) {
   if (j.is_object()) {
     for (auto it = j.begin(); it != j.end();) {
       const std::string& k = it.key();
-      if (k == "wall_time_s" || k == "realtime_factor" ||
+      if (k == "wall_time_s" || k == "cpu_time_s" || k == "realtime_factor" ||
           (k.size() > 3 && k.compare(k.size() - 3, 3, "_us") == 0)) {
         it = j.erase(it);
       } else {
