@@ -9,5 +9,5 @@ strata_add_library(control
 strata_add_test(strata_control_test
   SOURCES test/mpc_problem_test.cc test/mpc_solver_test.cc test/dense_qp_test.cc
           test/person_prediction_test.cc test/passive_safety_test.cc test/experience_policy_test.cc
-          test/alloc_counter.cc test/recorded_tracking_test.cc
+          test/alloc_counter.cc test/recorded_tracking_test.cc test/mppi_rollout_test.cc
   DEPS strata_control)

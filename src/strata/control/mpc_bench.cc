@@ -437,6 +437,18 @@ MpcBenchReport run_mpc_bench(const MpcBenchSetup& setup, int problems, std::uint
   double ipopt_median = 0.0, native_median = 0.0;
   for (std::size_t si = 0; si < names.size(); ++si) {
     SolverBenchStats st = summarize(names[si], probs, results[si], ref, random_contact);
+    if (st.name == "mppi") {
+      st.samples = std::max(cold.mppi.samples, 2);  // the solver's own floor
+      st.iterations = cold.mppi.iterations;
+      std::vector<double> per;
+      for (std::size_t i = 0; i < probs.size(); ++i) {
+        const MpcResult& r = results[si][i];
+        const double n =
+            static_cast<double>(st.samples) * probs[i].horizon() * std::max(r.iterations, 1);
+        per.push_back(r.solve_cpu_us * 1e3 / n);
+      }
+      st.ns_per_sample_step = quantile(per, 0.5);
+    }
     if (st.name == "ipopt") ipopt_median = st.median_us;
     if (st.name == "native") native_median = st.median_us;
     rep.solvers.push_back(st);

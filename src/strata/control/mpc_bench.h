@@ -63,6 +63,12 @@ struct SolverBenchStats {
   double within_1pct_rate = 0.0;
   int both_solved = 0;
   double mean_iterations = 0.0;
+  /// Sampling solvers (mppi): rollouts per iteration, the configured update
+  /// rounds, and the median over the problems of the solve's thread CPU time
+  /// per sample, step and iteration done (0 for the other solvers).
+  int samples = 0;
+  int iterations = 0;
+  double ns_per_sample_step = 0.0;
 };
 
 /// Lookup times (thread CPU time, µs) of the k-d tree for two kinds of query: a stored
