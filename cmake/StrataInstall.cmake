@@ -21,3 +21,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/StrataConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/StrataConfig.cmake ${PROJECT_BINARY_DIR}/StrataConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/Strata)
+
+# The shipped data, laid out as in the source tree (the plaza scenarios name
+# ../data/pedestrians/*.csv relative to their own file): `strata bench mpc`
+# reads its default recordings and suite from here (src/strata/cli).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/pedestrians DESTINATION ${CMAKE_INSTALL_DATADIR}/strata/data)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/strata)

@@ -332,3 +332,55 @@ TEST(Cli, PlanReportsTheLatticeAndKeepsExperienceInTheDataFolder) {
 }
 
 }  // namespace
+
+namespace {
+
+// `run --json` reports the mission's CPU time next to its wall time: a
+// mission runs on one thread, so it is positive and not above the wall time.
+TEST(Cli, RunJsonReportsTheMissionsCpuTime) {
+  TempDir tmp;
+  const Outcome o = run_strata(
+      "run --json --no-figures --no-experience --out '" + (tmp.path() / "run").string() + "'",
+      tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_TRUE(j.contains("cpu_time_s")) << o.out;
+  const double cpu = j["cpu_time_s"].get<double>(), wall = j["wall_time_s"].get<double>();
+  EXPECT_GT(cpu, 0.0);
+  // Both clocks are read at the same two points; 1 ms covers their reading order.
+  EXPECT_LE(cpu, wall + 1e-3);
+  const nlohmann::json run = nlohmann::json::parse(read_file(tmp.path() / "run" / "run.json"));
+  EXPECT_TRUE(run["summary"].contains("cpu_time_s"));
+}
+
+// The recorded-crowd bench needs no clone: from an empty folder it reads the
+// recordings from the installed data or, for a build tree's binary, from the
+// source tree; a track file that does not exist is named, with the flag.
+TEST(Cli, BenchMpcCrowdRunsFromAnyFolder) {
+  TempDir tmp;
+  const fs::path cwd = tmp.path() / "elsewhere";
+  fs::create_directories(cwd);
+  const Outcome o = run_strata(
+      "bench mpc --persons 2 --problems 3 --missions 0 --solvers native --json", tmp.path(), cwd);
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json j = nlohmann::json::parse(o.out);
+  ASSERT_EQ(j["crowd"].size(), 1u);
+  EXPECT_EQ(j["crowd"][0]["persons"], 2);
+  EXPECT_EQ(j["crowd"][0]["problems"], 3);
+  ASSERT_EQ(j["crowd_tracks"].size(), 2u);
+  for (const auto& t : j["crowd_tracks"]) {
+    const fs::path p = t.get<std::string>();
+    EXPECT_TRUE(p.is_absolute()) << p;
+    EXPECT_TRUE(fs::is_regular_file(p)) << p;
+  }
+  EXPECT_EQ(fs::path(j["crowd_tracks"][0].get<std::string>()).filename(), "eth_hotel.csv");
+  EXPECT_TRUE(fs::is_empty(cwd));
+
+  const Outcome bad = run_strata(
+      "bench mpc --persons 2 --problems 3 --missions 0 --tracks nowhere.csv", tmp.path(), cwd);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("nowhere.csv"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
+}  // namespace

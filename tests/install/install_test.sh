@@ -12,6 +12,12 @@ cmake --install "$build_dir" --prefix "$work/prefix" > "$work/install.log"
 # `make install` is this command: the binary lands in PREFIX/bin and runs from there.
 "$work/prefix/bin/strata" --version
 "$work/prefix/bin/strata" validate "$source_dir/scenarios/kitchen.yaml" > /dev/null
+# The installed binary reads the installed recordings, from any folder.
+mkdir "$work/anywhere"
+(cd "$work/anywhere" && "$work/prefix/bin/strata" bench mpc --persons 2 --problems 2 --missions 0 \
+  --solvers native --json > "$work/bench.json")
+grep -q "\"$work/prefix/share/strata/data/pedestrians/eth_hotel.csv\"" "$work/bench.json" ||
+  { echo "install: bench mpc did not read share/strata/data/pedestrians"; exit 1; }
 cmake -S "$source_dir/tests/install/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
   -DCMAKE_BUILD_TYPE=Release > "$work/configure.log" || { cat "$work/configure.log"; exit 1; }
 cmake --build "$work/build" -j2 > "$work/build.log" || { cat "$work/build.log"; exit 1; }

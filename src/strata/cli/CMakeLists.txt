@@ -21,4 +21,9 @@ target_link_libraries(strata PRIVATE
 # objects, so every file that includes it compiles all of them again (5 to 8 s a
 # file): the command files are compiled together, two translation units in all.
 set_target_properties(strata PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+# Where `strata bench` finds the shipped data (data/, scenarios/): the install
+# tree's share/strata relative to the installed binary, else this source tree.
+file(RELATIVE_PATH strata_data_from_bindir "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_DATADIR}/strata")
+target_compile_definitions(strata PRIVATE STRATA_DATA_FROM_BINDIR="${strata_data_from_bindir}"
+  STRATA_BUILD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS strata RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -9,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "strata/cli/commands.h"
@@ -26,6 +27,11 @@
 namespace strata::cli {
 namespace {
 
+// The defaults of --tracks and --suite, relative to the source tree's root.
+constexpr std::string_view kBenchDefaultTracks[] = {"data/pedestrians/eth_hotel.csv",
+                                                    "data/pedestrians/ucy_zara01.csv"};
+constexpr std::string_view kBenchDefaultSuite = "scenarios";
+
 struct BenchMpcArgs {
   int problems = 200;
   std::uint64_t seed = 1;
@@ -35,11 +41,51 @@ struct BenchMpcArgs {
   std::string kb_store;
   double hypothesis_min_weight = CrowdBenchSetup{}.hypothesis_min_weight;
   std::vector<int> persons;  ///< crowd sizes of the recorded-crowd problems (none: not run)
-  std::vector<std::string> tracks{"data/pedestrians/eth_hotel.csv",
-                                  "data/pedestrians/ucy_zara01.csv"};
-  std::string suite = "scenarios";  ///< folder of the suite's scenario files (the KB missions)
-  int missions = 3;                 ///< the first `missions` seeds of every suite scenario
+  std::vector<std::string> tracks{std::string(kBenchDefaultTracks[0]),
+                                  std::string(kBenchDefaultTracks[1])};
+  /// Folder of the suite's scenario files (the KB missions), or one file.
+  std::string suite{kBenchDefaultSuite};
+  int missions = 3;  ///< the first `missions` seeds of every suite scenario
 };
+
+// Where the shipped data lives, in this order: the installed tree (the
+// install rules put data/ and scenarios/ under <prefix>/share/strata, found
+// from the executable's own path, so an installed binary works from any
+// folder), then the source tree this binary was built from (a build tree's
+// binary has no share/ next to it).
+std::vector<std::filesystem::path> bench_data_roots() {
+  std::vector<std::filesystem::path> roots;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) roots.push_back((exe.parent_path() / STRATA_DATA_FROM_BINDIR).lexically_normal());
+  roots.emplace_back(STRATA_BUILD_SOURCE_DIR);
+  return roots;
+}
+
+// A data path as the working folder has it; a default one (relative to the
+// source tree's root) also from the installed or the source tree. Fails
+// naming the file, where it looked, and the flag that passes it.
+std::string resolve_bench_data(const std::string& path, std::string_view default_path,
+                               const std::string& flag, bool folder) {
+  std::error_code ec;
+  const auto usable = [&](const std::filesystem::path& p) {
+    return folder ? std::filesystem::exists(p, ec) : std::filesystem::is_regular_file(p, ec);
+  };
+  if (usable(path)) return path;
+  std::string tried = path;
+  if (path == default_path) {
+    for (const std::filesystem::path& root : bench_data_roots()) {
+      const std::filesystem::path p = root / path;
+      if (usable(p)) return p.string();
+      tried += ", " + p.string();
+    }
+  }
+  throw InputError({path, 0, 0}, flag,
+                   "not found (looked for " + tried + "): pass the " +
+                       (folder ? "folder of scenario files (or one file)"
+                               : "recorded tracks (CSV frame,id,x_m,y_m)") +
+                       " with " + flag);
+}
 
 // The knowledge base in closed loop: every scenario of the suite, seeds
 // 1..n, run as missions with the knowledge base and without it.
@@ -172,10 +218,17 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   }
   // Recorded crowds first: a missing or bad track file fails before the long part.
   std::vector<PedestrianTracks> scenes;
+  std::vector<std::string> tracks;
   if (!args.persons.empty()) {
     if (args.tracks.empty()) throw InputError({}, "--tracks", "no track file given");
-    for (const std::string& f : args.tracks) scenes.push_back(load_pedestrian_tracks(f));
+    for (std::size_t i = 0; i < args.tracks.size(); ++i) {
+      const std::string_view def = i < std::size(kBenchDefaultTracks) ? kBenchDefaultTracks[i] : "";
+      tracks.push_back(resolve_bench_data(args.tracks[i], def, "--tracks", false));
+      scenes.push_back(load_pedestrian_tracks(tracks.back()));
+    }
   }
+  const std::string suite_folder =
+      args.missions > 0 ? resolve_bench_data(args.suite, kBenchDefaultSuite, "--suite", true) : "";
   const Scenario sc =
       args.scenario == "kitchen" ? builtin_kitchen() : load_scenario_file(args.scenario);
   std::vector<std::string> solvers = args.solvers.empty() ? mpc_solver_names() : args.solvers;
@@ -211,7 +264,7 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   if (store) KnowledgeStore(*store).save(*experience);
 
   const std::vector<SuiteKbStats> suite =
-      args.missions > 0 ? run_suite_kb(args.suite, args.missions) : std::vector<SuiteKbStats>{};
+      args.missions > 0 ? run_suite_kb(suite_folder, args.missions) : std::vector<SuiteKbStats>{};
 
   std::vector<CrowdBenchStats> crowd;
   if (!args.persons.empty()) {
@@ -237,7 +290,14 @@ int run_bench_mpc(const BenchMpcArgs& args) {
   const auto limit = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : "inf"; };
   out["accel_limit_m_s2"] = limit(sc.robot.accel_limit_m_s2);
   out["turn_accel_limit_rad_s2"] = limit(sc.robot.turn_accel_limit_rad_s2);
-  for (const SolverBenchStats& s : rep.solvers) out["solvers"][s.name] = stats_json(s);
+  for (const SolverBenchStats& s : rep.solvers) {
+    out["solvers"][s.name] = stats_json(s);
+    if (s.samples > 0) {
+      out["solvers"][s.name]["samples"] = s.samples;
+      out["solvers"][s.name]["iterations"] = s.iterations;
+      out["solvers"][s.name]["ns_per_sample_step"] = s.ns_per_sample_step;
+    }
+  }
   out["native_over_ipopt_median_time"] = rep.native_over_ipopt_median;
   out["sequence_problems"] = rep.sequence_problems;
   for (const SolverBenchStats& s : rep.sequence) {
@@ -338,7 +398,8 @@ int run_bench_mpc(const BenchMpcArgs& args) {
     out["kb"]["suite"] = per;
     out["kb"]["suite_note"] =
         "hit_rate, iterations_kb, iterations_shift, control_ms_per_mission_*: closed-loop "
-        "missions (run_mission) of every scenario in the suite folder, the first `missions` seeds, each "
+        "missions (run_mission) of every scenario in the suite folder, the first `missions` seeds, "
+        "each "
         "run with the knowledge base (a fresh one per mission) and without it (iterations_shift: "
         "the executive's own warm start); hit_rate: share of MPC solves answered by a stored "
         "situation; control time: the sum of the MPC solve times (wall clock); replay: the "
@@ -360,7 +421,7 @@ int run_bench_mpc(const BenchMpcArgs& args) {
                               {"feasible_rate", c.feasible_rate},
                               {"mismatches", c.mismatches}});
     }
-    out["crowd_tracks"] = args.tracks;
+    out["crowd_tracks"] = tracks;
     out["crowd_hypothesis_min_weight"] = args.hypothesis_min_weight;
     out["crowd_timing"] =
         "native solver on recorded-crowd problems (persons from the tracks, one disc per forecast "
@@ -386,6 +447,14 @@ int run_bench_mpc(const BenchMpcArgs& args) {
     std::printf("%-8s %10.1f %10.1f %9.3f %6d %10.2e %10.2e %8.3f\n", s.name.c_str(), s.median_us,
                 s.p99_us, s.feasible_rate, s.violations, s.cost_gap_median, s.cost_gap_p95,
                 s.within_1pct_rate);
+  }
+  for (const SolverBenchStats& s : rep.solvers) {
+    if (s.samples > 0) {
+      std::printf(
+          "%s: %d samples x %d steps x %d iterations, %.1f ns per sample, step and "
+          "iteration\n",
+          s.name.c_str(), s.samples, sc.control.horizon, s.iterations, s.ns_per_sample_step);
+    }
   }
   std::printf("native / ipopt median time: %.4f\n", rep.native_over_ipopt_median);
   std::printf("closed-loop sequence (%d ticks), cost gaps to ipopt_warm:\n", rep.sequence_problems);
@@ -468,13 +537,17 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   mpc->add_option("--suite", args->suite,
                   "folder of the suite's scenario files (or one file): the knowledge-base "
-                  "figures come from their closed-loop missions")
+                  "figures come from their closed-loop missions (its default is looked up where "
+                  "the default tracks are)")
       ->capture_default_str();
-  mpc->add_option("--missions", args->missions,
-                  "the first N seeds of every suite scenario, each run with and without the knowledge "
-                  "base (0: no missions)")
+  mpc->add_option(
+         "--missions", args->missions,
+         "the first N seeds of every suite scenario, each run with and without the knowledge "
+         "base (0: no missions)")
       ->capture_default_str();
-  mpc->add_option("--tracks", args->tracks, "recorded pedestrian tracks of the crowd problems")
+  mpc->add_option("--tracks", args->tracks,
+                  "recorded pedestrian tracks of the crowd problems (the defaults are looked up in "
+                  "the working folder, then in the installed share/strata and the source tree)")
       ->delimiter(',')
       ->capture_default_str();
   mpc->callback([args, &exit_code] { exit_code = run_bench_mpc(*args); });
