@@ -9,7 +9,7 @@ endif()
 
 # `strata campaign` over scenarios, jobs and shards, and `campaign-merge` (issue 13).
 strata_add_test(strata_cli_campaign_test SOURCES cli_campaign_test.cc
-  DEPS strata_knowledge nlohmann_json::nlohmann_json)
+  DEPS strata_knowledge strata_experiment nlohmann_json::nlohmann_json)
 if(TARGET strata_cli_campaign_test)
   target_compile_definitions(strata_cli_campaign_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>")
   add_dependencies(strata_cli_campaign_test strata)
@@ -27,7 +27,7 @@ endif()
 
 # `strata bench mpc` JSON keys and `strata kb stats|clear|export` (issue 4).
 strata_add_test(strata_cli_kb_bench_test SOURCES cli_kb_bench_test.cc
-  DEPS strata_knowledge nlohmann_json::nlohmann_json)
+  DEPS strata_knowledge strata_experiment nlohmann_json::nlohmann_json)
 if(TARGET strata_cli_kb_bench_test)
   target_compile_definitions(strata_cli_kb_bench_test PRIVATE STRATA_BINARY="$<TARGET_FILE:strata>"
                              STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -3,12 +3,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_harness.h"
+#include "strata/core/rng.h"
+#include "strata/experiment/campaign_json.h"
 #include "strata/knowledge/experience_store.h"
 
 namespace {
@@ -187,6 +191,39 @@ TEST(CampaignCli, AWritableStoreRunsInSeedOrderAndReportsLearning) {
     // The first mission had an empty store too: it is its own fresh run.
     const nlohmann::json& first = s["per_seed"][0];
     EXPECT_GT(first["planning_episodes"].get<int>(), 0);
+    // The paired measure: every seed fresh as well, the mean difference
+    // inside its bootstrap interval.
+    for (const char* key :
+         {"paired_time_diff_s", "paired_time_diff_ci95_s", "mean_mission_time_fresh_s",
+          "success_with", "success_fresh", "contacts_with", "contacts_fresh", "fresh_sim_time_s"}) {
+      EXPECT_TRUE(l.contains(key)) << key;
+    }
+    ASSERT_EQ(l["fresh_sim_time_s"].size(), 3u);
+    EXPECT_EQ(l["fresh_sim_time_s"][0], first["sim_time_s"]);
+    double diff = 0.0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      diff += s["per_seed"][i]["sim_time_s"].get<double>() - l["fresh_sim_time_s"][i].get<double>();
+    }
+    const double mean_diff = l["paired_time_diff_s"].get<double>();
+    EXPECT_NEAR(mean_diff, diff / 3.0, 1e-9);
+    EXPECT_NEAR(
+        l["mean_mission_time_with_s"].get<double>() - l["mean_mission_time_fresh_s"].get<double>(),
+        mean_diff, 1e-9);
+    EXPECT_NEAR(l["mean_mission_time_with_s"].get<double>(), s["mean_mission_time_s"].get<double>(),
+                1e-9);
+    const nlohmann::json& ci = l["paired_time_diff_ci95_s"];
+    ASSERT_EQ(ci.size(), 2u);
+    EXPECT_LE(ci[0].get<double>(), mean_diff);
+    EXPECT_GE(ci[1].get<double>(), mean_diff);
+    EXPECT_EQ(l["success_with"], s["success_rate"]);
+    for (const char* key : {"success_with", "success_fresh"}) {
+      EXPECT_GE(l[key].get<double>(), 0.0) << key;
+      EXPECT_LE(l[key].get<double>(), 1.0) << key;
+    }
+    EXPECT_EQ(l["contacts_with"].get<int>(),
+              s["contacts_robot_on_person"].get<int>() + s["contacts_person_on_robot"].get<int>());
+    EXPECT_EQ(l["contacts_fresh"].get<int>(), l["contacts_robot_on_person_fresh"].get<int>() +
+                                                  l["contacts_person_on_robot_fresh"].get<int>());
   }
   // The same store out: both files hold the same experience.
   strata::ExperienceStore sa((tmp.path() / "a.sqlite").string()),
@@ -265,3 +302,97 @@ TEST(CampaignCli, RandomFaultsAreDrawnFromTheSeedsAndSummarised) {
   EXPECT_NE(bad.err.find("--faults: must be 'random', got 'sometimes'"), std::string::npos)
       << bad.err;
 }
+
+namespace {
+
+// The learning block's interval, on vectors whose bootstrap can be worked
+// out by hand.
+TEST(Bootstrap, AConstantVectorHasAPointInterval) {
+  strata::Rng rng(3);
+  const auto [lo, hi] = strata::bootstrap_mean_interval({2.5, 2.5, 2.5, 2.5}, 10000, 0.95, rng);
+  EXPECT_EQ(lo, 2.5);
+  EXPECT_EQ(hi, 2.5);
+}
+
+// {0, 1}: a resample's mean is 0, 1/2 or 1 with probabilities 1/4, 1/2, 1/4;
+// 2.5 % and 97.5 % fall inside the outer atoms, so the interval is [0, 1].
+TEST(Bootstrap, TwoValuesGiveTheirRange) {
+  strata::Rng rng(1);
+  const auto [lo, hi] = strata::bootstrap_mean_interval({0.0, 1.0}, 10000, 0.95, rng);
+  EXPECT_EQ(lo, 0.0);
+  EXPECT_EQ(hi, 1.0);
+}
+
+// Four resamples of {1, 2, 4} at level 0.5, step by step: the draws in
+// order, the means sorted, the ⌈0.25·4⌉ = 1st and ⌈0.75·4⌉ = 3rd smallest.
+TEST(Bootstrap, MatchesTheResamplingWorkedOutStepByStep) {
+  const std::vector<double> x{1.0, 2.0, 4.0};
+  strata::Rng draws(7);
+  std::vector<double> means;
+  for (int b = 0; b < 4; ++b) {
+    double s = 0.0;
+    for (int i = 0; i < 3; ++i) s += x[draws.uniform_index(3)];
+    means.push_back(s / 3.0);
+  }
+  std::sort(means.begin(), means.end());
+  strata::Rng rng(7);
+  const auto [lo, hi] = strata::bootstrap_mean_interval(x, 4, 0.5, rng);
+  EXPECT_EQ(lo, means[0]);
+  EXPECT_EQ(hi, means[2]);
+}
+
+// For 40 values the bootstrap distribution of the mean is close to normal
+// with the standard error σ/√n (σ the population standard deviation): the
+// 95 % interval is the mean ± 1.96 σ/√n within a few per cent of its width.
+TEST(Bootstrap, FortyValuesGiveTheNormalIntervalOfTheMean) {
+  std::vector<double> x;
+  for (int i = 0; i < 40; ++i) x.push_back(-2.0 + 0.1 * i + ((i * 7) % 5) * 0.3);
+  double mean = 0.0;
+  for (double v : x) mean += v;
+  mean /= 40.0;
+  double var = 0.0;
+  for (double v : x) var += (v - mean) * (v - mean);
+  const double se = std::sqrt(var / 40.0) / std::sqrt(40.0);
+  strata::Rng rng(11);
+  const auto [lo, hi] = strata::bootstrap_mean_interval(x, 10000, 0.95, rng);
+  EXPECT_LT(lo, mean);
+  EXPECT_GT(hi, mean);
+  EXPECT_NEAR(lo, mean - 1.96 * se, 0.05 * (2 * 1.96 * se));
+  EXPECT_NEAR(hi, mean + 1.96 * se, 0.05 * (2 * 1.96 * se));
+  // Seeded: the same draws give the same interval.
+  strata::Rng again(11);
+  EXPECT_EQ(strata::bootstrap_mean_interval(x, 10000, 0.95, again), std::make_pair(lo, hi));
+}
+
+// Two missions by hand: with the store 10 s and 8 s, fresh 12 s and 9 s.
+TEST(Bootstrap, TheLearningBlockPairsTheSeeds) {
+  const auto row = [](int seed, double t, bool ok, int on_person, int on_robot) {
+    return nlohmann::json{{"seed", seed},
+                          {"sim_time_s", t},
+                          {"success", ok},
+                          {"contacts_robot_on_person", on_person},
+                          {"contacts_person_on_robot", on_robot},
+                          {"kb_hits", 0},
+                          {"kb_lookups", 0},
+                          {"planning_episodes", 1}};
+  };
+  const nlohmann::json with = {row(1, 10.0, true, 0, 0), row(2, 8.0, true, 0, 1)};
+  const nlohmann::json fresh = {row(1, 12.0, false, 1, 0), row(2, 9.0, true, 2, 1)};
+  const nlohmann::json l = strata::learning_block(with, fresh, 5);
+  EXPECT_DOUBLE_EQ(l["paired_time_diff_s"].get<double>(), -1.5);
+  // Resampled means of {-2, -1}: -2, -1.5 or -1, so the interval is [-2, -1].
+  EXPECT_EQ(l["paired_time_diff_ci95_s"], nlohmann::json::array({-2.0, -1.0}));
+  EXPECT_DOUBLE_EQ(l["mean_mission_time_fresh_s"].get<double>(), 10.5);
+  EXPECT_DOUBLE_EQ(l["success_with"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(l["success_fresh"].get<double>(), 0.5);
+  EXPECT_EQ(l["contacts_with"], 1);
+  EXPECT_EQ(l["contacts_fresh"], 4);
+  EXPECT_EQ(l["missions"], 2);
+  EXPECT_EQ(l["last10_seeds"], nlohmann::json::array({1, 2}));
+  EXPECT_DOUBLE_EQ(l["mean_mission_time_last10_fresh_s"].get<double>(), 10.5);
+  // Fresh runs of other seeds, or fewer of them, are not a pairing.
+  EXPECT_THROW(strata::learning_block(with, {fresh[1], fresh[0]}, 5), std::invalid_argument);
+  EXPECT_THROW(strata::learning_block(with, {fresh[0]}, 5), std::invalid_argument);
+}
+
+}  // namespace

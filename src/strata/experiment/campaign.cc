@@ -70,6 +70,9 @@ Scenario randomise(const Scenario& base, Rng rng) {
 // jobs. Either way the results do not depend on the number of jobs.
 enum class MissionOrder { kSeedOrder, kSpread };
 
+// The learning block's bootstrap stream of the scenario's seed.
+constexpr std::uint64_t kLearningBootstrapStream = 999;
+
 MissionOrder mission_order(bool writable_experience) {
   return writable_experience ? MissionOrder::kSeedOrder : MissionOrder::kSpread;
 }
@@ -280,16 +283,16 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
     }
   });
 
-  // The learning block: the last 10 missions of each sequence once more,
-  // each on an empty store, so that the difference is the experience.
-  const int last = std::min(per_scenario, 10);
+  // The learning block: every mission of each sequence once more, each on
+  // an empty store, so that the paired difference is the experience. The
+  // fresh runs are independent: spread over the jobs.
   std::vector<MissionSummary> fresh;
   if (writable) {
-    fresh.resize(static_cast<std::size_t>(last) * scenarios.size());
+    fresh.resize(static_cast<std::size_t>(per_scenario) * scenarios.size());
     arena.execute([&] {
       tbb::parallel_for(0, static_cast<int>(fresh.size()), 1, [&](int i) {
-        const int k = i / last;
-        const int e = per_scenario - last + i % last;
+        const int k = i / per_scenario;
+        const int e = i % per_scenario;
         ExperienceStore empty(":memory:");
         fresh[static_cast<std::size_t>(i)] =
             run_one(*scenarios[static_cast<std::size_t>(k)],
@@ -317,12 +320,15 @@ nlohmann::json run_campaign(const CampaignSpec& opt) {
     }
     if (writable) {
       nlohmann::json fresh_rows = nlohmann::json::array();
-      for (int e = 0; e < last; ++e) {
-        fresh_rows.push_back(
-            mission_row(opt.first_seed + static_cast<std::uint64_t>(lo + per_scenario - last + e),
-                        fresh[k * static_cast<std::size_t>(last) + static_cast<std::size_t>(e)]));
+      for (int e = 0; e < per_scenario; ++e) {
+        fresh_rows.push_back(mission_row(
+            opt.first_seed + static_cast<std::uint64_t>(lo + e),
+            fresh[k * static_cast<std::size_t>(per_scenario) + static_cast<std::size_t>(e)]));
       }
-      b.learning = learning_block(b.rows, fresh_rows);
+      // The interval's draws: a stream of the scenario's seed of their own
+      // (the episodes use 1000 + seed), so the same campaign gives the same interval.
+      b.learning = learning_block(b.rows, fresh_rows,
+                                  Rng(cs.base.seed).derive(kLearningBootstrapStream).seed());
     }
     blocks.push_back(std::move(b));
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "strata/core/error.h"
 #include "strata/experiment/json_number.h"
@@ -168,45 +169,105 @@ nlohmann::json aggregate_rows(const nlohmann::json& rows) {
   return j;
 }
 
-nlohmann::json learning_block(const nlohmann::json& rows, const nlohmann::json& fresh) {
+std::pair<double, double> bootstrap_mean_interval(const std::vector<double>& x, int resamples,
+                                                  double level, Rng& rng) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (x.empty() || resamples < 1) return {nan, nan};
+  std::vector<double> means(static_cast<std::size_t>(resamples));
+  for (double& m : means) {
+    double sum = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) sum += x[rng.uniform_index(x.size())];
+    m = sum / static_cast<double>(x.size());
+  }
+  std::sort(means.begin(), means.end());
+  // The ⌈q·B⌉-th smallest; the tolerance keeps q·B = 250 (0.025 · 10 000,
+  // not exact in binary) from rounding up to the 251st.
+  const auto rank = [&](double q) {
+    const double r = std::ceil(q * static_cast<double>(resamples) - 1e-9);
+    return means[static_cast<std::size_t>(std::clamp(r, 1.0, static_cast<double>(resamples))) - 1];
+  };
+  return {rank((1.0 - level) / 2.0), rank((1.0 + level) / 2.0)};
+}
+
+nlohmann::json learning_block(const nlohmann::json& rows, const nlohmann::json& fresh,
+                              std::uint64_t bootstrap_seed) {
+  if (fresh.size() != rows.size()) {
+    throw std::invalid_argument("learning_block: fresh runs do not pair with the sequence");
+  }
   struct Sums {
     double time_s = 0.0;
-    std::int64_t contacts = 0, hits = 0, lookups = 0, episodes = 0;
+    std::int64_t contacts = 0, hits = 0, lookups = 0, episodes = 0, successes = 0;
+    std::int64_t robot_on = 0, person_on = 0;
     int n = 0;
   };
-  const auto sums = [](const nlohmann::json& rs) {
+  const auto contacts = [](const nlohmann::json& r) {
+    return r.at("contacts_robot_on_person").get<std::int64_t>() +
+           r.at("contacts_person_on_robot").get<std::int64_t>();
+  };
+  const auto sums = [&](const nlohmann::json& rs, std::size_t from) {
     Sums s;
-    for (const nlohmann::json& r : rs) {
+    for (std::size_t i = from; i < rs.size(); ++i) {
+      const nlohmann::json& r = rs[i];
       s.time_s += r.at("sim_time_s").get<double>();
-      s.contacts += r.at("contacts_robot_on_person").get<std::int64_t>() +
-                    r.at("contacts_person_on_robot").get<std::int64_t>();
+      s.contacts += contacts(r);
+      s.robot_on += r.at("contacts_robot_on_person").get<std::int64_t>();
+      s.person_on += r.at("contacts_person_on_robot").get<std::int64_t>();
       s.hits += r.at("kb_hits").get<std::int64_t>();
       s.lookups += r.at("kb_lookups").get<std::int64_t>();
       s.episodes += r.at("planning_episodes").get<std::int64_t>();
+      s.successes += r.at("success").get<bool>() ? 1 : 0;
       ++s.n;
     }
     return s;
   };
   const std::size_t n = std::min<std::size_t>(10, rows.size());
-  nlohmann::json last = nlohmann::json::array();
-  for (std::size_t i = rows.size() - n; i < rows.size(); ++i) last.push_back(rows[i]);
-  const Sums a = sums(last), f = sums(fresh);
+  const std::size_t from = rows.size() - n;
+  const Sums a = sums(rows, from), f = sums(fresh, from);
+  const Sums all_a = sums(rows, 0), all_f = sums(fresh, 0);
   const auto mean = [](double v, int k) { return k > 0 ? v / k : 0.0; };
   const auto rate = [](std::int64_t h, std::int64_t l) {
     return l > 0 ? static_cast<double>(h) / static_cast<double>(l) : 0.0;
   };
   nlohmann::json seeds = nlohmann::json::array();
-  for (const nlohmann::json& r : last) seeds.push_back(r.at("seed"));
-  return {{"missions", rows.size()},
-          {"last10_seeds", seeds},
-          {"mean_mission_time_last10_s", mean(a.time_s, a.n)},
-          {"mean_mission_time_last10_fresh_s", mean(f.time_s, f.n)},
-          {"contacts_last10", a.contacts},
-          {"contacts_last10_fresh", f.contacts},
-          {"kb_hit_rate_last10", rate(a.hits, a.lookups)},
-          {"kb_hit_rate_last10_fresh", rate(f.hits, f.lookups)},
-          {"planning_episodes_last10", a.episodes},
-          {"planning_episodes_last10_fresh", f.episodes}};
+  for (std::size_t i = from; i < rows.size(); ++i) seeds.push_back(rows[i].at("seed"));
+  std::vector<double> diff;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (rows[i].at("seed") != fresh[i].at("seed")) {
+      throw std::invalid_argument("learning_block: fresh runs do not pair with the sequence");
+    }
+    diff.push_back(rows[i].at("sim_time_s").get<double>() -
+                   fresh[i].at("sim_time_s").get<double>());
+  }
+  nlohmann::json fresh_times = nlohmann::json::array();
+  for (const nlohmann::json& r : fresh) fresh_times.push_back(r.at("sim_time_s"));
+  double diff_sum = 0.0;
+  for (double d : diff) diff_sum += d;
+  Rng rng(bootstrap_seed);
+  const auto [lo, hi] = bootstrap_mean_interval(diff, kBootstrapResamples, 0.95, rng);
+  return {
+      {"missions", rows.size()},
+      {"last10_seeds", seeds},
+      {"mean_mission_time_last10_s", mean(a.time_s, a.n)},
+      {"mean_mission_time_last10_fresh_s", mean(f.time_s, f.n)},
+      {"contacts_last10", a.contacts},
+      {"contacts_last10_fresh", f.contacts},
+      {"kb_hit_rate_last10", rate(a.hits, a.lookups)},
+      {"kb_hit_rate_last10_fresh", rate(f.hits, f.lookups)},
+      {"planning_episodes_last10", a.episodes},
+      {"planning_episodes_last10_fresh", f.episodes},
+      {"paired_time_diff_s", mean(diff_sum, static_cast<int>(diff.size()))},
+      {"paired_time_diff_ci95_s", nlohmann::json::array({number_or_null(lo), number_or_null(hi)})},
+      {"fresh_sim_time_s", fresh_times},
+      {"mean_mission_time_with_s", mean(all_a.time_s, all_a.n)},
+      {"mean_mission_time_fresh_s", mean(all_f.time_s, all_f.n)},
+      {"success_with", rate(all_a.successes, all_a.n)},
+      {"success_fresh", rate(all_f.successes, all_f.n)},
+      {"contacts_with", all_a.contacts},
+      {"contacts_fresh", all_f.contacts},
+      {"contacts_robot_on_person_with", all_a.robot_on},
+      {"contacts_robot_on_person_fresh", all_f.robot_on},
+      {"contacts_person_on_robot_with", all_a.person_on},
+      {"contacts_person_on_robot_fresh", all_f.person_on}};
 }
 
 nlohmann::json campaign_json(const std::vector<ScenarioBlock>& blocks, const CampaignMeta& meta) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "strata/core/rng.h"
 #include "strata/executive/mission.h"
 
 namespace strata {
@@ -42,11 +43,36 @@ struct CampaignMeta {
 /// and 5th-percentile clearance.
 nlohmann::json aggregate_rows(const nlohmann::json& rows);
 
-/// A scenario's `learning` block (issue 12): the last (up to) 10 missions of
-/// the sequence run against the store (`rows`, seed order), against the same
-/// seeds run once more each on an empty store (`fresh`): their mean mission
-/// time, contacts, knowledge-base hit rate and planning episodes.
-nlohmann::json learning_block(const nlohmann::json& rows, const nlohmann::json& fresh);
+/// A scenario's `learning` block: the missions of the sequence run against
+/// the store (`rows`, seed order) and the same seeds each run once more on an
+/// empty store (`fresh`, the same seeds in the same order).
+/// - The paired measure over all of them: `paired_time_diff_s`, the mean of
+///   (sim_time_s with the store − fresh) per seed (negative: the store made
+///   missions shorter), its 95 % percentile-bootstrap interval
+///   `paired_time_diff_ci95_s` ([lo, hi], kBootstrapResamples resamples drawn
+///   from Rng(bootstrap_seed)), the fresh runs' `fresh_sim_time_s` per seed
+///   (pairing with per_seed's sim_time_s), `mean_mission_time_with_s`,
+///   `mean_mission_time_fresh_s`, `success_with`, `success_fresh` (rates),
+///   `contacts_with`, `contacts_fresh` (robot_on_person + person_on_robot;
+///   each kind also on its own, `contacts_<kind>_with` and `_fresh`).
+/// - The last (up to) 10 missions (issue 12's keys, `*_last10*`): mean mission
+///   time, contacts, knowledge-base hit rate and planning episodes.
+/// Throws std::invalid_argument when `fresh` does not pair with `rows`.
+nlohmann::json learning_block(const nlohmann::json& rows, const nlohmann::json& fresh,
+                              std::uint64_t bootstrap_seed);
+
+/// Resamples of the learning block's bootstrap interval (issue 26: 10 000,
+/// enough that the 2.5 % and 97.5 % quantiles move by well under a tenth of
+/// the interval's width from one seed to another).
+inline constexpr int kBootstrapResamples = 10000;
+
+/// The percentile bootstrap interval of the mean of `x` at `level` (e.g.
+/// 0.95): `resamples` times, the mean of x.size() values drawn from x with
+/// replacement (index by rng.uniform_index(x.size()), in order); the means
+/// sorted, lo and hi are their nearest-rank quantiles (1 − level)/2 and
+/// (1 + level)/2 (the ⌈q·B⌉-th smallest of B). x empty: {NaN, NaN}.
+std::pair<double, double> bootstrap_mean_interval(const std::vector<double>& x, int resamples,
+                                                  double level, Rng& rng);
 
 /// The campaign's JSON (see the file comment).
 nlohmann::json campaign_json(const std::vector<ScenarioBlock>& blocks, const CampaignMeta& meta);
