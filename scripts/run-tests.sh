@@ -14,6 +14,14 @@ ctest --preset "$preset" -LE "$exclude" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 summary=$(grep -E "tests passed|No tests were found" "$log" | tail -n 1)
 rm -f "$log"
+# Where the time went: the slowest tests of this run (CTest keeps each test's
+# last time in its cost data, which the next run uses to start them first).
+costs=build/$preset/Testing/Temporary/CTestCostData.txt
+if [ -f "$costs" ]; then
+  echo
+  echo "slowest tests ($preset, seconds):"
+  awk '/^---/ {exit} NF == 3 {printf "%8.1f  %s\n", $3, $1}' "$costs" | sort -rn | head -n 12
+fi
 echo
 echo "${summary:-ctest printed no summary}"
 exit "$status"
