@@ -355,7 +355,7 @@ TEST(Cli, RunJsonReportsTheMissionsCpuTime) {
 
 // The recorded-crowd bench needs no clone: from an empty folder it reads the
 // recordings from the installed data or, for a build tree's binary, from the
-// source tree; a track file that does not exist is named, with the flag.
+// source tree; a track file given that does not exist is named.
 TEST(Cli, BenchMpcCrowdRunsFromAnyFolder) {
   TempDir tmp;
   const fs::path cwd = tmp.path() / "elsewhere";

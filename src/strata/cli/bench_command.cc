@@ -62,23 +62,22 @@ std::vector<std::filesystem::path> bench_data_roots() {
   return roots;
 }
 
-// A data path as the working folder has it; a default one (relative to the
-// source tree's root) also from the installed or the source tree. Fails
-// naming the file, where it looked, and the flag that passes it.
+// A default data path (relative to the source tree's root) as the working
+// folder has it, else from the installed or the source tree; fails naming
+// the file, where it looked, and the flag that passes another.
 std::string resolve_bench_data(const std::string& path, std::string_view default_path,
                                const std::string& flag, bool folder) {
   std::error_code ec;
   const auto usable = [&](const std::filesystem::path& p) {
     return folder ? std::filesystem::exists(p, ec) : std::filesystem::is_regular_file(p, ec);
   };
-  if (usable(path)) return path;
+  // A path the user gave is theirs: its loader says what is wrong with it.
+  if (path != default_path || usable(path)) return path;
   std::string tried = path;
-  if (path == default_path) {
-    for (const std::filesystem::path& root : bench_data_roots()) {
-      const std::filesystem::path p = root / path;
-      if (usable(p)) return p.string();
-      tried += ", " + p.string();
-    }
+  for (const std::filesystem::path& root : bench_data_roots()) {
+    const std::filesystem::path p = root / path;
+    if (usable(p)) return p.string();
+    tried += ", " + p.string();
   }
   throw InputError({path, 0, 0}, flag,
                    "not found (looked for " + tried + "): pass the " +
