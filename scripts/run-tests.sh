@@ -9,8 +9,19 @@ exclude=soak
 # README (docs), a browser (browser) or a Slurm cluster (slurm) are left to
 # the release run: they add no code path the unit and CLI tests do not run
 # sanitized, and take most of the sanitized run's time.
-if [ "$preset" = asan ]; then exclude='soak|docs|browser|slurm'; fi
-ctest --preset "$preset" -LE "$exclude" 2>&1 | tee "$log"
+#
+# Two end-to-end tests are left to the release run as well, for the same
+# reason: the plaza campaign (the campaign code of the other CampaignCli
+# tests, the recorded crowds of CrowdMission and the scenario suite, all run
+# sanitized) and the SIGKILL crash test (SQLite's durability; the store's
+# code runs sanitized in its unit tests). In the release run they took 89 s
+# and 76 s of its 588 s of test time (CTest cost data); sanitized, several times that.
+by_name='^$'
+if [ "$preset" = asan ]; then
+  exclude='soak|docs|browser|slurm'
+  by_name='^(CampaignCli\.ThePlazasRunWithTheirRecordedCrowds|ExperienceStoreCrash\.EveryAcknowledgedRecordSurvivesSigkill)$'
+fi
+ctest --preset "$preset" -LE "$exclude" -E "$by_name" 2>&1 | tee "$log"
 status=${PIPESTATUS[0]}
 summary=$(grep -E "tests passed|No tests were found" "$log" | tail -n 1)
 rm -f "$log"
