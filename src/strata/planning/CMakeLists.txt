@@ -23,6 +23,7 @@ strata_add_test(strata_planning_test
     test/convergence_test.cc
     test/learners_test.cc
     test/mdp_file_test.cc
+    test/person_penalty_exact_test.cc
     test/person_penalty_test.cc
     test/planner_test.cc
     test/q_experience_test.cc
