@@ -11,6 +11,7 @@ strata_add_library(planning
     prioritized_sweeping.cc
     q_experience.cc
     replanner.cc
+    table_memory.cc
     time_expanded_dp.cc
     transition_system.cc
     value_iteration.cc

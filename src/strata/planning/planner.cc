@@ -8,14 +8,17 @@
 #include "strata/planning/convergence.h"
 #include "strata/planning/learners.h"
 #include "strata/planning/planning_config.h"
+#include "strata/planning/table_memory.h"
 #include "strata/planning/value_iteration.h"
 
 namespace strata {
 
 StepPenalties::StepPenalties(int steps, int num_states)
-    : steps_(std::max(steps, 0)),
-      num_states_(num_states),
-      values_(static_cast<std::size_t>(std::max(steps, 0)) * std::max(num_states, 0), 0.0f) {}
+    : steps_(std::max(steps, 0)), num_states_(num_states) {
+  const std::size_t n = static_cast<std::size_t>(steps_) * std::max(num_states, 0);
+  reserve_table(values_, n);
+  values_.assign(n, 0.0f);
+}
 
 int q_layers(const StepPenalties* penalties) {
   return penalties && !penalties->empty() ? penalties->steps() + 1 : 1;
@@ -61,6 +64,15 @@ std::string check_problem(const PlanningProblem& p, std::size_t q_size) {
   return {};
 }
 
+// `layers` copies of one layer, written once (no zero fill first: these
+// tables reach tens of megabytes).
+std::vector<double> replicate_layer(const std::vector<double>& one, int layers) {
+  std::vector<double> out;
+  reserve_table(out, one.size() * static_cast<std::size_t>(layers));
+  for (int l = 0; l < layers; ++l) out.insert(out.end(), one.begin(), one.end());
+  return out;
+}
+
 }  // namespace
 
 PlanResult Planner::solve(const PlanningProblem& problem, const PlanningBudget& budget,
@@ -81,12 +93,9 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
   const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
   const int layers = q_layers(problem);
   if (q.empty()) q.assign(layer, 0.0);
-  if (q.size() == layer && layers > 1) {
-    q.resize(layer * layers);
-    for (int l = 1; l < layers; ++l) std::copy(q.begin(), q.begin() + layer, q.begin() + l * layer);
-  }
   // Unavailable actions never win an argmax, whatever the initial table says.
-  for (int l = 0; l < layers; ++l) {
+  const std::size_t given_layers = layer == 0 ? 0 : q.size() / layer;
+  for (std::size_t l = 0; l < given_layers; ++l) {
     for (StateId s = 0; s < ts.num_states(); ++s) {
       for (ActionId a = 0; a < ts.num_actions(); ++a) {
         double& v = q[l * layer + static_cast<std::size_t>(s) * ts.num_actions() + a];
@@ -98,14 +107,22 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
       }
     }
   }
-  result.q = std::move(q);
-  result.q_layers = layers;
   const bool keep = budget.keep_better_initial && capabilities().learns_from_episodes;
+  // The initial table, to return if learning made it worse: of a table given
+  // as one layer (copied into every time layer) that one layer is enough.
+  std::vector<double> initial;
+  const bool one_layer = q.size() == layer && layers > 1;
+  if (one_layer) {
+    result.q = replicate_layer(q, layers);
+    if (keep) initial = std::move(q);
+  } else {
+    result.q = std::move(q);
+    if (keep) initial = copy_table(result.q);
+  }
+  result.q_layers = layers;
   if (budget.track_greedy_return || keep) {
     result.initial_greedy_return = evaluate_greedy_return(problem, result.q);
   }
-  std::vector<double> initial;
-  if (keep) initial = result.q;
   do_solve(problem, budget, rng, result);
   double learned_return = std::numeric_limits<double>::quiet_NaN();
   if (keep) {
@@ -115,16 +132,13 @@ PlanResult Planner::solve_from(const PlanningProblem& problem, std::vector<doubl
                          : evaluate_greedy_return(problem, result.q);
     // NaN (an evaluator that failed) compares false: the learned table stays.
     if (learned_return < result.initial_greedy_return) {
-      result.q = std::move(initial);
+      result.q = one_layer ? replicate_layer(initial, layers) : std::move(initial);
       result.kept_initial = true;
       learned_return = result.initial_greedy_return;
     }
   }
   if (result.q.size() == layer && layers > 1) {  // a stationary answer (value iteration)
-    result.q.resize(layer * layers);
-    for (int l = 1; l < layers; ++l) {
-      std::copy(result.q.begin(), result.q.begin() + layer, result.q.begin() + l * layer);
-    }
+    result.q = replicate_layer(result.q, layers);
   }
   if (keep) {
     result.greedy_return = learned_return;

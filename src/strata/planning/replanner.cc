@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "strata/planning/table_memory.h"
+
 namespace strata {
 
 bool goal_reachable(const TransitionSystem& ts, StateId from, std::span<const StateId> blocked) {
@@ -30,7 +32,11 @@ bool goal_reachable(const TransitionSystem& ts, StateId from, std::span<const St
 }
 
 Replanner::Replanner(const TransitionSystem& system, std::unique_ptr<Planner> learner,
-                     std::vector<double> q, int max_steps, double blocked_reward)
+                     const std::vector<double>& q, int max_steps, double blocked_reward)
+    : Replanner(system, std::move(learner), copy_table(q), max_steps, blocked_reward) {}
+
+Replanner::Replanner(const TransitionSystem& system, std::unique_ptr<Planner> learner,
+                     std::vector<double>&& q, int max_steps, double blocked_reward)
     : system_(&system),
       learner_(std::move(learner)),
       q_(std::move(q)),
@@ -85,12 +91,19 @@ PlanResult Replanner::replan(const ReplanRequest& request, Rng& rng, const Plann
   // A table with other time layers than this request restarts from its
   // stationary (last) layer.
   const std::size_t layer = static_cast<std::size_t>(ts.num_states()) * ts.num_actions();
-  std::vector<double> start_q = q_;
-  if (start_q.size() != layer && start_q.size() != layer * q_layers(request.penalties)) {
-    start_q.erase(start_q.begin(), start_q.end() - static_cast<std::ptrdiff_t>(layer));
+  std::vector<double> start_q;
+  if (q_.size() != layer && q_.size() != layer * q_layers(request.penalties)) {
+    start_q.assign(q_.end() - static_cast<std::ptrdiff_t>(layer), q_.end());
+  } else {
+    start_q = copy_table(q_);
   }
   result = learner_->solve_from(problem, std::move(start_q), budget, rng);
-  if (result.status != PlanStatus::kInvalidProblem) q_ = result.q;
+  if (result.status != PlanStatus::kInvalidProblem) {
+    if (q_.capacity() < result.q.size())
+      q_ = copy_table(result.q);
+    else
+      q_.assign(result.q.begin(), result.q.end());
+  }
   if (result.status == PlanStatus::kNoPlan) {
     result.message = "learning within the budget found no plan: " + result.message;
   }

@@ -29,8 +29,11 @@ class Replanner {
   /// `system` is borrowed and must outlive the replanner; q is the table to
   /// continue from (empty: zero). Throws std::invalid_argument on a null
   /// learner or a Q-table of the wrong size.
-  Replanner(const TransitionSystem& system, std::unique_ptr<Planner> learner, std::vector<double> q,
-            int max_steps, double blocked_reward = -10.0);
+  Replanner(const TransitionSystem& system, std::unique_ptr<Planner> learner,
+            std::vector<double>&& q, int max_steps, double blocked_reward = -10.0);
+  /// The same from a copy of q.
+  Replanner(const TransitionSystem& system, std::unique_ptr<Planner> learner,
+            const std::vector<double>& q, int max_steps, double blocked_reward = -10.0);
 
   /// Learns within `budget` (by default at most 100 episodes or 50 ms) from
   /// the current Q and returns the greedy plan. no_plan reasons: the current
