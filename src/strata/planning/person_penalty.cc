@@ -1,6 +1,7 @@
 #include "strata/planning/person_penalty.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -163,25 +164,37 @@ PersonOccupancy::Cells PersonOccupancy::occupy(const RouteForecast& f) {
   const double step_ratio = a.params().primitive_time_s;
   const double reach = f.radius_m + a.robot().radius_m + margin_m_;
   const int last = static_cast<int>(f.positions.size()) - 1;
+  std::array<Vec2, kInstants> points, previous;
   for (int k = 1; k < out.steps; ++k) {
-    if (++visit_ == 0) {  // wrapped: forget every earlier visit
-      std::fill(seen_.begin(), seen_.end(), 0);
-      visit_ = 1;
-    }
     for (int j = 1; j <= kInstants; ++j) {
       // Time of instant j in forecast steps (forecasts may use another step than T).
       const double t = ((k - 1) + static_cast<double>(j) / kInstants) * step_ratio / f.step_s;
       const int i0 = std::min(static_cast<int>(std::floor(t)), last);
       const int i1 = std::min(i0 + 1, last);
       const double w = std::clamp(t - i0, 0.0, 1.0);
-      const Vec2 p = (1 - w) * f.positions[i0] + w * f.positions[i1];
-      buckets_.near(p, reach, [&](int rank, const Vec2& c) {
-        if (seen_[rank] != visit_ && (p - c).norm() < reach) {
-          seen_[rank] = visit_;
-          out.ranks.push_back(rank);
-        }
-      });
+      points[j - 1] = (1 - w) * f.positions[i0] + w * f.positions[i1];
     }
+    if (k > 1 && points == previous) {
+      // A person standing (a way, a forecast held at its horizon): the same
+      // points occupy the same cells as in the step before.
+      const int from = out.start[k - 2], to = out.start[k - 1];
+      out.ranks.reserve(out.ranks.size() + static_cast<std::size_t>(to - from));
+      for (int i = from; i < to; ++i) out.ranks.push_back(out.ranks[i]);
+    } else {
+      if (++visit_ == 0) {  // wrapped: forget every earlier visit
+        std::fill(seen_.begin(), seen_.end(), 0);
+        visit_ = 1;
+      }
+      for (const Vec2& p : points) {
+        buckets_.near(p, reach, [&](int rank, const Vec2& c) {
+          if (seen_[rank] != visit_ && (p - c).norm() < reach) {
+            seen_[rank] = visit_;
+            out.ranks.push_back(rank);
+          }
+        });
+      }
+    }
+    previous = points;
     out.start.push_back(static_cast<int>(out.ranks.size()));
   }
   return out;
