@@ -188,18 +188,35 @@ StateId Abstraction::nearest_state(const Pose2& pose) const {
   if (is_lattice()) {
     if (const StateId s = lattice_find(pose, 2.0); s != kNoState) return s;
     // Far from every representative: the nearest one, position first (in
-    // merge distances) and heading second.
-    StateId best = 0;
+    // merge distances) and heading second; ties to the older state.
+    StateId best = kNoState;
     double best_d = std::numeric_limits<double>::infinity();
-    for (StateId s = 0; s < static_cast<StateId>(reps_.size()); ++s) {
+    const double md2 = params_.merge_distance_m * params_.merge_distance_m;
+    const auto consider = [&](StateId s) {
+      // d ≥ dp², so a state whose position alone is farther than the best d
+      // cannot win; the slack covers the rounding of this cheaper bound.
+      if ((reps_[s].position() - pose.position()).squaredNorm() > best_d * md2 * (1.0 + 1e-6)) {
+        return;
+      }
       const double dp = (reps_[s].position() - pose.position()).norm() / params_.merge_distance_m;
       const double dh = std::abs(wrap_angle(reps_[s].phi - pose.phi)) / params_.merge_heading_rad;
-      if (const double d = dp * dp + dh * dh; d < best_d) {
+      if (const double d = dp * dp + dh * dh; d < best_d || (d == best_d && s < best)) {
         best_d = d;
         best = s;
       }
+    };
+    // The buckets around the pose first give a small bound for the rest.
+    const int cx = bucket_column(pose.x), cy = bucket_row(pose.y);
+    for (int iy = std::max(cy - 1, 0); iy <= std::min(cy + 1, bucket_rows_ - 1); ++iy) {
+      for (int ix = std::max(cx - 1, 0); ix <= std::min(cx + 1, bucket_columns_ - 1); ++ix) {
+        for (StateId s = bucket_head_[static_cast<std::size_t>(iy) * bucket_columns_ + ix];
+             s != kNoState; s = bucket_next_[s]) {
+          consider(s);
+        }
+      }
     }
-    return best;
+    for (StateId s = 0; s < static_cast<StateId>(reps_.size()); ++s) consider(s);
+    return best == kNoState ? 0 : best;
   }
   int best = 0;
   double best_d = std::numeric_limits<double>::infinity();

@@ -53,7 +53,7 @@ void edt_1d(const double* f, int n, double* d, int* v, double* z) {
 }  // namespace
 
 DistanceField::DistanceField(const OccupancyGrid& grid, DistanceFieldOptions options)
-    : grid_(grid) {
+    : grid_(grid), cos_yaw_(std::cos(grid.origin().yaw)), sin_yaw_(std::sin(grid.origin().yaw)) {
   // Work on a grid with a one-cell ring so that the border can act as a wall.
   const int pad = 1;
   const int w = grid.width() + 2 * pad, h = grid.height() + 2 * pad;
@@ -68,7 +68,8 @@ DistanceField::DistanceField(const OccupancyGrid& grid, DistanceFieldOptions opt
         obstacle = options.border_is_obstacle;
       } else {
         const CellState s = grid.at(gx, gy);
-        obstacle = s == CellState::kOccupied || (options.unknown_is_obstacle && s == CellState::kUnknown);
+        obstacle =
+            s == CellState::kOccupied || (options.unknown_is_obstacle && s == CellState::kUnknown);
       }
       if (obstacle) f[idx(x, y)] = 0.0;
     }
@@ -101,7 +102,9 @@ double DistanceField::sample(int ix, int iy) const {
   return cell_m_[grid_.linear(ix, iy)];
 }
 
-double DistanceField::distance(const Vec2& p) const { return distance(p, nullptr); }
+double DistanceField::distance(const Vec2& p) const {
+  return distance(p, nullptr);
+}
 
 double DistanceField::distance(const Vec2& p, Vec2* gradient) const {
   const double res = grid_.resolution();
@@ -109,7 +112,7 @@ double DistanceField::distance(const Vec2& p, Vec2* gradient) const {
   if (cell_m_.empty()) return -res;
   // Local grid coordinates measured in cells from the centre of cell (0, 0).
   const GridOrigin& o = grid_.origin();
-  const double c = std::cos(o.yaw), s = std::sin(o.yaw);
+  const double c = cos_yaw_, s = sin_yaw_;
   const double dx = p.x() - o.x, dy = p.y() - o.y;
   const double gx = (c * dx + s * dy) / res - 0.5;
   const double gy = (-s * dx + c * dy) / res - 0.5;
@@ -118,8 +121,8 @@ double DistanceField::distance(const Vec2& p, Vec2* gradient) const {
   const double tx = gx - x0, ty = gy - y0;
   const double d00 = sample(x0, y0), d10 = sample(x0 + 1, y0);
   const double d01 = sample(x0, y0 + 1), d11 = sample(x0 + 1, y0 + 1);
-  const double d = (1 - tx) * (1 - ty) * d00 + tx * (1 - ty) * d10 + (1 - tx) * ty * d01 +
-                   tx * ty * d11;
+  const double d =
+      (1 - tx) * (1 - ty) * d00 + tx * (1 - ty) * d10 + (1 - tx) * ty * d01 + tx * ty * d11;
   if (gradient) {
     const double ddx = ((1 - ty) * (d10 - d00) + ty * (d11 - d01)) / res;
     const double ddy = ((1 - tx) * (d01 - d00) + tx * (d11 - d10)) / res;

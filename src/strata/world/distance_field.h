@@ -45,6 +45,8 @@ class DistanceField {
   OccupancyGrid grid_;
   std::vector<double> cell_m_;
   double far_m_ = 0.0;
+  // The grid's yaw as a rotation: every query needs it.
+  double cos_yaw_ = 1.0, sin_yaw_ = 0.0;
 };
 
 }  // namespace strata
