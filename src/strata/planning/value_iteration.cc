@@ -411,14 +411,24 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
   const auto rew = ts.successor_rewards();
   // The greedy policy breaks ties uniformly at random, as the learners do.
   // With time layers (planner.h) the maximising actions depend on the
-  // step's layer. They are found when a state first carries mass in a layer
-  // (few of the layers' |S| ever do) and kept: tied[tied_begin[l·n + s] ..
-  // + tied_count[...]) are those of s in layer l; tied_begin −1: not yet.
+  // step's layer. Layer l < last is used at step l only, where each live
+  // state is visited once: its ties are found there. The last (stationary)
+  // layer's are found when a state first carries mass in it and kept:
+  // tied[tied_begin[s] .. + tied_count[s]); tied_begin −1: not yet.
   const std::size_t layer_size = static_cast<std::size_t>(n) * ts.num_actions();
   const int layers = static_cast<int>(q.size() / layer_size);
-  std::vector<std::int32_t> tied_begin(static_cast<std::size_t>(layers) * n, -1);
-  std::vector<std::int32_t> tied_count(static_cast<std::size_t>(layers) * n, 0);
-  std::vector<ActionId> tied;
+  std::vector<std::int32_t> tied_begin(static_cast<std::size_t>(n), -1);
+  std::vector<std::int32_t> tied_count(static_cast<std::size_t>(n), 0);
+  std::vector<ActionId> tied, step_tied;
+  const auto find_ties = [&](std::span<const double> ql, StateId s, std::vector<ActionId>& out) {
+    const ActionId best = greedy_action(ts, ql, s);
+    if (best >= 0) {
+      const std::size_t row = static_cast<std::size_t>(s) * ts.num_actions();
+      for (ActionId a : ts.available_actions(s)) {
+        if (ql[row + a] == ql[row + best]) out.push_back(a);
+      }
+    }
+  };
   // Forward propagation of the state distribution; only states carrying mass are visited.
   std::vector<double> mass(n, 0.0), next_mass(n, 0.0);
   std::vector<StateId> live, next_live;
@@ -437,22 +447,25 @@ double greedy_expected_return(const PlanningProblem& problem, std::span<const do
       const double ms = mass[s];
       mass[s] = 0.0;
       if (ms == 0.0) continue;
-      const std::size_t ls = static_cast<std::size_t>(l) * n + s;
-      if (tied_begin[ls] < 0) {
-        tied_begin[ls] = static_cast<std::int32_t>(tied.size());
-        const ActionId best = greedy_action(ts, ql, s);
-        if (best >= 0) {
-          const std::size_t row = static_cast<std::size_t>(s) * ts.num_actions();
-          for (ActionId a : ts.available_actions(s)) {
-            if (ql[row + a] == ql[row + best]) tied.push_back(a);
-          }
+      const ActionId* acts = nullptr;
+      int ties = 0;
+      if (l == layers - 1) {
+        if (tied_begin[s] < 0) {
+          tied_begin[s] = static_cast<std::int32_t>(tied.size());
+          find_ties(ql, s, tied);
+          tied_count[s] = static_cast<std::int32_t>(tied.size()) - tied_begin[s];
         }
-        tied_count[ls] = static_cast<std::int32_t>(tied.size()) - tied_begin[ls];
+        acts = tied.data() + tied_begin[s];
+        ties = tied_count[s];
+      } else {
+        step_tied.clear();
+        find_ties(ql, s, step_tied);
+        acts = step_tied.data();
+        ties = static_cast<int>(step_tied.size());
       }
-      const int ties = tied_count[ls];
       if (ties == 0) continue;
-      for (std::int32_t t = tied_begin[ls]; t < tied_begin[ls] + ties; ++t) {
-        const ActionId a = tied[t];
+      for (int t = 0; t < ties; ++t) {
+        const ActionId a = acts[t];
         for (std::int32_t i = ts.begin(s, a), e = ts.end(s, a); i < e; ++i) {
           const bool refused = mask[to[i]] != 0;
           const StateId nx = refused ? s : to[i];
