@@ -3,6 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include "strata/core/rng.h"
 #include "strata/planning/abstraction.h"
+#include "strata/planning/person_penalty.h"
 #include "strata/planning/planner.h"
 #include "strata/planning/value_iteration.h"
 #include "strata/scenario/scenario.h"
@@ -136,6 +138,39 @@ void BM_TimeExpandedOptimumKitchen(benchmark::State& state, int mode) {
 BENCHMARK_CAPTURE(BM_TimeExpandedOptimumKitchen, no_persons, 0)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TimeExpandedOptimumKitchen, persons, 1)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TimeExpandedOptimumKitchen, full_induction, 2)->Unit(benchmark::kMillisecond);
+
+// The persons' penalties of one replan on the kitchen's Σ: the scenario's
+// persons walking their routes and `ways` persons standing on their ways, over
+// the planning horizon (person_forecast_s in steps of T).
+void BM_PersonPenaltiesKitchen(benchmark::State& state) {
+  const Kitchen& k = kitchen();
+  const PlanningConfig& pc = k.scenario.planning;
+  const double step = k.abstraction.params().primitive_time_s;
+  const int steps = static_cast<int>(std::ceil(pc.person_forecast_s / step));
+  std::vector<RouteForecast> forecasts;
+  for (const PersonSpec& p : k.scenario.persons) {
+    forecasts.push_back(forecast_route(p.route, p.loop, 0.5 * (p.speed_min_m_s + p.speed_max_m_s),
+                                       0.5 * (p.dwell_min_s + p.dwell_max_s), p.radius_m, step,
+                                       steps));
+  }
+  const int ways = static_cast<int>(state.range(0));
+  for (int i = 0; i < ways; ++i) {
+    // Spread over the kitchen's floor (about 5 m x 6 m).
+    const Vec2 at(0.5 + 4.0 * (i % 5) / 5.0, 0.5 + 5.0 * (i / 5 % 5) / 5.0);
+    forecasts.push_back({.positions = std::vector<Vec2>(static_cast<std::size_t>(steps) + 1, at),
+                         .step_s = step,
+                         .radius_m = 0.25});
+  }
+  for (auto _ : state) {
+    const StepPenalties pen =
+        person_penalties(k.abstraction, forecasts, pc.person_penalty, pc.person_margin_m);
+    benchmark::DoNotOptimize(pen.row(0));
+  }
+  state.counters["states"] = k.abstraction.system().num_states();
+  state.counters["forecasts"] = static_cast<double>(forecasts.size());
+  state.counters["steps"] = steps;
+}
+BENCHMARK(BM_PersonPenaltiesKitchen)->Arg(0)->Arg(20)->Unit(benchmark::kMicrosecond);
 
 void BM_AbstractionBuildKitchen(benchmark::State& state) {
   const Kitchen& k = kitchen();
