@@ -88,7 +88,8 @@ CellBuckets::CellBuckets(const Abstraction& abstraction) {
     y1 = std::max(y1, centre[rank].y());
   }
   // About one cell per bucket: a grid's cells are cell_size_m apart, a
-  // lattice's representatives at least about merge_distance_m.
+  // lattice's representatives at least about merge_distance_m (a millimetre
+  // at least, far below any robot's cell, so that a bucket has a size).
   bucket_m_ = std::max(abstraction.is_lattice() ? abstraction.params().merge_distance_m
                                                 : abstraction.params().cell_size_m,
                        1e-3);
