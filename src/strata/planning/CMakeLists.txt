@@ -11,6 +11,7 @@ strata_add_library(planning
     prioritized_sweeping.cc
     q_experience.cc
     replanner.cc
+    table_memory.cc
     time_expanded_dp.cc
     transition_system.cc
     value_iteration.cc
@@ -23,6 +24,7 @@ strata_add_test(strata_planning_test
     test/convergence_test.cc
     test/learners_test.cc
     test/mdp_file_test.cc
+    test/person_penalty_exact_test.cc
     test/person_penalty_test.cc
     test/planner_test.cc
     test/q_experience_test.cc
