@@ -667,6 +667,9 @@ class PlannerComponent final : public Component {
                    .goal = goal_name_,
                    .learner = learner_};
     PlanResult result;
+    // The table the plan is grounded on: the leg's learned one, which a new
+    // leg hands on to its replanner (moved: on a plaza's Σ it is tens of MB).
+    const std::vector<double>* plan_q = &result.q;
     std::vector<StateId> blocked;
     if (fresh) {
       if (pc.init == "static") problem.initial_q = model_->static_solution.q;
@@ -679,16 +682,23 @@ class PlannerComponent final : public Component {
       const int episodes = cfg.leg_episodes >= 0 ? cfg.leg_episodes : pc.episodes;
       result = make_planner(learner_, lo)
                    ->solve(problem, {.max_episodes = episodes, .track_greedy_return = false}, rng_);
-      replanner_ = std::make_unique<Replanner>(model_->system, make_planner(learner_, lo), result.q,
-                                               pc.max_steps, L.params.obstacle_reward);
+      if (!result.q.empty()) {
+        replanner_ = std::make_unique<Replanner>(model_->system, make_planner(learner_, lo),
+                                                 std::move(result.q), pc.max_steps,
+                                                 L.params.obstacle_reward);
+        plan_q = &replanner_->q();
+      } else {
+        replanner_ = std::make_unique<Replanner>(model_->system, make_planner(learner_, lo),
+                                                 result.q, pc.max_steps, L.params.obstacle_reward);
+      }
       if (ctx_.experience != nullptr && result.status == PlanStatus::kOk) {
         // The stationary (last) time layer: the part that does not depend
         // on this leg's forecasts.
         const int ns = model_->system.num_states(), na = model_->system.num_actions();
         const std::size_t layer = static_cast<std::size_t>(ns) * static_cast<std::size_t>(na);
-        if (result.q.size() >= layer) {
+        if (plan_q->size() >= layer) {
           ctx_.experience->keep_q_table(experience_key(), ns, na,
-                                        std::span<const double>(result.q).last(layer));
+                                        std::span<const double>(*plan_q).last(layer));
         }
       }
     } else {
@@ -742,7 +752,7 @@ class PlannerComponent final : public Component {
       GroundedPlan g;
       if (a.is_lattice()) {
         // δ is exact from the representatives: the plan is walked on Σ.
-        g = lattice_plan(a, problem, result.q, start);
+        g = lattice_plan(a, problem, *plan_q, start);
         if (!g.reached_goal && blocked.empty()) {
           // As on the grid below: the static solution when the persons'
           // penalties left no plan that reaches the goal.
@@ -757,7 +767,7 @@ class PlannerComponent final : public Component {
           const Vec2 c = a.state_center(start);
           from = {c.x(), c.y(), pose.phi};
         }
-        g = ground_greedy_plan(a, problem, result.q, from);
+        g = ground_greedy_plan(a, problem, *plan_q, from);
         if (!g.reached_goal && blocked.empty()) {
           // Ground the static solution when learning with the persons'
           // penalties did not reach the goal in the continuous dynamics
