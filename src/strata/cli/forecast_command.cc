@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include "strata/core/error.h"
 #include "strata/core/rng.h"
 #include "strata/hybrid/person.h"
+#include "strata/report/flow_map_figure.h"
 #include "strata/scenario/scenario.h"
 #include "strata/world/pedestrian_tracks.h"
 
@@ -33,6 +35,8 @@ struct ForecastArgs {
   std::string scenario;  ///< also score on the scenario's synthetic persons
   double duration_s = 600.0;
   std::uint64_t seed = 1;
+  bool no_flow = false;
+  std::string flow_map_png;  ///< the map learned from each recording, drawn
 };
 
 nlohmann::json error_json(const DisplacementError& e) {
@@ -47,13 +51,33 @@ nlohmann::json score_json(const ForecastScore& s, bool with_file) {
   j["most_likely"] = error_json(s.most_likely);
   j["best_of_k"] = {{"k", s.k}, {"ade_m", s.best_of_k.ade_m}, {"fde_m", s.best_of_k.fde_m}};
   j["us_per_person"] = s.us_per_person;
+  if (s.has_flow) j["flow"] = error_json(s.flow);
+  j["calibration"] = nlohmann::json::array();
+  for (const CalibrationPoint& c : s.calibration) {
+    j["calibration"].push_back(
+        {{"horizon_s", c.horizon_s}, {"coverage", c.coverage}, {"radius_m", c.radius_m}});
+  }
   return j;
 }
 
 void print_row(const std::string& name, const ForecastScore& s) {
-  std::printf("%-34s %7d %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %8.2f\n", name.c_str(), s.windows,
-              s.cv.ade_m, s.cv.fde_m, s.most_likely.ade_m, s.most_likely.fde_m, s.best_of_k.ade_m,
-              s.best_of_k.fde_m, s.us_per_person);
+  std::printf("%-34s %7d %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %8.2f\n", name.c_str(),
+              s.windows, s.cv.ade_m, s.cv.fde_m, s.most_likely.ade_m, s.most_likely.fde_m,
+              s.best_of_k.ade_m, s.best_of_k.fde_m, s.flow.ade_m, s.flow.fde_m, s.us_per_person);
+  for (const CalibrationPoint& c : s.calibration) {
+    std::printf("%-34s   radius at %.1f s: %.2f m holds %.3f of the true positions\n", "",
+                c.horizon_s, c.radius_m, c.coverage);
+  }
+}
+
+// The PNG of scene i of n: the path as given for one scene, else the
+// scene's file stem before the extension.
+std::string flow_map_path(const std::string& png, const std::string& scene, std::size_t n) {
+  if (n == 1) return png;
+  const std::filesystem::path p(png);
+  return (p.parent_path() / (p.stem().string() + "_" +
+                             std::filesystem::path(scene).stem().string() + p.extension().string()))
+      .string();
 }
 
 // The scenario's persons walked for duration_s by their automata (blind to
@@ -93,11 +117,21 @@ int run_forecast(const ForecastArgs& a) {
     throw InputError({}, "--max-speed-mps", "must be a positive speed");
   }
   const TrackFileOptions options{.frame_s = a.frame_s, .max_speed_mps = a.max_speed_mps};
-  const ForecastProtocol protocol{.obs = a.obs, .pred = a.pred};
+  if (!a.flow_map_png.empty() && a.tracks.empty()) {
+    throw InputError({}, "--flow-map", "needs track files to learn the map from");
+  }
+  const ForecastProtocol protocol{.obs = a.obs, .pred = a.pred, .flow_map = !a.no_flow};
   const PersonForecaster forecaster;
   std::vector<ForecastScore> scenes;
   for (const std::string& file : a.tracks) {
-    scenes.push_back(score_forecasts(load_pedestrian_tracks(file, options), protocol, forecaster));
+    const PedestrianTracks tracks = load_pedestrian_tracks(file, options);
+    FlowMap learned;
+    scenes.push_back(score_forecasts(tracks, protocol, forecaster, &learned));
+    if (!a.flow_map_png.empty()) {
+      if (learned.empty()) throw InputError({file, 0, 0}, "--flow-map", "no person walks there");
+      write_flow_map_png(learned, "map of dynamics: " + file,
+                         flow_map_path(a.flow_map_png, file, a.tracks.size()));
+    }
   }
   const ForecastScore total = total_score(scenes);
   // Synthetic persons: 1.6 s observed through the scenario's measurement
@@ -116,6 +150,7 @@ int run_forecast(const ForecastArgs& a) {
       p.pred = std::max(1, static_cast<int>(std::lround(horizon_s / tracks.frame_s)));
       p.observation_noise_m = sc.measurement_noise_m;
       p.noise_seed = a.seed;
+      p.flow_map = !a.no_flow;
       synthetic.emplace_back(horizon_s, score_forecasts(tracks, p, forecaster));
     }
   }
@@ -134,10 +169,10 @@ int run_forecast(const ForecastArgs& a) {
   }
   std::printf("windows of %d observed + %d predicted frames of %.2f s, stride 1 frame\n", a.obs,
               a.pred, a.frame_s);
-  std::printf("%-34s %7s %13s %13s %13s %8s\n", "", "", "constant vel.", "most likely",
-              ("best of " + std::to_string(total.k)).c_str(), "");
-  std::printf("%-34s %7s %6s %6s %6s %6s %6s %6s %8s\n", "scene", "windows", "ADE", "FDE", "ADE",
-              "FDE", "ADE", "FDE", "us/pers.");
+  std::printf("%-34s %7s %13s %13s %13s %13s %8s\n", "", "", "constant vel.", "most likely",
+              ("best of " + std::to_string(total.k)).c_str(), "flow", "");
+  std::printf("%-34s %7s %6s %6s %6s %6s %6s %6s %6s %6s %8s\n", "scene", "windows", "ADE", "FDE",
+              "ADE", "FDE", "ADE", "FDE", "ADE", "FDE", "us/pers.");
   for (const ForecastScore& s : scenes) print_row(s.file, s);
   print_row("total", total);
   for (const auto& [horizon_s, s] : synthetic) {
@@ -155,7 +190,9 @@ void add_forecast_command(CLI::App& app, int& exit_code) {
       "score the person forecast on recorded pedestrian tracks (CSV frame,id,x_m,y_m):\n"
       "windows of --obs observed and --pred predicted frames, every person present in all\n"
       "of them, stride one frame; ADE/FDE of constant velocity (last displacement), of the\n"
-      "forecast's most likely hypothesis and of the best of its K hypotheses");
+      "forecast's most likely hypothesis, of the best of its K hypotheses and of the flow\n"
+      "hypothesis (the map of dynamics learned online from the frames before each window),\n"
+      "and the calibration of the most likely hypothesis' 90 % radius at 1.2, 2.4, 4.8 s");
   cmd->add_option("TRACKS", args->tracks, "track files (e.g. data/pedestrians/*.csv)");
   cmd->add_option("--scenario", args->scenario,
                   "also score on this scenario's synthetic persons ('kitchen': built in): 1.6 s "
@@ -172,6 +209,11 @@ void add_forecast_command(CLI::App& app, int& exit_code) {
                   "a track faster than this between two frames is refused, m/s")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print the results as JSON");
+  cmd->add_flag("--no-flow", args->no_flow,
+                "no map of dynamics (no flow hypothesis): the forecast from the track alone");
+  cmd->add_option("--flow-map", args->flow_map_png,
+                  "draw the map of dynamics learned from each recording as PNG (with several "
+                  "track files: the file's stem is appended to the name)");
   cmd->callback([args, &exit_code] { exit_code = run_forecast(*args); });
 }
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "strata/control/flow_map.h"
+
 namespace strata {
 
 PersonTracker::PersonTracker(const PredictionConfig& config, double measurement_noise_m,
@@ -193,112 +195,225 @@ Vec2 rotate(const Vec2& v, double a) {
 
 }  // namespace
 
+PersonForecaster::Motion PersonForecaster::motion(std::span<const Vec2> positions,
+                                                  std::span<const double> times_s) const {
+  Motion m;
+  const std::size_t n = positions.size();
+  if (n < 2) return m;
+  const std::size_t first = n - velocity_points(positions, times_s);
+  m.v = ls_velocity(positions, times_s, first);
+  // The turn seen: heading of the newest window against the window before.
+  if (first >= 1) {
+    const std::size_t end0 = first + 1;  // the windows share one observation
+    const std::size_t first0 = window_start(times_s, end0, c_.velocity_window_s);
+    const Vec2 v0 = ls_velocity(positions.first(end0), times_s.first(end0), first0);
+    const double dt =
+        0.5 * ((times_s[n - 1] + times_s[first]) - (times_s[end0 - 1] + times_s[first0]));
+    if (dt > 1e-9 && v0.norm() >= kHeadingSpeed && m.v.norm() >= kHeadingSpeed) {
+      const double a = std::atan2(v0.x() * m.v.y() - v0.y() * m.v.x(), v0.dot(m.v));
+      m.turn_rate = std::clamp(a / dt, -c_.max_turn_rate_rad_s, c_.max_turn_rate_rad_s);
+    }
+  }
+  return m;
+}
+
+void PersonForecaster::rollout(HypothesisKind kind, const Vec2& p0, const Motion& m, int steps,
+                               double step_s, std::vector<Vec2>& out) const {
+  const std::size_t np = static_cast<std::size_t>(std::max(steps, 0)) + 1;
+  out.resize(np);
+  out[0] = p0;
+  const Vec2& v = m.v;
+  const double speed = v.norm();
+  const double fade = c_.speed_fade_s;
+  // ∫ e^{−s/fade} ds over [0, τ]: the distance at a fading speed.
+  auto reach = [&](double tau) {
+    return std::isfinite(fade) ? fade * (1.0 - std::exp(-tau / fade)) : tau;
+  };
+  switch (kind) {
+    case HypothesisKind::kStop:
+      for (std::size_t j = 1; j < np; ++j) out[j] = p0;
+      break;
+    case HypothesisKind::kConstantVelocity:
+    case HypothesisKind::kVeerLeft:
+    case HypothesisKind::kVeerRight: {
+      const double a = kind == HypothesisKind::kVeerLeft    ? c_.veer_rad
+                       : kind == HypothesisKind::kVeerRight ? -c_.veer_rad
+                                                            : 0.0;
+      const Vec2 u = a == 0.0 ? v : rotate(v, a);
+      for (std::size_t j = 1; j < np; ++j) out[j] = p0 + reach(static_cast<double>(j) * step_s) * u;
+      break;
+    }
+    case HypothesisKind::kSlowDown: {
+      const double stop_s = speed / std::max(c_.slow_down_m_s2, 1e-9);
+      const Vec2 dir = v / std::max(speed, 1e-12);
+      for (std::size_t j = 1; j < np; ++j) {
+        const double tau = std::min(static_cast<double>(j) * step_s, stop_s);
+        out[j] = p0 + (speed * tau - 0.5 * c_.slow_down_m_s2 * tau * tau) * dir;
+      }
+      break;
+    }
+    case HypothesisKind::kAlongWay: {
+      // Heading θ(τ) = θ0 + ω0·T(1 − e^{−τ/T}); positions by the midpoint rule.
+      const double th0 = std::atan2(v.y(), v.x());
+      const double tf = std::max(c_.turn_fade_s, 1e-9);
+      Vec2 at = p0;
+      double prev_angle = 0.0;
+      for (std::size_t j = 1; j < np; ++j) {
+        const double tau = static_cast<double>(j) * step_s;
+        const double angle = m.turn_rate * tf * (1.0 - std::exp(-tau / tf));
+        const double mid = th0 + 0.5 * (angle + prev_angle);
+        at += (speed * step_s) * Vec2(std::cos(mid), std::sin(mid));
+        out[j] = at;
+        prev_angle = angle;
+      }
+      break;
+    }
+    case HypothesisKind::kFlow: {
+      // CLiFF-guided (after Zhu et al. 2023): each step the heading is blended
+      // with the map's direction that agrees with it, at the point the step
+      // crosses, in proportion to the evidence there; the speed is the
+      // person's own (fading as the most likely hypothesis' does).
+      Vec2 h = speed > 1e-12 ? Vec2(v / speed) : Vec2(Vec2::Zero());
+      const double pull = 1.0 - std::exp(-step_s / std::max(c_.flow_align_s, 1e-9));
+      Vec2 at = p0;
+      double done = 0.0;
+      for (std::size_t j = 1; j < np; ++j) {
+        const double to = speed * reach(static_cast<double>(j) * step_s);
+        const double ds = to - done;
+        done = to;
+        if (flow_ != nullptr && speed >= kHeadingSpeed) {
+          const FlowGuide g = flow_->guide(at + 0.5 * ds * h, h);
+          if (g.evidence > 0.0) {
+            const double a = pull * g.evidence / (g.evidence + c_.flow_evidence);
+            const Vec2 blended = (1.0 - a) * h + a * g.direction;
+            const double len = blended.norm();
+            if (len > 1e-9) h = blended / len;
+          }
+        }
+        at += ds * h;
+        out[j] = at;
+      }
+      break;
+    }
+  }
+}
+
+void PersonForecaster::hypothesis(HypothesisKind kind, std::span<const Vec2> positions,
+                                  std::span<const double> times_s, int steps, double step_s,
+                                  std::vector<Vec2>& out) const {
+  rollout(kind, positions.back(), motion(positions, times_s), steps, step_s, out);
+}
+
 void PersonForecaster::forecast(std::span<const Vec2> positions, std::span<const double> times_s,
                                 int steps, double step_s, PersonForecast& out) const {
   const std::size_t n = positions.size();
   const Vec2 p0 = positions[n - 1];
   out.t0_s = times_s[n - 1];
   out.step_s = step_s;
-  const std::size_t np = static_cast<std::size_t>(std::max(steps, 0)) + 1;
 
-  Vec2 v = Vec2::Zero();
-  double turn_rate = 0.0;
-  if (n >= 2) {
-    const std::size_t first = n - velocity_points(positions, times_s);
-    v = ls_velocity(positions, times_s, first);
-    // The turn seen: heading of the newest window against the window before.
-    if (first >= 1) {
-      const std::size_t end0 = first + 1;  // the windows share one observation
-      const std::size_t first0 = window_start(times_s, end0, c_.velocity_window_s);
-      const Vec2 v0 = ls_velocity(positions.first(end0), times_s.first(end0), first0);
-      const double dt =
-          0.5 * ((times_s[n - 1] + times_s[first]) - (times_s[end0 - 1] + times_s[first0]));
-      if (dt > 1e-9 && v0.norm() >= kHeadingSpeed && v.norm() >= kHeadingSpeed) {
-        const double a = std::atan2(v0.x() * v.y() - v0.y() * v.x(), v0.dot(v));
-        turn_rate = std::clamp(a / dt, -c_.max_turn_rate_rad_s, c_.max_turn_rate_rad_s);
-      }
-    }
-  }
-  const double speed = v.norm();
+  const Motion m = motion(positions, times_s);
+  const double speed = m.v.norm();
   const bool standing = speed < c_.standing_speed_m_s;
+  const bool flow = flow_ != nullptr && !flow_->empty() && !standing;
 
   struct Spec {
     HypothesisKind kind;
-    double weight;
+    double log_weight;
   };
-  std::array<Spec, 6> spec{};
+  std::array<Spec, kHypothesisKinds> spec{};
   std::size_t k = 0;
+  auto add = [&](HypothesisKind kind, double prior) {
+    if (prior > 0.0) spec[k++] = {kind, std::log(prior)};
+  };
   if (standing) {
-    spec[k++] = {HypothesisKind::kStop, c_.weight_stop_standing};
-    spec[k++] = {HypothesisKind::kConstantVelocity, 1.0 - c_.weight_stop_standing};
+    add(HypothesisKind::kStop, c_.weight_stop_standing);
+    add(HypothesisKind::kConstantVelocity, 1.0 - c_.weight_stop_standing);
   } else {
-    spec[k++] = {HypothesisKind::kConstantVelocity, c_.weight_cv};
-    spec[k++] = {HypothesisKind::kAlongWay, c_.weight_along_way};
-    spec[k++] = {HypothesisKind::kVeerLeft, c_.weight_veer};
-    spec[k++] = {HypothesisKind::kVeerRight, c_.weight_veer};
-    spec[k++] = {HypothesisKind::kSlowDown, c_.weight_slow_down};
-    spec[k++] = {HypothesisKind::kStop, c_.weight_stop};
+    add(HypothesisKind::kConstantVelocity, c_.weight_cv);
+    if (flow) add(HypothesisKind::kFlow, c_.weight_flow);
+    add(HypothesisKind::kAlongWay, c_.weight_along_way);
+    add(HypothesisKind::kVeerLeft, c_.weight_veer);
+    add(HypothesisKind::kVeerRight, c_.weight_veer);
+    add(HypothesisKind::kSlowDown, c_.weight_slow_down);
+    add(HypothesisKind::kStop, c_.weight_stop);
   }
-  k = std::min<std::size_t>(k, static_cast<std::size_t>(std::max(c_.max_hypotheses, 1)));
-  std::stable_sort(spec.begin(), spec.begin() + static_cast<std::ptrdiff_t>(k),
-                   [](const Spec& a, const Spec& b) { return a.weight > b.weight; });
-  double total = 0.0;
-  for (std::size_t i = 0; i < k; ++i) total += spec[i].weight;
+  if (k == 0) add(HypothesisKind::kConstantVelocity, 1.0);
 
-  out.hypotheses.resize(k);
-  const double fade = c_.speed_fade_s;
-  for (std::size_t i = 0; i < k; ++i) {
-    ForecastHypothesis& h = out.hypotheses[i];
-    h.kind = spec[i].kind;
-    h.weight = total > 0.0 ? spec[i].weight / total : 1.0 / static_cast<double>(k);
-    h.positions.resize(np);
-    h.positions[0] = p0;
-    switch (h.kind) {
-      case HypothesisKind::kStop:
-        for (std::size_t j = 1; j < np; ++j) h.positions[j] = p0;
-        break;
-      case HypothesisKind::kConstantVelocity:
-      case HypothesisKind::kVeerLeft:
-      case HypothesisKind::kVeerRight: {
-        const double a = h.kind == HypothesisKind::kVeerLeft    ? c_.veer_rad
-                         : h.kind == HypothesisKind::kVeerRight ? -c_.veer_rad
-                                                                : 0.0;
-        const Vec2 u = a == 0.0 ? v : rotate(v, a);
-        for (std::size_t j = 1; j < np; ++j) {
-          const double tau = static_cast<double>(j) * step_s;
-          // ∫ e^{−s/fade} ds over [0, τ]: the distance at a fading speed.
-          const double reach = std::isfinite(fade) ? fade * (1.0 - std::exp(-tau / fade)) : tau;
-          h.positions[j] = p0 + reach * u;
+  // The backtest: forecast the newest backtest_s from the observations
+  // before it (at least three to fit a velocity on), score it with the
+  // Gaussian likelihood. Observations are taken as evenly spaced over it.
+  if (n >= 4) {
+    std::size_t cut = n - 2;
+    while (cut > 2 && times_s[n - 1] - times_s[cut] < c_.backtest_s - 1e-9) --cut;
+    const int bsteps = static_cast<int>(n - 1 - cut);
+    const double bstep = (times_s[n - 1] - times_s[cut]) / bsteps;
+    if (bstep > 0.0) {
+      const Motion mb = motion(positions.first(cut + 1), times_s.first(cut + 1));
+      thread_local std::vector<Vec2> back;
+      for (std::size_t i = 0; i < k; ++i) {
+        rollout(spec[i].kind, positions[cut], mb, bsteps, bstep, back);
+        double ll = 0.0;
+        for (int j = 1; j <= bsteps; ++j) {
+          const double s = sigma(j * bstep);
+          ll -= (back[static_cast<std::size_t>(j)] - positions[cut + static_cast<std::size_t>(j)])
+                    .squaredNorm() /
+                (2.0 * s * s);
         }
-        break;
-      }
-      case HypothesisKind::kSlowDown: {
-        const double stop_s = speed / std::max(c_.slow_down_m_s2, 1e-9);
-        const Vec2 dir = v / std::max(speed, 1e-12);
-        for (std::size_t j = 1; j < np; ++j) {
-          const double tau = std::min(static_cast<double>(j) * step_s, stop_s);
-          h.positions[j] = p0 + (speed * tau - 0.5 * c_.slow_down_m_s2 * tau * tau) * dir;
-        }
-        break;
-      }
-      case HypothesisKind::kAlongWay: {
-        // Heading θ(τ) = θ0 + ω0·T(1 − e^{−τ/T}); positions by the midpoint rule.
-        const double th0 = std::atan2(v.y(), v.x());
-        const double tf = std::max(c_.turn_fade_s, 1e-9);
-        Vec2 at = p0;
-        double prev_angle = 0.0;
-        for (std::size_t j = 1; j < np; ++j) {
-          const double tau = static_cast<double>(j) * step_s;
-          const double angle = turn_rate * tf * (1.0 - std::exp(-tau / tf));
-          const double mid = th0 + 0.5 * (angle + prev_angle);
-          at += (speed * step_s) * Vec2(std::cos(mid), std::sin(mid));
-          h.positions[j] = at;
-          prev_angle = angle;
-        }
-        break;
+        spec[i].log_weight += ll;
       }
     }
   }
+  std::stable_sort(spec.begin(), spec.begin() + static_cast<std::ptrdiff_t>(k),
+                   [](const Spec& a, const Spec& b) { return a.log_weight > b.log_weight; });
+  k = std::min<std::size_t>(k, static_cast<std::size_t>(std::max(c_.max_hypotheses, 1)));
+  const double top = spec[0].log_weight;
+  double total = 0.0;
+  for (std::size_t i = 0; i < k; ++i) total += std::exp(spec[i].log_weight - top);
+
+  out.hypotheses.resize(k);
+  for (std::size_t i = 0; i < k; ++i) {
+    ForecastHypothesis& h = out.hypotheses[i];
+    h.kind = spec[i].kind;
+    h.weight = std::exp(spec[i].log_weight - top) / total;
+    rollout(h.kind, p0, m, steps, step_s, h.positions);
+    h.uncertainty_m.resize(h.positions.size());
+    for (std::size_t j = 0; j < h.positions.size(); ++j) {
+      const double tau = static_cast<double>(j) * step_s;
+      // 2.146 = √(−2 ln 0.1): the 90 % radius of an isotropic 2-D Gaussian.
+      const double q = calibration_ != nullptr ? calibration_->factor(h.kind, tau) : 2.146;
+      h.uncertainty_m[j] = q * sigma(tau);
+    }
+  }
+}
+
+ForecastCalibration::ForecastCalibration(double coverage, double rate)
+    : coverage_(coverage), rate_(rate) {
+  if (!(coverage > 0.0 && coverage < 1.0) || !(rate > 0.0) || !std::isfinite(rate)) {
+    throw std::invalid_argument("calibration coverage must be in (0, 1) and its rate positive");
+  }
+  // Start from the Gaussian's own radius at that coverage: √(−2 ln(1 − p)).
+  const double q0 = std::log(std::sqrt(-2.0 * std::log(1.0 - coverage)));
+  for (auto& row : log_q_) row.fill(q0);
+}
+
+namespace {
+int bucket_of(double tau_s) {
+  const int b = static_cast<int>(std::lround(tau_s / ForecastCalibration::kBucketS)) - 1;
+  return std::clamp(b, 0, ForecastCalibration::kBuckets - 1);
+}
+}  // namespace
+
+double ForecastCalibration::factor(HypothesisKind kind, double tau_s) const {
+  return std::exp(
+      log_q_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(bucket_of(tau_s))]);
+}
+
+void ForecastCalibration::update(HypothesisKind kind, double tau_s, double error_m,
+                                 double sigma_m) {
+  if (!std::isfinite(error_m) || !(sigma_m > 0.0)) return;
+  double& lq = log_q_[static_cast<std::size_t>(kind)][static_cast<std::size_t>(bucket_of(tau_s))];
+  const bool missed = error_m > std::exp(lq) * sigma_m;
+  lq += rate_ * ((missed ? 1.0 : 0.0) - (1.0 - coverage_));
 }
 
 }  // namespace strata

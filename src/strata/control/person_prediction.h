@@ -30,7 +30,9 @@ namespace strata {
 
 /// Options of PersonForecaster. The defaults were tuned on the first half of
 /// each recorded scene (data/pedestrians/, frames before the middle one) and
-/// are reported on both scenes whole (`strata forecast`).
+/// are reported on both scenes whole (`strata forecast`); the parameters of
+/// the flow hypothesis, of the Bayesian weights and of the uncertainty radii
+/// were fitted on the windows of the first half of eth_hotel alone.
 struct ForecastConfig {
   /// The turn rate of the along-way hypothesis compares the heading of the
   /// newest this-long stretch of track with the one before: 2-3 steps of a
@@ -65,38 +67,118 @@ struct ForecastConfig {
   /// Deceleration of the slow-down hypothesis, m/s² (a comfortable stop of a
   /// walking pedestrian takes 2-3 s from 1.3 m/s).
   double slow_down_m_s2 = 0.5;
-  /// Prior weights of the hypotheses of a walking person (normalised).
+  /// The flow hypothesis turns its heading towards the map's direction with
+  /// this time constant, s, at full evidence (a person's heading follows a
+  /// bend of the lane within a stride or two).
+  double flow_align_s = 1.0;
+  /// Evidence (pooled observations) at which the map's direction has half
+  /// its pull: a lane seen walked a few times.
+  double flow_evidence = 4.0;
+  /// Prior weights of the hypotheses of a walking person (normalised with
+  /// the backtest likelihood: the posterior is the weight).
   double weight_cv = 0.40;
+  double weight_flow = 0.3;
   double weight_along_way = 0.2;
   double weight_veer = 0.12;  ///< each side
   double weight_slow_down = 0.08;
   double weight_stop = 0.08;
   /// Weight of the stop hypothesis of a standing person.
   double weight_stop_standing = 0.7;
+  /// The likelihood of a hypothesis is that of the person's newest this-long
+  /// stretch of observations, forecast by the hypothesis from the ones
+  /// before (three 0.4 s frames: as long as the velocity fit is, so that a
+  /// window of 8 observations keeps 5 to fit on).
+  double backtest_s = 1.2;
+  /// The residual of a forecast τ ahead is taken as isotropic Gaussian with
+  /// σ(τ) = sigma0 + sigma_rate·τ: the few centimetres of annotation noise
+  /// plus the spread of heading and speed changes growing with the horizon.
+  /// The backtest's likelihood uses it, and it scales the uncertainty radii.
+  double sigma0_m = 0.1;
+  double sigma_rate_m_s = 0.25;
   int max_hypotheses = 6;  ///< K
 };
 
+/// Online calibration of the uncertainty radii (adaptive conformal
+/// prediction, Gibbs & Candès 2021): per hypothesis kind and horizon, a
+/// factor q on σ(τ) that is raised after every true position it missed and
+/// lowered after every one it held, so that in the long run the share held
+/// is `coverage`. It learns only from forecasts whose truth is known
+/// (update()), so a scoring that feeds it only matured windows never peeks.
+class ForecastCalibration {
+ public:
+  /// Horizon buckets of 0.4 s (the recordings' frame) up to 12 (4.8 s);
+  /// longer horizons share the last bucket.
+  static constexpr int kBuckets = 12;
+  static constexpr double kBucketS = 0.4;
+  /// rate: step of log q per update (a miss raises q by rate·coverage, a
+  /// hit lowers it by rate·(1 − coverage)).
+  explicit ForecastCalibration(double coverage = 0.9, double rate = 0.05);
+  /// The factor on σ(τ) for `kind` at horizon tau_s.
+  double factor(HypothesisKind kind, double tau_s) const;
+  /// One true position `error_m` from where `kind` put it, tau_s ahead;
+  /// `sigma_m` is the σ(τ) the radius was made of.
+  void update(HypothesisKind kind, double tau_s, double error_m, double sigma_m);
+  double coverage() const { return coverage_; }
+
+ private:
+  double coverage_, rate_;
+  std::array<std::array<double, kBuckets>, kHypothesisKinds> log_q_{};
+};
+
+class FlowMap;
+
 /// Forecasts a person from its observed positions (newest last, times
-/// strictly increasing). Only what is observed is used.
+/// strictly increasing). Only what is observed is used, and the map of
+/// dynamics and the calibration when given.
+///
+/// Weights: every hypothesis forecasts the person's newest backtest_s of
+/// observations from the ones before; its weight is its prior times the
+/// Gaussian likelihood of those observations (σ(τ) per step), normalised
+/// over the hypotheses (a Bayesian update over the recent observations).
+/// The K most probable are kept and renormalised.
 class PersonForecaster {
  public:
   explicit PersonForecaster(ForecastConfig config = {}) : c_(config) {}
 
   /// Fills `out` (reusing its storage) with at most max_hypotheses
   /// hypotheses of `steps` + 1 positions each, step_s apart, from the newest
-  /// observation on. With a single observation every hypothesis stands.
+  /// observation on, each with its uncertainty radii. With a single
+  /// observation every hypothesis stands.
   /// Precondition: positions.size() == times_s.size() ≥ 1, steps ≥ 0, step_s > 0.
   void forecast(std::span<const Vec2> positions, std::span<const double> times_s, int steps,
                 double step_s, PersonForecast& out) const;
+  /// One hypothesis alone (scoring a kind that may not be among the K).
+  void hypothesis(HypothesisKind kind, std::span<const Vec2> positions,
+                  std::span<const double> times_s, int steps, double step_s,
+                  std::vector<Vec2>& out) const;
+
+  /// The map of dynamics the flow hypothesis follows (not owned; nullptr:
+  /// no flow hypothesis). The map may change between calls.
+  void set_flow_map(const FlowMap* map) { flow_ = map; }
+  /// The calibration of the uncertainty radii (not owned; nullptr: the
+  /// Gaussian's own 90 % radius, 2.15·σ(τ)).
+  void set_calibration(const ForecastCalibration* calibration) { calibration_ = calibration; }
 
   const ForecastConfig& config() const { return c_; }
+  /// σ(τ) of config().
+  double sigma(double tau_s) const { return c_.sigma0_m + c_.sigma_rate_m_s * tau_s; }
 
  private:
   static constexpr int kBacktestSteps = 2;
   static constexpr int kBacktestFolds = 3;
+  struct Motion {
+    Vec2 v = Vec2::Zero();
+    double turn_rate = 0.0;
+  };
   std::size_t velocity_points(std::span<const Vec2> p, std::span<const double> t) const;
+  Motion motion(std::span<const Vec2> p, std::span<const double> t) const;
+  // Positions 0..steps of `kind` from p0 (out resized to steps + 1).
+  void rollout(HypothesisKind kind, const Vec2& p0, const Motion& m, int steps, double step_s,
+               std::vector<Vec2>& out) const;
 
   ForecastConfig c_;
+  const FlowMap* flow_ = nullptr;
+  const ForecastCalibration* calibration_ = nullptr;
 };
 
 class PersonTracker {

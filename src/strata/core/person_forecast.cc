@@ -18,6 +18,8 @@ const char* to_string(HypothesisKind k) {
       return "veer_right";
     case HypothesisKind::kSlowDown:
       return "slow_down";
+    case HypothesisKind::kFlow:
+      return "flow";
   }
   return "unknown";
 }

@@ -30,7 +30,10 @@ enum class HypothesisKind : int {
   kVeerLeft,              ///< turns left of its heading (the fan of Schöller et al. 2020)
   kVeerRight,             ///< turns right of its heading
   kSlowDown,              ///< keeps its heading and slows to a halt over the horizon
+  kFlow,  ///< walks on at its speed along the map of dynamics, turning where it turns
 };
+/// Number of kinds (for tables indexed by kind).
+inline constexpr int kHypothesisKinds = 7;
 const char* to_string(HypothesisKind k);
 
 /// One hypothesis: the person's positions at t0, t0 + step_s, .., t0 + steps·step_s.
@@ -38,6 +41,10 @@ struct ForecastHypothesis {
   HypothesisKind kind = HypothesisKind::kConstantVelocity;
   double weight = 1.0;  ///< probability; the weights of a forecast sum to 1
   std::vector<Vec2> positions;
+  /// Per position (empty: not estimated), the radius around it meant to hold
+  /// the person's true position with probability 0.9 if this hypothesis is
+  /// what the person does.
+  std::vector<double> uncertainty_m{};
 };
 
 /// The one forecast of a person: weighted hypotheses over a common time

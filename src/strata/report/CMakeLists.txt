@@ -18,6 +18,7 @@ endforeach()
 strata_add_library(report
   SOURCES map_image.cc
           figures.cc
+          flow_map_figure.cc
           replay_assets.cc
           replay_page.cc
           campaign_report.cc
