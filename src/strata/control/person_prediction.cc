@@ -275,6 +275,10 @@ void PersonForecaster::rollout(HypothesisKind kind, const Vec2& p0, const Motion
       // person's own (fading as the most likely hypothesis' does).
       Vec2 h = speed > 1e-12 ? Vec2(v / speed) : Vec2(Vec2::Zero());
       const double pull = 1.0 - std::exp(-step_s / std::max(c_.flow_align_s, 1e-9));
+      // A heading that follows the map's with a lag of flow_align_s reads
+      // the map that far ahead: in a bend of the lane it turns where the
+      // lane does rather than a lag later.
+      const double ahead = speed * c_.flow_align_s;
       Vec2 at = p0;
       double done = 0.0;
       for (std::size_t j = 1; j < np; ++j) {
@@ -282,7 +286,7 @@ void PersonForecaster::rollout(HypothesisKind kind, const Vec2& p0, const Motion
         const double ds = to - done;
         done = to;
         if (flow_ != nullptr && speed >= kHeadingSpeed) {
-          const FlowGuide g = flow_->guide(at + 0.5 * ds * h, h);
+          const FlowGuide g = flow_->guide(at + (0.5 * ds + ahead) * h, h);
           if (g.evidence > 0.0) {
             const double a = pull * g.evidence / (g.evidence + c_.flow_evidence);
             const Vec2 blended = (1.0 - a) * h + a * g.direction;
@@ -354,7 +358,7 @@ void PersonForecaster::forecast(std::span<const Vec2> positions, std::span<const
         rollout(spec[i].kind, positions[cut], mb, bsteps, bstep, back);
         double ll = 0.0;
         for (int j = 1; j <= bsteps; ++j) {
-          const double s = sigma(j * bstep);
+          const double s = sigma(j * bstep, mb.v.norm());
           ll -= (back[static_cast<std::size_t>(j)] - positions[cut + static_cast<std::size_t>(j)])
                     .squaredNorm() /
                 (2.0 * s * s);
@@ -381,7 +385,7 @@ void PersonForecaster::forecast(std::span<const Vec2> positions, std::span<const
       const double tau = static_cast<double>(j) * step_s;
       // 2.146 = √(−2 ln 0.1): the 90 % radius of an isotropic 2-D Gaussian.
       const double q = calibration_ != nullptr ? calibration_->factor(h.kind, tau) : 2.146;
-      h.uncertainty_m[j] = q * sigma(tau);
+      h.uncertainty_m[j] = q * sigma(tau, speed);
     }
   }
 }

@@ -70,18 +70,19 @@ struct ForecastConfig {
   /// The flow hypothesis turns its heading towards the map's direction with
   /// this time constant, s, at full evidence (a person's heading follows a
   /// bend of the lane within a stride or two).
-  double flow_align_s = 1.0;
+  double flow_align_s = 0.5;
   /// Evidence (pooled observations) at which the map's direction has half
-  /// its pull: a lane seen walked a few times.
-  double flow_evidence = 4.0;
+  /// its pull: a lane seen walked by some eight persons (a walker leaves
+  /// about two observations per 1 m cell).
+  double flow_evidence = 16.0;
   /// Prior weights of the hypotheses of a walking person (normalised with
   /// the backtest likelihood: the posterior is the weight).
-  double weight_cv = 0.40;
-  double weight_flow = 0.3;
-  double weight_along_way = 0.2;
-  double weight_veer = 0.12;  ///< each side
-  double weight_slow_down = 0.08;
-  double weight_stop = 0.08;
+  double weight_cv = 0.2;
+  double weight_flow = 0.6;
+  double weight_along_way = 0.1;
+  double weight_veer = 0.06;  ///< each side
+  double weight_slow_down = 0.04;
+  double weight_stop = 0.04;
   /// Weight of the stop hypothesis of a standing person.
   double weight_stop_standing = 0.7;
   /// The likelihood of a hypothesis is that of the person's newest this-long
@@ -90,11 +91,14 @@ struct ForecastConfig {
   /// window of 8 observations keeps 5 to fit on).
   double backtest_s = 1.2;
   /// The residual of a forecast τ ahead is taken as isotropic Gaussian with
-  /// σ(τ) = sigma0 + sigma_rate·τ: the few centimetres of annotation noise
-  /// plus the spread of heading and speed changes growing with the horizon.
-  /// The backtest's likelihood uses it, and it scales the uncertainty radii.
-  double sigma0_m = 0.1;
-  double sigma_rate_m_s = 0.25;
+  /// σ(τ) = sigma0 + (sigma_rate + sigma_speed_share·speed)·τ: the few
+  /// centimetres of annotation noise, plus a spread growing with the horizon
+  /// (a standing person starts to walk) and with the distance walked (a
+  /// heading error of 20°, sin 20° = 0.34, displaces a walker by a third of
+  /// its way). The backtest's likelihood uses it, and it scales the radii.
+  double sigma0_m = 0.02;
+  double sigma_rate_m_s = 0.02;
+  double sigma_speed_share = 0.35;
   int max_hypotheses = 6;  ///< K
 };
 
@@ -160,8 +164,10 @@ class PersonForecaster {
   void set_calibration(const ForecastCalibration* calibration) { calibration_ = calibration; }
 
   const ForecastConfig& config() const { return c_; }
-  /// σ(τ) of config().
-  double sigma(double tau_s) const { return c_.sigma0_m + c_.sigma_rate_m_s * tau_s; }
+  /// σ(τ) of config() for a person walking at speed_m_s.
+  double sigma(double tau_s, double speed_m_s) const {
+    return c_.sigma0_m + (c_.sigma_rate_m_s + c_.sigma_speed_share * speed_m_s) * tau_s;
+  }
 
  private:
   static constexpr int kBacktestSteps = 2;

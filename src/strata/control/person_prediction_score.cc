@@ -96,6 +96,7 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
     int known_frame;
     HypothesisKind kind;
     std::vector<double> error_m;
+    std::vector<double> sigma_m;  ///< the σ(τ) its radii were made of
   };
   std::vector<Pending> pending;
   std::size_t first_pending = 0;
@@ -126,7 +127,7 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
       const Pending& p = pending[first_pending++];
       for (std::size_t j = 0; j < pred; ++j) {
         const double tau = static_cast<double>(j + 1) * dt;
-        calibration.update(p.kind, tau, p.error_m[j], forecaster.sigma(tau));
+        calibration.update(p.kind, tau, p.error_m[j], p.sigma_m[j]);
       }
     }
 
@@ -164,8 +165,13 @@ ForecastScore score_forecasts(const PedestrianTracks& tracks, const ForecastProt
       min_fde = std::min(min_fde, one.fde);
     }
     const ForecastHypothesis& top = f.most_likely();
-    Pending p{t.frames[s + len - 1], top.kind, std::vector<double>(pred)};
-    for (std::size_t j = 0; j < pred; ++j) p.error_m[j] = (top.positions[j + 1] - truth[j]).norm();
+    Pending p{t.frames[s + len - 1], top.kind, std::vector<double>(pred),
+              std::vector<double>(pred)};
+    for (std::size_t j = 0; j < pred; ++j) {
+      p.error_m[j] = (top.positions[j + 1] - truth[j]).norm();
+      p.sigma_m[j] =
+          top.uncertainty_m[j + 1] / calibration.factor(top.kind, static_cast<double>(j + 1) * dt);
+    }
     for (std::size_t r = 0; r < report_at.size(); ++r) {
       const std::size_t j = report_at[r];
       score.calibration[r].coverage += p.error_m[j - 1] <= top.uncertainty_m[j] ? 1.0 : 0.0;

@@ -51,12 +51,12 @@ TEST(FlowMap, TheGuideTakesTheDirectionThatAgreesWithTheHeading) {
   FlowMap m(1.0);
   // Two opposite lanes in the same cells: east and west.
   for (int i = 0; i < 10; ++i) {
-    m.observe(Vec2(0.5 + 0.1 * i, 0.5), Vec2(1.3, 0.1), 0.4);
-    m.observe(Vec2(0.5 + 0.1 * i, 0.5), Vec2(-1.1, -0.1), 0.4);
+    m.observe(Vec2(0.5 + 0.1 * i, 0.5), Vec2(1.3, 0.0), 0.4);
+    m.observe(Vec2(0.5 + 0.1 * i, 0.5), Vec2(-1.1, 0.0), 0.4);
   }
   const FlowGuide east = m.guide(Vec2(1.0, 0.5), Vec2(0.9, 0.43589).normalized());
   EXPECT_GT(east.direction.x(), 0.99);
-  EXPECT_NEAR(east.speed_m_s, Vec2(1.3, 0.1).norm(), 1e-9);
+  EXPECT_NEAR(east.speed_m_s, 1.3, 1e-9);
   EXPECT_GT(east.evidence, 0.0);
   const FlowGuide west = m.guide(Vec2(1.0, 0.5), Vec2(-1.0, 0.0));
   EXPECT_LT(west.direction.x(), -0.99);

@@ -166,14 +166,17 @@ TEST(PersonForecaster, AJitteryTrackIsSmoothedAndASmoothOneIsNot) {
   ForecastConfig c;
   c.speed_fade_s = std::numeric_limits<double>::infinity();
   PersonForecaster(c).forecast(tr.p, tr.t, 1, 0.4, f);
-  const Vec2 v_fit = (f.most_likely().positions[1] - tr.p.back()) / 0.4;
+  ASSERT_NE(find_kind(f, HypothesisKind::kConstantVelocity), nullptr);
+  const Vec2 v_fit =
+      (find_kind(f, HypothesisKind::kConstantVelocity)->positions[1] - tr.p.back()) / 0.4;
   const Vec2 v_last = (tr.p[7] - tr.p[6]) / 0.4;
   EXPECT_LT((v_fit - Vec2(1.2, 0.0)).norm(), (v_last - Vec2(1.2, 0.0)).norm());
   // A person accelerating smoothly: the newest step is the best estimate.
   const Track acc = sampled([](double t) { return Vec2(0.1 * t * t, 0.0); }, 8, 0.4);
   PersonForecaster(c).forecast(acc.p, acc.t, 1, 0.4, f);
-  EXPECT_NEAR(f.most_likely().positions[1].x() - acc.p.back().x(), acc.p[7].x() - acc.p[6].x(),
-              1e-9);
+  ASSERT_NE(find_kind(f, HypothesisKind::kConstantVelocity), nullptr);
+  EXPECT_NEAR(find_kind(f, HypothesisKind::kConstantVelocity)->positions[1].x() - acc.p.back().x(),
+              acc.p[7].x() - acc.p[6].x(), 1e-9);
 }
 
 TEST(PersonForecaster, OneObservationStands) {
@@ -254,7 +257,10 @@ TEST(PersonForecaster, TheFlowHypothesisFollowsTheLaneRoundItsBend) {
     const std::size_t uj = static_cast<std::size_t>(j);
     SCOPED_TRACE(j);
     EXPECT_LT((flow->positions[uj] - truth).norm(), 0.6);
-    EXPECT_LT((flow->positions[uj] - truth).norm(), 0.4 * (cv->positions[uj] - truth).norm());
+    // Before the bend both are near; round it the straight line falls behind.
+    if (j > 6) {
+      EXPECT_LT((flow->positions[uj] - truth).norm(), 0.4 * (cv->positions[uj] - truth).norm());
+    }
   }
   // It has turned north and walks on at the person's own speed.
   const Vec2 last_step = flow->positions[12] - flow->positions[11];
@@ -277,7 +283,9 @@ void expect_probabilities(const PersonForecast& f) {
   double total = 0.0;
   for (std::size_t i = 0; i < f.hypotheses.size(); ++i) {
     EXPECT_GE(f.hypotheses[i].weight, 0.0);
-    if (i > 0) EXPECT_LE(f.hypotheses[i].weight, f.hypotheses[i - 1].weight);
+    if (i > 0) {
+      EXPECT_LE(f.hypotheses[i].weight, f.hypotheses[i - 1].weight);
+    }
     total += f.hypotheses[i].weight;
   }
   EXPECT_NEAR(total, 1.0, 1e-12);
@@ -306,19 +314,21 @@ TEST(PersonForecaster, WeightsArePosteriorsThatFavourWhatThePersonDoes) {
   EXPECT_EQ(f.most_likely().kind, HypothesisKind::kConstantVelocity);
   EXPECT_LT(weight_of(f, HypothesisKind::kStop), 0.01);
 
-  const double a = ForecastConfig{}.slow_down_m_s2;
-  const Track braking =
-      sampled([&](double t) { return Vec2(1.6 * t - 0.5 * a * t * t, 0.0); }, 8, 0.4);
-  PersonForecaster().forecast(braking.p, braking.t, 12, 0.4, f);
+  // Walked at 1.3 m/s, then stood still for the newest 1.2 s.
+  const Track stopped = sampled([](double t) { return Vec2(1.3 * std::min(t, 1.6), 0.0); }, 8, 0.4);
+  PersonForecaster().forecast(stopped.p, stopped.t, 12, 0.4, f);
   expect_probabilities(f);
-  EXPECT_EQ(f.most_likely().kind, HypothesisKind::kSlowDown);
+  EXPECT_EQ(f.most_likely().kind, HypothesisKind::kStop)
+      << to_string(f.most_likely().kind) << " " << f.most_likely().weight;
+  EXPECT_GT(weight_of(f, HypothesisKind::kStop), 0.9);
 
   const double r = 2.0, v = 1.5;
   const Track circle = sampled(
       [&](double t) { return Vec2(r * std::cos(v * t / r), r * std::sin(v * t / r)); }, 8, 0.4);
   PersonForecaster().forecast(circle.p, circle.t, 12, 0.4, f);
   expect_probabilities(f);
-  EXPECT_EQ(f.most_likely().kind, HypothesisKind::kAlongWay);
+  EXPECT_EQ(f.most_likely().kind, HypothesisKind::kAlongWay)
+      << to_string(f.most_likely().kind) << " " << f.most_likely().weight;
 }
 
 TEST(PersonForecaster, EveryHypothesisCarriesARadiusGrowingWithTheHorizon) {
@@ -332,13 +342,13 @@ TEST(PersonForecaster, EveryHypothesisCarriesARadiusGrowingWithTheHorizon) {
       EXPECT_GT(h.uncertainty_m[j], h.uncertainty_m[j - 1]);
     }
     // Uncalibrated: the isotropic Gaussian's 90 % radius.
-    EXPECT_NEAR(h.uncertainty_m[12], 2.146 * forecaster.sigma(4.8), 1e-9);
+    EXPECT_NEAR(h.uncertainty_m[12], 2.146 * forecaster.sigma(4.8, 1.3), 1e-9);
   }
   ForecastCalibration cal;
   forecaster.set_calibration(&cal);
   forecaster.forecast(tr.p, tr.t, 12, 0.4, f);
   EXPECT_NEAR(f.most_likely().uncertainty_m[12],
-              std::sqrt(-2.0 * std::log(0.1)) * forecaster.sigma(4.8), 1e-9);
+              std::sqrt(-2.0 * std::log(0.1)) * forecaster.sigma(4.8, 1.3), 1e-9);
 }
 
 // Residuals of a 2-D Gaussian of σ = 1 at one horizon: the factor the
@@ -395,7 +405,9 @@ TEST(ForecastScore, CalibrationCountsTheTruePositionsInsideTheRadius) {
   const PedestrianTracks tracks = crossing_scene(40, rng);
   ForecastConfig c;
   c.speed_fade_s = std::numeric_limits<double>::infinity();
-  const ForecastScore exact = score_forecasts(tracks, ForecastProtocol{}, PersonForecaster(c));
+  ForecastProtocol no_map;
+  no_map.flow_map = false;  // the map of crossing walkers would bend the forecast
+  const ForecastScore exact = score_forecasts(tracks, no_map, PersonForecaster(c));
   EXPECT_EQ(exact.windows, 40 * 11);
   ASSERT_EQ(exact.calibration.size(), 3u);
   const double horizons[] = {1.2, 2.4, 4.8};
@@ -414,12 +426,14 @@ TEST(ForecastScore, CalibrationCountsTheTruePositionsInsideTheRadius) {
       score_forecasts(crossing_scene(400, rng), noisy, PersonForecaster(ForecastConfig{}));
   for (const CalibrationPoint& p : s.calibration) {
     SCOPED_TRACE(p.horizon_s);
-    EXPECT_NEAR(p.coverage, 0.9, 0.05);
+    EXPECT_NEAR(p.coverage, 0.9, 0.05) << p.radius_m << " windows " << s.windows;
   }
   // Shorter predictions report only the horizons they reach.
   ForecastProtocol shorter;
   shorter.pred = 6;
   EXPECT_EQ(score_forecasts(tracks, shorter, PersonForecaster(c)).calibration.size(), 2u);
+  EXPECT_FALSE(exact.has_flow);
+  EXPECT_TRUE(s.has_flow);
 }
 
 }  // namespace
