@@ -20,7 +20,8 @@ void write_flow_map_png(const FlowMap& map, const std::string& title, const std:
   const double scale =
       std::clamp(1400.0 / (std::max(map.cols(), map.rows()) * cell), 8.0, 48.0 / cell);
   const double margin = 40.0, top = 50.0, legend = 60.0;
-  const double w = map.cols() * cell * scale + 2 * margin;
+  // At least as wide as the legend's lines.
+  const double w = std::max(map.cols() * cell * scale + 2 * margin, 760.0);
   const double h = map.rows() * cell * scale + top + margin + legend;
   std::unique_ptr<cairo_surface_t, void (*)(cairo_surface_t*)> surface(
       cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(w), static_cast<int>(h)),
@@ -85,13 +86,17 @@ void write_flow_map_png(const FlowMap& map, const std::string& title, const std:
   cairo_set_font_size(c, 16);
   cairo_move_to(c, margin, 30);
   cairo_show_text(c, title.c_str());
-  cairo_set_font_size(c, 12);
+  cairo_set_font_size(c, 11);
   const std::string note = fmt::format(
-      "cells of {:.2g} m from x = {:.1f}, y = {:.1f} m; shade: persons/m^2 (darkest {:.3f}); "
-      "arrows: dominant directions, length = speed, width = share",
+      "cells of {:.2g} m from x = {:.1f}, y = {:.1f} m; shade: mean density of persons "
+      "(darkest {:.3f} persons/m^2)",
       cell, x0, y0, most);
-  cairo_move_to(c, margin, h - legend + 30);
+  cairo_move_to(c, margin, h - legend + 22);
   cairo_show_text(c, note.c_str());
+  cairo_move_to(c, margin, h - legend + 40);
+  cairo_show_text(c,
+                  "arrows: dominant directions (>= 15 % of the cell's walkers), length = mean "
+                  "speed (1.5 m/s to the border), width = share");
   cairo_surface_flush(surface.get());
   if (cairo_surface_write_to_png(surface.get(), path.c_str()) != CAIRO_STATUS_SUCCESS) {
     throw InputError({path, 0, 0}, "png", "cannot write the figure");
