@@ -40,6 +40,9 @@ MissionExperience::MissionExperience(ExperienceStore* store, bool writable,
   if (store_ == nullptr) return;
   // The map and robot's key: q_table_key of the default abstraction and no goals.
   map_key_ = scope_ + "/" + q_table_key(g, scenario.robot, AbstractionParams{}, {}, {});
+  if (const auto flow = store_->get_blob(kFlowMapKind, map_key_)) {
+    flow_ = FlowMap::deserialise(*flow, store_->path());
+  }
   const auto blob = store_->get_blob(kDelayMapKind, map_key_);
   if (!blob) return;
   const std::vector<std::uint8_t>& b = *blob;
@@ -153,8 +156,30 @@ std::size_t MissionExperience::load_situations(KnowledgeBase& kb) const {
   return all.size();
 }
 
+void MissionExperience::observe_person(const Vec2& position, const Vec2& velocity, double dt_s) {
+  if (store_ == nullptr) return;
+  flow_.observe(position, velocity, dt_s);
+  flow_delta_.observe(position, velocity, dt_s);
+}
+
+void MissionExperience::add_person_observation_time(double dt_s) {
+  if (store_ == nullptr) return;
+  flow_.add_observed_time(dt_s);
+  flow_delta_.add_observed_time(dt_s);
+}
+
 void MissionExperience::save(const KnowledgeBase* kb) {
   if (!writable_) return;
+  if (!flow_delta_.empty() || flow_delta_.observed_s() > 0.0) {
+    // What the store holds now (another writer may have added to it since
+    // this mission read it) plus this mission's own observations.
+    FlowMap now;
+    if (const auto blob = store_->get_blob(kFlowMapKind, map_key_)) {
+      now = FlowMap::deserialise(*blob, store_->path());
+    }
+    now.merge(flow_delta_);
+    store_->put_blob(kFlowMapKind, map_key_, now.serialise());
+  }
   // Each put is its own transaction (the store's put_blob opens one).
   for (const auto& [key, t] : tables_)
     store_q_table(*store_, key, t->num_states, t->num_actions, t->q);

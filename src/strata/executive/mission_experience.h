@@ -18,6 +18,11 @@
 /// - **Q-tables** per (scenario, map, robot, abstraction, goal): the
 ///   stationary layer of the last leg's learned table, the next leg's start.
 /// - **The knowledge base's MPC situations** of the scenario.
+/// - **The map of dynamics** per (scenario, map): the persons' observed
+///   motion as FlowMap's sums (control/flow_map.h). A mission starts from
+///   the stored map and adds what it observes; at the end it adds only its
+///   own observations to what the store holds then, so that missions
+///   writing one store concurrently merge by addition.
 ///
 /// Everything is keyed by the scenario, so the scenarios of one campaign,
 /// run in parallel, never read or write each other's entries. A mission
@@ -32,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "strata/control/flow_map.h"
 #include "strata/core/geometry.h"
 
 namespace strata {
@@ -69,9 +75,18 @@ class MissionExperience {
   /// The learned extra steps per step at `position` (0 where nothing is known).
   double cost_at(const Vec2& position) const;
 
+  /// One observed step of a person (its tracked position and velocity,
+  /// dt_s of observation) into the map of dynamics.
+  void observe_person(const Vec2& position, const Vec2& velocity, double dt_s);
+  /// Time the persons were observed for (the map's intensity denominator).
+  void add_person_observation_time(double dt_s);
+  /// The stored map of dynamics plus what this mission observed.
+  const FlowMap& flow_map() const { return flow_; }
+
   /// Inserts the scenario's stored situations into `kb`; returns how many.
   std::size_t load_situations(KnowledgeBase& kb) const;
-  /// Writes the tables kept, the delay map and the knowledge base's
+  /// Writes the tables kept, the delay map, the map of dynamics (the store's
+  /// current one plus this mission's observations) and the knowledge base's
   /// situations (kb may be null); no-op when not writable.
   void save(const KnowledgeBase* kb);
 
@@ -97,6 +112,8 @@ class MissionExperience {
   Vec2 origin_{};
   int cols_ = 0, rows_ = 0;
   std::vector<double> visit_s_, held_s_;  // per cell, over all missions kept
+  FlowMap flow_;                          // stored + this mission's
+  FlowMap flow_delta_;                    // this mission's alone
   std::map<std::string, std::unique_ptr<Table>> tables_;
   std::int64_t tables_loaded_ = 0;
   double observed_s_ = 0.0;
@@ -105,5 +122,7 @@ class MissionExperience {
 /// Blob kinds: a scenario's knowledge-base situations, its delay map.
 inline constexpr const char* kMissionSituationsKind = "kb_scenario";
 inline constexpr const char* kDelayMapKind = "delay_map";
+/// Blob kind of a (scenario, map)'s map of dynamics.
+inline constexpr const char* kFlowMapKind = "flow_map";
 
 }  // namespace strata

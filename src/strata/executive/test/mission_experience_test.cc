@@ -120,6 +120,52 @@ TEST(MissionExperience, ACorruptDelayMapIsRefusedWithTheStoresPath) {
   }
 }
 
+// The map of dynamics lasts: a mission starts from the stored sums, and two
+// missions that wrote one store concurrently (both started from the same
+// map) leave the sum of both of their observations in it.
+TEST(MissionExperience, TheFlowMapIsKeptAndConcurrentWritersMergeByAddition) {
+  const Scenario sc = load_scenario_file(kPassage);
+  ExperienceStore store(":memory:");
+  {
+    MissionExperience first(&store, true, sc);
+    EXPECT_TRUE(first.flow_map().empty());
+    for (int i = 0; i < 5; ++i) first.observe_person(Vec2(1.5, 0.5), Vec2(1.2, 0.0), 0.1);
+    first.add_person_observation_time(0.5);
+    first.save(nullptr);
+  }
+  MissionExperience a(&store, true, sc), b(&store, true, sc);
+  EXPECT_EQ(a.flow_map().count(Vec2(1.5, 0.5)), 5.0);
+  for (int i = 0; i < 3; ++i) a.observe_person(Vec2(1.5, 0.5), Vec2(1.0, 0.0), 0.1);
+  for (int i = 0; i < 2; ++i) b.observe_person(Vec2(1.5, 0.5), Vec2(-1.0, 0.0), 0.1);
+  a.add_person_observation_time(0.3);
+  b.add_person_observation_time(0.2);
+  EXPECT_EQ(a.flow_map().count(Vec2(1.5, 0.5)), 8.0);
+  a.save(nullptr);
+  b.save(nullptr);
+  const MissionExperience after(&store, false, sc);
+  const FlowMap& m = after.flow_map();
+  EXPECT_EQ(m.count(Vec2(1.5, 0.5)), 10.0);
+  EXPECT_NEAR(m.observed_s(), 1.0, 1e-12);
+  const std::vector<FlowDirection> d = m.dominant(Vec2(1.5, 0.5));
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_NEAR(d[0].share, 0.8, 1e-12);
+  EXPECT_NEAR(d[0].speed_m_s, (5 * 1.2 + 3 * 1.0) / 8.0, 1e-12);
+  EXPECT_NEAR(d[1].direction_rad, 3.14159265358979, 1e-9);
+  // A read-only mission writes nothing.
+  MissionExperience reader(&store, false, sc);
+  reader.observe_person(Vec2(1.5, 0.5), Vec2(1.0, 0.0), 0.1);
+  reader.save(nullptr);
+  EXPECT_EQ(MissionExperience(&store, false, sc).flow_map().count(Vec2(1.5, 0.5)), 10.0);
+  // A corrupt stored map is refused with the store's path.
+  store.exec("UPDATE blobs SET value = X'464C4D50' WHERE kind = 'flow_map'");
+  try {
+    MissionExperience bad(&store, true, sc);
+    FAIL() << "a corrupt flow map was read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), store.path() + ": flow map: truncated header (4 bytes)");
+  }
+}
+
 // Two missions against one store: the second starts from what the first
 // learned (its Q-tables, its knowledge base's situations); the same
 // missions against a second empty store give the same runs and the same
