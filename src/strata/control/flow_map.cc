@@ -94,7 +94,15 @@ bool FlowMap::observe(const Vec2& position, const Vec2& velocity, double dt_s) {
   const double fx = std::floor(position.x() / cell_m_), fy = std::floor(position.y() / cell_m_);
   // Beyond ±2³⁰ cells no map is meant (and the index would overflow).
   if (std::abs(fx) > 1e9 || std::abs(fy) > 1e9) return false;
-  Cell& c = at(static_cast<int>(fx), static_cast<int>(fy));
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  if (cols_ > 0) {
+    // A map grows to the bounding box of what it saw; an outlier kilometres
+    // away must not make it gigabytes.
+    const std::int64_t w = std::max(ix0_ + cols_, ix + 1) - std::min(ix0_, ix);
+    const std::int64_t h = std::max(iy0_ + rows_, iy + 1) - std::min(iy0_, iy);
+    if (static_cast<std::uint64_t>(w * h) > kMaxCells) return false;
+  }
+  Cell& c = at(ix, iy);
   c.person_s += dt_s;
   const double speed = velocity.norm();
   if (speed < kWalkingSpeedM_s) return true;

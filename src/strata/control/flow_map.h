@@ -77,8 +77,9 @@ class FlowMap {
   explicit FlowMap(double cell_m = kDefaultCellM);
 
   /// One step of a track: the person at `position` moving at `velocity`,
-  /// standing for dt_s of observation. Non-finite input or dt_s ≤ 0 is
-  /// ignored (returns false).
+  /// standing for dt_s of observation. Non-finite input, dt_s ≤ 0 or a
+  /// position that would grow the map beyond 10⁶ cells is ignored (returns
+  /// false).
   bool observe(const Vec2& position, const Vec2& velocity, double dt_s);
   /// Adds to the time the map has been observing (the denominator of
   /// intensity()); the caller knows when its sensors looked.

@@ -24,6 +24,7 @@ TEST(FlowMap, KeepsCountsSpeedsAndDirectionsPerCellAndBin) {
   EXPECT_TRUE(m.observe(Vec2(2.7, 5.1), Vec2(0.05, 0.0), 0.4));
   EXPECT_FALSE(m.observe(Vec2(NAN, 0.0), Vec2(1.0, 0.0), 0.4));
   EXPECT_FALSE(m.observe(Vec2(0.0, 0.0), Vec2(1.0, 0.0), 0.0));
+  EXPECT_FALSE(m.observe(Vec2(5e4, 5e4), Vec2(1.0, 0.0), 0.4));  // 10⁹ cells away
   m.add_observed_time(10.0);
 
   EXPECT_EQ(m.cols(), 1);
