@@ -281,12 +281,22 @@ void PersonForecaster::rollout(HypothesisKind kind, const Vec2& p0, const Motion
       const double ahead = speed * c_.flow_align_s;
       Vec2 at = p0;
       double done = 0.0;
+      // The map is read at most every kGuideEveryS of forecast time (a
+      // walker covers half a 1 m cell in it); finer steps blend towards the
+      // direction read last.
+      constexpr double kGuideEveryS = 0.35;
+      FlowGuide g;
+      double since = kGuideEveryS;
       for (std::size_t j = 1; j < np; ++j) {
         const double to = speed * reach(static_cast<double>(j) * step_s);
         const double ds = to - done;
         done = to;
         if (flow_ != nullptr && speed >= kHeadingSpeed) {
-          const FlowGuide g = flow_->guide(at + (0.5 * ds + ahead) * h, h);
+          if (since >= kGuideEveryS - 1e-9) {
+            g = flow_->guide(at + (0.5 * ds + ahead) * h, h);
+            since = 0.0;
+          }
+          since += step_s;
           if (g.evidence > 0.0) {
             const double a = pull * g.evidence / (g.evidence + c_.flow_evidence);
             const Vec2 blended = (1.0 - a) * h + a * g.direction;
