@@ -126,6 +126,26 @@ TEST(CliForecast, NoFlowScoresTheTrackAloneAndFlowMapDrawsTheMap) {
             "--flow-map: needs track files to learn the map from");
 }
 
+// The held-out check of issue 24: the parameters were fitted on the windows
+// of eth_hotel's first half (frames up to 903); its second half is scored
+// alone, with the map and the calibration learned from every frame before.
+TEST(CliForecast, TheSecondHalfOfEthHotelIsScoredAlone) {
+  TempDir tmp;
+  const auto o =
+      run_strata("forecast data/pedestrians/eth_hotel.csv --first-frame 904 --json", tmp.path());
+  ASSERT_EQ(o.exit_code, 0) << o.err;
+  const nlohmann::json s = nlohmann::json::parse(o.out).at("scenes").at(0);
+  EXPECT_EQ(s.at("windows"), 722);
+  const double cv = s.at("cv").at("ade_m").get<double>();
+  EXPECT_LE(s.at("most_likely").at("ade_m").get<double>(), 0.9 * cv);
+  EXPECT_LE(s.at("best_of_k").at("ade_m").get<double>(), 0.7 * cv);
+  const auto bad = run_strata(
+      "forecast data/pedestrians/eth_hotel.csv --first-frame 10 --last-frame 5", tmp.path());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err.substr(0, bad.err.find('\n')),
+            "--last-frame: must not be before --first-frame");
+}
+
 TEST(CliForecast, ShorterWindowsGiveMoreOfThem) {
   TempDir tmp;
   const auto o =

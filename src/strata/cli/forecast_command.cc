@@ -35,6 +35,8 @@ struct ForecastArgs {
   std::string scenario;  ///< also score on the scenario's synthetic persons
   double duration_s = 600.0;
   std::uint64_t seed = 1;
+  int first_frame = 0;
+  int last_frame = 1 << 30;
   bool no_flow = false;
   std::string flow_map_png;  ///< the map learned from each recording, drawn
 };
@@ -120,7 +122,14 @@ int run_forecast(const ForecastArgs& a) {
   if (!a.flow_map_png.empty() && a.tracks.empty()) {
     throw InputError({}, "--flow-map", "needs track files to learn the map from");
   }
-  const ForecastProtocol protocol{.obs = a.obs, .pred = a.pred, .flow_map = !a.no_flow};
+  if (a.first_frame > a.last_frame) {
+    throw InputError({}, "--last-frame", "must not be before --first-frame");
+  }
+  const ForecastProtocol protocol{.obs = a.obs,
+                                  .pred = a.pred,
+                                  .first_frame = a.first_frame,
+                                  .last_frame = a.last_frame,
+                                  .flow_map = !a.no_flow};
   const PersonForecaster forecaster;
   std::vector<ForecastScore> scenes;
   for (const std::string& file : a.tracks) {
@@ -209,6 +218,12 @@ void add_forecast_command(CLI::App& app, int& exit_code) {
                   "a track faster than this between two frames is refused, m/s")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print the results as JSON");
+  cmd->add_option("--first-frame", args->first_frame,
+                  "score only the windows that start at this frame or later (the map and the "
+                  "calibration still learn from every frame before each window)")
+      ->capture_default_str();
+  cmd->add_option("--last-frame", args->last_frame,
+                  "score only the windows that start at this frame or earlier");
   cmd->add_flag("--no-flow", args->no_flow,
                 "no map of dynamics (no flow hypothesis): the forecast from the track alone");
   cmd->add_option("--flow-map", args->flow_map_png,
