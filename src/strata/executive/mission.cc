@@ -141,6 +141,18 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       actuators.push_back(name);
     }
   }
+  // The trackers: components with a `tracks` output. What they track feeds
+  // the map of dynamics (control/flow_map.h), read off the channel as the
+  // actuators' commands are.
+  std::vector<std::string> trackers;
+  for (const std::string& name : system.step_order()) {
+    const PortSpecs& ports = system.component(name)->ports();
+    const int i = ports.output_index("tracks");
+    if (i >= 0 && ports.outputs[static_cast<std::size_t>(i)].type == PortType::kPersonTracks) {
+      trackers.push_back(name);
+    }
+  }
+  double tracks_s = -1.0;  // when the tracks last observed
 
   std::unique_ptr<TrajectoryCsvWriter> csv;
   if (opt.trajectory_csv != nullptr) {
@@ -202,6 +214,17 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
       logged_goal = tasks.goal();
       leg_start_s = t;
       ++goal_serial;
+    }
+    for (const std::string& name : trackers) {
+      if (!control_tick) break;
+      const Message* m = system.fresh_output(name, "tracks");
+      if (m == nullptr) continue;
+      const double seen_dt = tracks_s < 0.0 ? sc.control.dt_s : t - tracks_s;
+      tracks_s = t;
+      experience.add_person_observation_time(seen_dt);
+      for (const PersonTrack& p : std::get<PersonTracks>(*m)) {
+        experience.observe_person(p.position, p.velocity, seen_dt);
+      }
     }
     // Only a command sent in this tick is applied: an actuator that returned
     // without one (no pose yet, no solver) leaves the base braking.
@@ -329,6 +352,7 @@ MissionResult run_mission(const Scenario& sc, const MissionOptions& opt) {
   for (const PlanRecord& p : trace.plans) s.planning_episodes += p.episodes;
   // What the mission learned is kept only when it ran to its end.
   experience.save(kb.get());
+  result.flow_map = experience.flow_map();
   s.experience_tables_loaded = experience.tables_loaded();
   s.experience_situations_loaded = static_cast<std::int64_t>(situations_loaded);
   s.experience_observed_s = experience.observed_s();

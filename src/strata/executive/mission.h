@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "strata/adaptation/system.h"
+#include "strata/control/flow_map.h"
 #include "strata/executive/executive_config.h"
 #include "strata/executive/faults.h"
 #include "strata/executive/run_trace.h"
@@ -163,6 +164,9 @@ struct MissionResult {
   std::vector<TickSample> samples{};   ///< every tick (when record_samples)
   std::vector<std::string> modes{};    ///< the diagram's leaf modes
   std::vector<AppliedFault> faults{};  ///< every fault of the mission and when it was active
+  /// The map of dynamics: the experience store's (when there is one) plus
+  /// what this mission's trackers observed.
+  FlowMap flow_map{};
 };
 
 /// Runs the mission. Throws InputError for a bad adaptation block or tasks.

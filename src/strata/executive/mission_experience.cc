@@ -157,13 +157,12 @@ std::size_t MissionExperience::load_situations(KnowledgeBase& kb) const {
 }
 
 void MissionExperience::observe_person(const Vec2& position, const Vec2& velocity, double dt_s) {
-  if (store_ == nullptr) return;
+  // Kept without a store too: the run's figure shows what the mission saw.
   flow_.observe(position, velocity, dt_s);
   flow_delta_.observe(position, velocity, dt_s);
 }
 
 void MissionExperience::add_person_observation_time(double dt_s) {
-  if (store_ == nullptr) return;
   flow_.add_observed_time(dt_s);
   flow_delta_.add_observed_time(dt_s);
 }

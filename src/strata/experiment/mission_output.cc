@@ -12,6 +12,7 @@
 #include "strata/executive/run_json.h"
 #include "strata/executive/settings.h"
 #include "strata/report/figures.h"
+#include "strata/report/flow_map_figure.h"
 #include "strata/report/replay_page.h"
 
 namespace strata {
@@ -100,6 +101,13 @@ std::vector<std::string> write_run_folder(const Scenario& sc, const MissionResul
                           r.scenario, r.seed);
     const std::string p = (d / "trajectory.png").string();
     write_trajectory_png(sc.grid, f, p);
+    files.push_back(p);
+  }
+  if (!r.flow_map.empty()) {
+    const std::string p = (d / "flow_map.png").string();
+    write_flow_map_png(
+        r.flow_map,
+        fmt::format("{} seed {}: map of dynamics of the tracked persons", r.scenario, r.seed), p);
     files.push_back(p);
   }
   std::vector<double> times;

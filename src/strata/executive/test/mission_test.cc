@@ -121,6 +121,23 @@ TEST(Mission, SameSeedSameRunJson) {
   EXPECT_NE(a.dump(), c.dump());
 }
 
+// The map of dynamics learns from the tracker's tracks during the mission,
+// with or without a store: the passage's person walks, so its cells hold
+// walking observations and the map has observed the whole mission.
+TEST(Mission, TheMapOfDynamicsLearnsFromTheTracks) {
+  const MissionResult r = run_mission(load_scenario_file(kPassage), passage_options());
+  ASSERT_FALSE(r.flow_map.empty());
+  EXPECT_NEAR(r.flow_map.observed_s(), r.summary.sim_time_s, 0.2);
+  double walking = 0.0;
+  const FlowMap& m = r.flow_map;
+  for (int row = m.first_row(); row < m.first_row() + m.rows(); ++row) {
+    for (int col = m.first_col(); col < m.first_col() + m.cols(); ++col) {
+      walking += m.count(m.cell_centre(col, row));
+    }
+  }
+  EXPECT_GT(walking, 10.0);
+}
+
 // The safety filter's counters reach the summary and run.json: with PMB2's
 // limits the robot cannot stop at once, and in the kitchen the persons'
 // forecasts make the filter brake. The summary says which base ran, and how
