@@ -1,9 +1,11 @@
-// Soak (issue 16): 1000 kitchen missions in one process, each from its seed
-// alone (no experience store). Resident memory and the heap in use after the
-// last mission must be within 10 % of those after the 100th (no leak that
-// grows with missions), and
-// the last mission's trajectory must equal a fresh process's for its seed
-// (no state carried from one mission to the next). Label `soak`: not part of
+// Soak (issues 16 and 26): 1000 kitchen missions in one process, each from
+// its seed alone (no experience store). The heap in use after the last
+// mission must be within 5 % of that after the 100th, and resident memory
+// within 10 % (no leak that grows with missions); the last mission's
+// trajectory must equal a fresh process's for its seed (no state carried
+// from one mission to the next). Both memory figures are taken with nothing
+// of the test's own alive (the last trajectory is compared and released
+// first), so they are what the library keeps. Label `soak`: not part of
 // `make test`; `make soak` runs it (some minutes).
 
 #include <gtest/gtest.h>
@@ -78,6 +80,10 @@ TEST(Soak, ThousandMissionsKeepMemoryAndDeterminism) {
   double early_mb = 0.0, early_heap_mb = 0.0;
   std::string last;
   for (std::uint64_t seed = 1; seed <= kMissions; ++seed) {
+    if (seed % 100 == 0) {
+      std::printf("soak: before mission %llu heap in use %.3f MB\n",
+                  static_cast<unsigned long long>(seed), heap_in_use_mb());
+    }
     if (seed == kMissions) {
       last = trajectory_of(kitchen, seed);
     } else {
@@ -91,6 +97,9 @@ TEST(Soak, ThousandMissionsKeepMemoryAndDeterminism) {
       early_heap_mb = heap_in_use_mb();
     }
   }
+  ASSERT_FALSE(last.empty());
+  const bool same_as_fresh = last == fresh_process_trajectory(kMissions);
+  std::string().swap(last);
   const double late_mb = resident_mb();
   const double late_heap_mb = heap_in_use_mb();
   std::printf(
@@ -100,10 +109,8 @@ TEST(Soak, ThousandMissionsKeepMemoryAndDeterminism) {
       static_cast<unsigned long long>(kMissions), late_mb, 100.0 * (late_mb / early_mb - 1.0),
       late_heap_mb, 100.0 * (late_heap_mb / early_heap_mb - 1.0));
   EXPECT_LE(late_mb, 1.10 * early_mb);
-  EXPECT_LE(late_heap_mb, 1.10 * early_heap_mb);
-  ASSERT_FALSE(last.empty());
-  EXPECT_EQ(last, fresh_process_trajectory(kMissions))
-      << "mission " << kMissions << " differs from a fresh process's";
+  EXPECT_LE(late_heap_mb, 1.05 * early_heap_mb);
+  EXPECT_TRUE(same_as_fresh) << "mission " << kMissions << " differs from a fresh process's";
 }
 
 }  // namespace
