@@ -111,11 +111,11 @@ struct ControlConfig {
   double heading_weight = 1.0;  ///< weight of the heading error in ‖x − y‖² (1: the paper's)
   double input_rate_weight = 0.0;  ///< ρ of Σ‖u_j − u_{j−1}‖²; 0 in paper mode
   /// Hypotheses of a person's forecast with at least this weight are checked
-  /// by the braking test (control/passive_safety.h). Of PersonForecaster's,
-  /// 0.15 keeps the two likeliest of a walking person (constant velocity,
-  /// along its way) and of a standing one (stop, drift), and drops the fan's
-  /// side branches, which alone would close a corridor to a robot that must
-  /// pass a person.
+  /// by the braking test (control/passive_safety.h), and each person's most
+  /// likely one whatever its weight. With posterior weights (control/
+  /// person_prediction.h) 0.15 keeps the hypotheses the person's recent
+  /// motion supports and drops the unlikely side branches, which alone would
+  /// close a corridor to a robot that must pass a person.
   double hypothesis_min_weight = 0.15;
   NativeSolverConfig native;
   MppiSolverConfig mppi;
@@ -138,7 +138,8 @@ struct ControlConfig {
     v.field("input_rate_weight", input_rate_weight, "input-rate weight ρ (0: paper mode)",
             {.min = 0.0, .max = 1e6});
     v.field("hypothesis_min_weight", hypothesis_min_weight,
-            "forecast hypotheses with at least this weight are checked by the braking test",
+            "forecast hypotheses with at least this weight (and each person's most likely) are "
+            "checked by the braking test",
             {.min = 0.0, .max = 1.0});
     v.block("native", native, "native SQP solver");
     v.block("mppi", mppi, "MPPI sampling solver");
