@@ -13,13 +13,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kSafeBuffer = 0.05;   // safe manoeuvres keep this much beyond the margin
 constexpr double kEarlyWindowS = 0.3;  // "contact is imminent" looks this far ahead
 // Hysteresis for the previous manoeuvre, m: an escape under way is kept
-// unless another one is clearly better. (0.02 -> 0.05: campaign contacts
-// 1-100 17 -> 16, 1000-1099 10 -> 7, 3000-3099 19 -> 17, 2000-2099
-// 13 -> 15; a small gain, near the seeds' noise.)
+// unless another one is clearly better. A tuned value with no physical
+// source; it goes with this library when the control layer replaces it.
 constexpr double kPreviousBonus = 0.05;
-// A person this close: move only to gain clearance. (0.18 m froze escapes
-// still under way, and the person walked into the stopped robot: campaign
-// contacts 1-100 23 -> 17, 2000-2099 17 -> 13, none with the robot moving.)
+// A person this close: move only to gain clearance (a larger value froze
+// escapes still under way, and the person walked into the stopped robot).
+// Tuned too, and likewise due to go with this library.
 constexpr double kCloseClearanceM = 0.12;
 
 }  // namespace
